@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.25)
+project(VTRecon VERSION 0.1.0 LANGUAGES CXX)
+
+# Vocal-tract reconstruction library and tool. GPL-3.0-or-later (CGAL 2D booleans and Mesh_3 are GPL).
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(VTRECON_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(VTRECON_BUILD_BENCH "Build the Google Benchmark suites" ON)
+
+# A compiler cache shares objects between build trees (developers keep several); CI has none and is unaffected.
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+# Third-party data beside the checkout (../shared); tests skip when it is absent.
+get_filename_component(VTRECON_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" ABSOLUTE)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CGAL REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(assimp REQUIRED)
+find_package(TBB REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+find_package(PNG REQUIRED)
+
+# Warnings for our own code only.
+function(vtrecon_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter)
+endfunction()
+
+# Module DAG: geom <- mesh <- cavity <- {acoustics, biomech, viewer_offscreen} <- tool
+add_subdirectory(geom)
+add_subdirectory(mesh)
+add_subdirectory(cavity)
+add_subdirectory(acoustics)
+add_subdirectory(biomech)
+add_subdirectory(viewer_offscreen)
+add_subdirectory(tool)
+
+if(VTRECON_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+if(VTRECON_BUILD_BENCH AND EXISTS ${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

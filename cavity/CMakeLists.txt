@@ -1,0 +1,7 @@
+# cavity: slicing grids, cross-sections, boundary detection (GB, CF, LoS, GC), lofting, reconstruction driver.
+add_library(vtrecon_cavity
+  src/section.cpp
+)
+target_include_directories(vtrecon_cavity PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(vtrecon_cavity PUBLIC vtrecon_mesh PRIVATE CGAL::CGAL TBB::tbb)
+vtrecon_warnings(vtrecon_cavity)

@@ -1,0 +1,50 @@
+#pragma once
+// Results of slicing and boundary detection: one Section per slicing plane.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include <vtrecon/geom/plane.hpp>
+#include <vtrecon/geom/polygon.hpp>
+
+namespace vtrecon {
+
+// A gap between two different articulators that a method bridged (plane coordinates, mm).
+struct GapBridge {
+  Point2 a = Point2::Zero(), b = Point2::Zero();
+  int articulator_a = -1, articulator_b = -1;
+  double width = 0.0;  // mm
+};
+
+struct SectionDiagnostics {
+  std::string method;                 // "GB", "CF", "LoS", "GC"
+  std::vector<GapBridge> bridges;
+  bool leaked = false;                // the region reached the window (GB/CF) or rays escaped unbridgeable (LoS)
+  Point2 leak_point = Point2::Zero(); // where it leaked, plane coordinates
+  std::string message;                // human-readable explanation when something went wrong
+  int rays_cast = 0, rays_bridged = 0;
+  int disks = 0;                      // GC: disks kept
+  double seconds = 0.0;
+};
+
+struct SectionPolygon {
+  PolygonWithHoles2 shape;  // plane coordinates, mm; edge labels = articulator index or kBridgeEdge
+  double area = 0.0;        // mm^2
+  double perimeter = 0.0;   // mm (outer + holes)
+  Point2 centroid = Point2::Zero();
+};
+
+struct Section {
+  int index = 0;
+  Plane plane;
+  double s = 0.0;                     // distance along the midline from the glottis, mm
+  Point2 seed = Point2::Zero();       // seed used for this plane, plane coordinates
+  std::vector<SectionPolygon> polygons;
+  double area = 0.0;                  // sum over polygons, mm^2
+  SectionDiagnostics diagnostics;
+};
+
+// Fills area, perimeter and centroid of every polygon and the section total from the shapes.
+void update_measures(Section& section);
+
+}  // namespace vtrecon

@@ -1,0 +1,8 @@
+# geom: plain geometric types (planes, 2D polygons), Embree acceleration, plane slicing, ray casting.
+add_library(vtrecon_geom
+  src/plane.cpp
+  src/polygon.cpp
+)
+target_include_directories(vtrecon_geom PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(vtrecon_geom PUBLIC Eigen3::Eigen PRIVATE embree TBB::tbb)
+vtrecon_warnings(vtrecon_geom)

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages VTRecon needs, only those that are missing. Idempotent, non-interactive.
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config
+  libcgal-dev libgmp-dev libmpfr-dev libboost-dev   # CGAL 5.5: 2D booleans, Delaunay, PMP, Mesh_3
+  libembree-dev                                      # ray casting, BVH queries
+  libassimp-dev                                      # mesh IO
+  libeigen3-dev
+  libtbb-dev
+  libosmesa6-dev                                     # off-screen OpenGL
+  libcairo2-dev libpng-dev                           # 2D plots, PNG
+  libsndfile1-dev libfftw3-dev                       # WAV, FFT
+  nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
+  libgtest-dev libbenchmark-dev
+  gmsh python3-meshio praat                          # real readers/analysers used by the tests
+)
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then missing+=("$p"); fi
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install_deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+echo "install_deps: installing ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

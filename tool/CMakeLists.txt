@@ -1,0 +1,10 @@
+# The vtrecon command-line tool: one cmd_<name>.cpp per subcommand.
+add_executable(vtrecon
+  main.cpp
+  cmd_check.cpp
+  progress.cpp
+)
+target_compile_definitions(vtrecon PRIVATE VTRECON_VERSION="${PROJECT_VERSION}")
+target_link_libraries(vtrecon PRIVATE vtrecon_mesh vtrecon_cavity vtrecon_acoustics vtrecon_biomech
+  vtrecon_viewer_offscreen CLI11::CLI11 spdlog::spdlog)
+vtrecon_warnings(vtrecon)

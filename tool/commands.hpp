@@ -1,0 +1,14 @@
+#pragma once
+// Each subcommand lives in its own cmd_<name>.cpp and registers itself on the CLI11 app.
+// A command's callback throws vtrecon::InputError (exit 2) or vtrecon::RunError (exit 1); main() maps them.
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace vtrecon::tool {
+
+// Registered subcommands store their action here; main runs the one that was selected.
+using Action = std::function<int()>;
+
+void register_check(CLI::App& app, Action& action);
+
+}  // namespace vtrecon::tool
