@@ -1,6 +1,14 @@
 # cavity: slicing grids, cross-sections, boundary detection (GB, CF, LoS, GC), lofting, reconstruction driver.
 add_library(vtrecon_cavity
   src/section.cpp
+  src/loft_cgal2d.cpp
+  src/loft_tube.cpp
+  src/loft_branching.cpp
+  src/certify_surface.cpp
+  src/boundary_booleans.cpp
+  src/boundary_common.cpp
+  src/detect_boundary_gb.cpp
+  src/detect_boundary_cf.cpp
 )
 target_include_directories(vtrecon_cavity PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vtrecon_cavity PUBLIC vtrecon_mesh PRIVATE CGAL::CGAL TBB::tbb)

@@ -1,6 +1,7 @@
 # geom: plain geometric types (planes, 2D polygons), Embree acceleration, plane slicing, ray casting.
 add_library(vtrecon_geom
   src/plane.cpp
+  src/embree_scene.cpp
   src/polygon.cpp
 )
 target_include_directories(vtrecon_geom PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,6 +1,18 @@
 # mesh: the triangle-mesh type, IO (assimp + our writers), FEM surface extraction, checks (CGAL PMP), scenes.
 add_library(vtrecon_mesh
   src/labels.cpp
+  src/scene.cpp
+  src/weld.cpp
+  src/io.cpp
+  src/check.cpp
+  src/self_intersections.cpp
+  src/scene_io.cpp
+  src/fem_io.cpp
+  src/tet_mesh.cpp
+  src/mesh_volume.cpp
+  src/tet_quality.cpp
+  src/write_tet_mesh.cpp
+  src/read_tet_mesh.cpp
 )
 target_include_directories(vtrecon_mesh PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vtrecon_mesh PUBLIC vtrecon_geom nlohmann_json::nlohmann_json PRIVATE assimp::assimp CGAL::CGAL TBB::tbb)

@@ -2,6 +2,7 @@
 add_executable(vtrecon
   main.cpp
   cmd_check.cpp
+  cmd_acoustics.cpp
   progress.cpp
 )
 target_compile_definitions(vtrecon PRIVATE VTRECON_VERSION="${PROJECT_VERSION}")

@@ -1,4 +1,15 @@
-# viewer_offscreen: client of cavity/ (see DESIGN.md section 8).
-add_library(vtrecon_viewer_offscreen INTERFACE)
-target_include_directories(vtrecon_viewer_offscreen INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vtrecon_viewer_offscreen INTERFACE vtrecon_cavity)
+# viewer_offscreen: off-screen pictures (OSMesa renders, cairo plots, PNG sequences); client of cavity/.
+add_library(vtrecon_viewer_offscreen
+  src/palette.cpp
+  src/image.cpp
+  src/camera.cpp
+  src/render_meshes.cpp
+  src/render_scene.cpp
+  src/plot_section.cpp
+  src/plot_area_function.cpp
+  src/render_sequence.cpp
+)
+target_include_directories(vtrecon_viewer_offscreen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(vtrecon_viewer_offscreen PUBLIC vtrecon_cavity
+  PRIVATE PkgConfig::OSMESA PkgConfig::CAIRO PNG::PNG)
+vtrecon_warnings(vtrecon_viewer_offscreen)

@@ -5,6 +5,7 @@
 // Meshes of fixed connectivity can be moved with refit(), which keeps the BVH topology: the per-frame path for
 // sequences.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <limits>
 #include <memory>
 #include <span>
@@ -31,7 +32,10 @@ struct RayHit {
   double t = std::numeric_limits<double>::infinity();  // inf when nothing was hit
   int geometry = -1;                                    // articulator index, -1 when nothing was hit
   int primitive = -1;                                   // triangle index within the articulator
-  Eigen::Vector3d normal = Eigen::Vector3d::Zero();     // geometric normal (unnormalised, as Embree gives it)
+  // Geometric normal (v1-v0) x (v2-v0) of the hit triangle in double precision, unnormalised: it points outward
+  // for an outward-oriented mesh, so dot(direction, normal) < 0 means the ray hit the triangle's front (outer) side.
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();      // origin + t * direction, mm (valid when hit())
   bool hit() const { return geometry >= 0; }
 };
 
@@ -45,19 +49,33 @@ class EmbreeScene {
   EmbreeScene& operator=(const EmbreeScene&) = delete;
 
   int num_geometries() const;
+  int num_triangles() const;  // over all geometries
+  // The scene keeps a double-precision copy of every mesh (Embree only sees floats): slicing and the exact hit
+  // refinement read it. Spans are 3 * num_vertices doubles and 3 * num_faces ints, valid until refit/destruction.
+  std::span<const double> vertices(int g) const;
+  std::span<const int> faces(int g) const;
+  // Row i = vertex i of triangle `primitive` of geometry `g`, mm.
+  Eigen::Matrix3d triangle(int g, int primitive) const;
   // Moves the vertices of geometry `g` (same vertex count, same faces) and refits the BVH.
   void refit(int g, const double* vertices, int num_vertices);
-  // Commits pending refits (called automatically by queries when needed is not assumed: call after refit()).
+  // Commits pending refits to Embree. Call it once after a batch of refit() calls; queries do not commit implicitly
+  // (they are const and may run concurrently). Until then ray queries see the old positions; triangles_near_plane,
+  // vertices() and triangle() see the new ones at once.
   void commit();
 
+  // Closest hit. Embree finds the triangle in float; t, point and normal are then recomputed in double precision
+  // against that triangle's plane, so hit points are accurate to about 1e-9 of the scene size, not float's 1e-7.
   RayHit intersect(const Ray& ray) const;
   // Stream query: hits[i] for rays[i]; uses Embree's packet/stream path. Thread-safe (const).
   void intersect(std::span<const Ray> rays, std::span<RayHit> hits) const;
 
-  // Triangles (geometry, primitive) whose bounding boxes straddle the plane n.x = d: a BVH query whose cost grows
-  // with the triangles near the plane, not with all triangles.
+  // Triangles (geometry, primitive) that touch or cross the plane n.x = d, i.e. min_i n.v_i <= d <= max_i n.v_i over
+  // the triangle's vertices (double precision): exactly what a brute-force loop over all triangles would return,
+  // sorted by (geometry, primitive). A query of our own BVH over the triangles' bounds, so its cost grows with the
+  // triangles near the plane, not with all triangles. `normal` need not be unit.
   struct TriangleRef {
     int geometry, primitive;
+    bool operator==(const TriangleRef&) const = default;
   };
   std::vector<TriangleRef> triangles_near_plane(const Eigen::Vector3d& normal, double offset) const;
 

@@ -1,0 +1,31 @@
+#pragma once
+// CF, closing and filling (thesis ch. 8.1 A): GB preceded by two repairs of non-aligned boundaries.
+//  * Closing: wherever a vertex of one articulator's chain comes closer than `max_gap` to a different articulator
+//    (without touching or entering it), a thin bridging quad from one to the other is added as a solid, so a slit
+//    between tongue and pharynx wall no longer connects the air region to the outside. Vertices next to a crossing
+//    of the two boundaries are bridged only where the boundaries meet at a small angle (< 30 deg): that removes
+//    tail-like spikes without chamfering ordinary corners.
+//  * Filling: where two closed sections cross each other more than once, every thin lens between consecutive
+//    crossings (both sides within `max_gap` of the other boundary) is filled, i.e. one boundary is aligned to the
+//    other between the crossings, so no sliver polygons form.
+// Open chains (open sheets) are thickened into strips `sheet_half_thickness` thick on each side so they act as
+// walls. The bridges found on the region's boundary are reported in diagnostics.bridges (position and width).
+#include <vtrecon/cavity/detect_boundary_gb.hpp>
+
+namespace vtrecon {
+
+struct CfOptions {
+  BoundaryWindow window;
+  int window_segments = 256;
+  double max_gap = 1.0;                // mm: gaps between different articulators narrower than this are closed
+  double bridge_half_width = 0.02;     // mm: half the width of a bridging quad (the area it takes from the region)
+  double sheet_half_thickness = 0.01;  // mm
+  bool fill = true;                    // fill thin lenses between consecutive crossings
+};
+
+// Throws InputError for non-finite input, a seed outside the window or options out of range; RunError when the seed
+// lies inside an articulator. A region that still reaches the window is a leak: a Section without polygons, with
+// diagnostics.leaked, leak_point and message set.
+Section detect_boundary_cf(const PlaneSlice& slice, const Point2& seed, const CfOptions& options = {});
+
+}  // namespace vtrecon

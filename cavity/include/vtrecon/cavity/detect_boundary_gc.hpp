@@ -1,0 +1,35 @@
+#pragma once
+// GC, growing circles (thesis ch. 8.1 C; Dabbaghchian 2018): a disk grows from the seed until it touches a boundary;
+// new disks are spawned on the free part of the union's border (where a border point is neither inside another
+// disk nor on a boundary), and only disks whose free radius is at least `r_min` are kept. A sample whose free
+// radius is just short of r_min is pushed away from its nearest boundary point to slide into passages at least
+// 2*r_min wide. The region is the union of the disks, traced on a grid (marching squares on the distance to the
+// union), with every contour vertex within `snap_factor * r_min` of an articulator moved onto its nearest boundary
+// point: the contour lies on the true boundary where the disks touch it and crosses gaps narrower than 2*r_min with
+// straight bridge edges (label kBridgeEdge, listed in diagnostics.bridges). So r_min is the gap-closing scale and side
+// cavities wider than 2*r_min are found. Results may hold several polygons (find_enclosed) and polygons with holes
+// (an articulator section inside the air). Open chains are walls like any other. Plain double precision, no CGAL.
+#include <vtrecon/cavity/detect_boundary_gb.hpp>
+
+namespace vtrecon {
+
+struct GcOptions {
+  BoundaryWindow window;
+  double r_min = 0.5;          // mm
+  int samples_per_disk = 24;   // border points tried per disk
+  int max_disks = 50000;       // per plane; exceeding it is a RunError (r_min far too small for the window)
+  double grid_step = 0.0;      // mm, contour tracing grid; 0: automatic (about r_min / 4, at most 512 cells across)
+  double snap_factor = 2.0;    // contour vertices closer than snap_factor * r_min to an articulator are snapped
+  // Also grow regions from every enclosed free area of the window that the seed's region does not reach (side
+  // cavities that are separate in this plane, e.g. the piriform fossae below the aryepiglottic folds). Regions
+  // that reach the window are outside air and are dropped.
+  bool find_enclosed = false;
+};
+
+// Throws InputError for non-finite input, a seed outside the window or options out of range; RunError when the seed
+// lies inside an articulator or no disk of radius r_min fits at the seed. A region reaching the window is a leak:
+// a Section without polygons, with diagnostics.leaked, leak_point and message set. A plane that cuts no articulator
+// leaks at once.
+Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const GcOptions& options = {});
+
+}  // namespace vtrecon

@@ -1,0 +1,54 @@
+#pragma once
+// Branching lofting (thesis 8.2, second method): any number of polygons per plane, with holes, branches that
+// appear, split, merge and end (piriform fossae, vallecula, sublingual cavity).
+//  * Correspondence: polygons of consecutive sections correspond when they overlap after projection into the
+//    neighbour's plane (by more than a fraction of the smaller one).
+//  * Partition: a polygon connecting to several polygons of a neighbour is partitioned into one part per
+//    partner (power diagram of the partners' centroids weighted by their areas); a part, hole or polygon with no
+//    partner belongs to its own section and is capped in the plane (triangulated by constrained Delaunay).
+//  * Tiling: each corresponding pair of contours is joined by the minimal-area band of triangles between them.
+// The result is closed, 2-manifold and outward; certify_surface checks it before it is returned.
+#include <nlohmann/json.hpp>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <vtrecon/cavity/section.hpp>
+#include <vtrecon/mesh/check.hpp>
+#include <vtrecon/mesh/trimesh.hpp>
+
+namespace vtrecon {
+
+struct BranchingLoftOptions {
+  // Two polygons correspond when their projected overlap exceeds this fraction of the smaller one's area.
+  double min_overlap_fraction = 0.02;
+  bool certify = true;  // run certify_surface on the result (throws RunError when it fails)
+};
+
+struct BranchingLoftDiagnostics {
+  int sections = 0, polygons = 0;
+  int correspondences = 0;        // tiled polygon pairs (including partitioned parts)
+  int splits = 0, merges = 0;     // a polygon partitioned towards several partners (next / previous section)
+  int branch_ends = 0;            // polygons capped because nothing continues them in the next section
+  int branch_starts = 0;          // polygons capped because nothing precedes them
+  int holes_capped = 0;           // holes that close or open between sections
+  int dropped_links = 0;          // overlaps not tiled: a many-to-many junction is reduced to one-to-many stars
+  int isolated_polygons = 0;      // polygons overlapping nothing on either side: left out (a flat sheet)
+  std::vector<std::string> events;  // "section 12: polygon 0 splits into 2", ...
+  double seconds = 0.0;
+};
+
+struct BranchingLoftResult {
+  TriMesh mesh;
+  MeshCheck check;  // filled when options.certify
+  BranchingLoftDiagnostics diagnostics;
+};
+
+// Throws InputError for fewer than two sections, degenerate contours, non-finite coordinates, label arrays of
+// the wrong length, self-intersecting polygons, or sections not ordered along their normals; RunError when the
+// surface fails certification.
+BranchingLoftResult loft_branching(std::span<const Section> sections, const BranchingLoftOptions& options = {});
+
+nlohmann::json to_json(const BranchingLoftDiagnostics& diagnostics);
+
+}  // namespace vtrecon

@@ -1,0 +1,325 @@
+#include "boundary_common.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include <vtrecon/error.hpp>
+
+namespace vtrecon::detail {
+
+std::vector<Segment2> slice_segments(const PlaneSlice& slice) {
+  std::vector<Segment2> segs;
+  for (int c = 0; c < static_cast<int>(slice.chains.size()); ++c) {
+    const SlicePolyline& ch = slice.chains[c];
+    const int n = static_cast<int>(ch.points.size());
+    const int m = ch.closed ? n : n - 1;
+    for (int i = 0; i < m; ++i) {
+      const Point2& a = ch.points[i];
+      const Point2& b = ch.points[(i + 1) % n];
+      if (a == b) continue;
+      segs.push_back({a, b, ch.articulator, c, i});
+    }
+  }
+  return segs;
+}
+
+Point2 closest_on_segment(const Point2& a, const Point2& b, const Point2& p, double* param) {
+  const Point2 d = b - a;
+  const double l2 = d.squaredNorm();
+  double t = l2 > 0 ? (p - a).dot(d) / l2 : 0.0;
+  t = std::clamp(t, 0.0, 1.0);
+  if (param) *param = t;
+  return a + t * d;
+}
+
+SegmentGrid::SegmentGrid(std::vector<Segment2> segments) : segs_(std::move(segments)) {
+  if (segs_.empty()) return;
+  double total = 0.0;
+  for (const Segment2& s : segs_) {
+    bounds_.extend(s.a);
+    bounds_.extend(s.b);
+    total += (s.b - s.a).norm();
+  }
+  const Eigen::Vector2d ext = bounds_.sizes().cwiseMax(1e-9);
+  // Cells about twice the mean segment length, but never more than ~4 cells per segment overall.
+  const double mean = total / segs_.size();
+  const double min_cell = std::sqrt(ext.x() * ext.y() / (4.0 * segs_.size()));
+  cell_ = std::max({2.0 * mean, min_cell, 1e-6});
+  nx_ = std::max(1, static_cast<int>(std::ceil(ext.x() / cell_)));
+  ny_ = std::max(1, static_cast<int>(std::ceil(ext.y() / cell_)));
+  std::vector<int> count(static_cast<size_t>(nx_) * ny_ + 1, 0);
+  auto cells_of = [&](const Segment2& s, auto&& f) {
+    Eigen::AlignedBox2d b;
+    b.extend(s.a);
+    b.extend(s.b);
+    int i0, j0, i1, j1;
+    cell_range(b, i0, j0, i1, j1);
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) f(j * nx_ + i);
+  };
+  for (const Segment2& s : segs_) cells_of(s, [&](int c) { ++count[c + 1]; });
+  start_.assign(count.size(), 0);
+  for (size_t c = 1; c < count.size(); ++c) start_[c] = start_[c - 1] + count[c];
+  items_.resize(start_.back());
+  std::vector<int> fill(start_.begin(), start_.end() - 1);
+  for (int k = 0; k < static_cast<int>(segs_.size()); ++k) cells_of(segs_[k], [&](int c) { items_[fill[c]++] = k; });
+  stamp_.assign(segs_.size(), 0);
+}
+
+void SegmentGrid::cell_range(const Eigen::AlignedBox2d& box, int& i0, int& j0, int& i1, int& j1) const {
+  auto ci = [&](double x) { return std::clamp(static_cast<int>(std::floor((x - bounds_.min().x()) / cell_)), 0, nx_ - 1); };
+  auto cj = [&](double y) { return std::clamp(static_cast<int>(std::floor((y - bounds_.min().y()) / cell_)), 0, ny_ - 1); };
+  i0 = ci(box.min().x());
+  i1 = ci(box.max().x());
+  j0 = cj(box.min().y());
+  j1 = cj(box.max().y());
+}
+
+void SegmentGrid::for_each_in_box(const Eigen::AlignedBox2d& box, const std::function<void(int)>& f) const {
+  if (segs_.empty() || !box.intersects(bounds_)) return;
+  if (++epoch_ == 0) {
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    epoch_ = 1;
+  }
+  int i0, j0, i1, j1;
+  cell_range(box, i0, j0, i1, j1);
+  for (int j = j0; j <= j1; ++j)
+    for (int i = i0; i <= i1; ++i) {
+      const int c = j * nx_ + i;
+      for (int k = start_[c]; k < start_[c + 1]; ++k) {
+        const int s = items_[k];
+        if (stamp_[s] == epoch_) continue;
+        stamp_[s] = epoch_;
+        f(s);
+      }
+    }
+}
+
+SegmentGrid::Nearest SegmentGrid::nearest(const Point2& p, double max_distance,
+                                          const std::function<bool(const Segment2&)>& accept) const {
+  Nearest best;
+  if (segs_.empty()) return best;
+  // Distance from p to the grid bounds: rings of cells closer than that hold nothing.
+  const Eigen::Vector2d lo = bounds_.min(), hi = bounds_.max();
+  const double dx = std::max({lo.x() - p.x(), 0.0, p.x() - hi.x()});
+  const double dy = std::max({lo.y() - p.y(), 0.0, p.y() - hi.y()});
+  const double to_bounds = std::hypot(dx, dy);
+  if (to_bounds > max_distance) return best;
+  // Expanding square rings of cells around p's (clamped) cell; stop when the ring is farther than the best hit.
+  const int pi = std::clamp(static_cast<int>(std::floor((p.x() - lo.x()) / cell_)), 0, nx_ - 1);
+  const int pj = std::clamp(static_cast<int>(std::floor((p.y() - lo.y()) / cell_)), 0, ny_ - 1);
+  if (++epoch_ == 0) {
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    epoch_ = 1;
+  }
+  const int max_ring = std::max(nx_, ny_);
+  for (int ring = 0; ring <= max_ring; ++ring) {
+    // Any point in a cell of ring `ring` is at least (ring - 1) * cell_ away from p (p may sit off its cell).
+    const double ring_min = to_bounds + std::max(0, ring - 1) * cell_;
+    if (ring_min > std::min(best.distance, max_distance)) break;
+    for (int j = pj - ring; j <= pj + ring; ++j) {
+      if (j < 0 || j >= ny_) continue;
+      const bool edge_row = (j == pj - ring || j == pj + ring);
+      for (int i = pi - ring; i <= pi + ring; i += (edge_row ? 1 : 2 * ring)) {
+        if (i >= 0 && i < nx_) {
+          const int c = j * nx_ + i;
+          for (int k = start_[c]; k < start_[c + 1]; ++k) {
+            const int s = items_[k];
+            if (stamp_[s] == epoch_) continue;
+            stamp_[s] = epoch_;
+            if (accept && !accept(segs_[s])) continue;
+            const Point2 q = closest_on_segment(segs_[s].a, segs_[s].b, p);
+            const double d = (q - p).norm();
+            if (d < best.distance) {
+              best = {d, s, q};
+            }
+          }
+        }
+        if (ring == 0) break;
+      }
+    }
+  }
+  if (best.distance > max_distance) return Nearest{};
+  return best;
+}
+
+static std::string fmt_point(const Point2& p) {
+  std::ostringstream s;
+  s << "(" << p.x() << ", " << p.y() << ")";
+  return s.str();
+}
+
+void validate_point(const Point2& p, const std::string& what, const std::string& method) {
+  if (!p.allFinite()) throw InputError(method + ": " + what + " must be finite, got " + fmt_point(p));
+}
+
+void validate_window(const BoundaryWindow& w, const std::string& method) {
+  validate_point(w.center, "window.center", method);
+  if (!(w.radius > 0.0) || !std::isfinite(w.radius))
+    throw InputError(method + ": window.radius must be a positive number of mm, got " + std::to_string(w.radius));
+}
+
+void validate_slice(const PlaneSlice& slice, const std::string& method) {
+  for (size_t c = 0; c < slice.chains.size(); ++c) {
+    const SlicePolyline& ch = slice.chains[c];
+    if (ch.articulator < 0)
+      throw InputError(method + ": chains[" + std::to_string(c) + "].articulator must be >= 0, got " +
+                       std::to_string(ch.articulator));
+    for (size_t i = 0; i < ch.points.size(); ++i)
+      if (!ch.points[i].allFinite())
+        throw InputError(method + ": chains[" + std::to_string(c) + "].points[" + std::to_string(i) +
+                         "] is not finite");
+  }
+}
+
+bool window_contains(const BoundaryWindow& w, const Point2& p) {
+  const Point2 d = p - w.center;
+  if (w.square) return std::abs(d.x()) < w.radius && std::abs(d.y()) < w.radius;
+  return d.norm() < w.radius;
+}
+
+double window_clearance(const BoundaryWindow& w, const Point2& p) {
+  const Point2 d = p - w.center;
+  if (w.square) return w.radius - std::max(std::abs(d.x()), std::abs(d.y()));
+  return w.radius - d.norm();
+}
+
+Ring2 window_ring(const BoundaryWindow& w, int segments) {
+  Ring2 r;
+  if (w.square) {
+    const double h = w.radius;
+    r = {w.center + Point2(-h, -h), w.center + Point2(h, -h), w.center + Point2(h, h), w.center + Point2(-h, h)};
+    return r;
+  }
+  const int n = std::max(8, segments);
+  const double R = w.radius / std::cos(std::numbers::pi / n);  // circumscribed: the polygon contains the disk
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * std::numbers::pi * i / n;
+    r.push_back(w.center + R * Point2(std::cos(a), std::sin(a)));
+  }
+  return r;
+}
+
+int closed_chain_containing(const PlaneSlice& slice, const Point2& p) {
+  for (int c = 0; c < static_cast<int>(slice.chains.size()); ++c) {
+    const SlicePolyline& ch = slice.chains[c];
+    if (ch.closed && ch.points.size() >= 3 && contains(ch.points, p)) return c;
+  }
+  return -1;
+}
+
+std::vector<SectionPolygon> assemble_polygons(std::vector<Ring2> rings, std::vector<std::vector<int>> labels) {
+  std::vector<int> outers, holes;
+  for (size_t i = 0; i < rings.size(); ++i) {
+    simplify_ring(rings[i], labels[i], 1e-9);
+    if (rings[i].size() < 3) continue;
+    (signed_area(rings[i]) > 0 ? outers : holes).push_back(static_cast<int>(i));
+  }
+  std::vector<SectionPolygon> polys(outers.size());
+  for (size_t k = 0; k < outers.size(); ++k) {
+    polys[k].shape.outer = rings[outers[k]];
+    polys[k].shape.outer_labels = labels[outers[k]];
+  }
+  for (int h : holes) {
+    // A point just inside the hole (to the right of its first edge: holes are CW) decides its outer ring.
+    const Ring2& r = rings[h];
+    const Point2 e = r[1] - r[0];
+    const Point2 probe = 0.5 * (r[0] + r[1]) + 1e-7 * Point2(e.y(), -e.x());
+    int best = -1;
+    double best_area = std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k < outers.size(); ++k) {
+      const double a = signed_area(rings[outers[k]]);
+      if ((outers.size() == 1 || contains(rings[outers[k]], probe)) && a < best_area) {
+        best = static_cast<int>(k);
+        best_area = a;
+      }
+    }
+    if (best < 0) continue;
+    polys[best].shape.holes.push_back(r);
+    polys[best].shape.hole_labels.push_back(labels[h]);
+  }
+  for (SectionPolygon& p : polys) {
+    p.area = area(p.shape);
+    p.perimeter = perimeter(p.shape.outer);
+    for (const Ring2& h : p.shape.holes) p.perimeter += perimeter(h);
+    p.centroid = centroid(p.shape);
+  }
+  std::sort(polys.begin(), polys.end(), [](const SectionPolygon& a, const SectionPolygon& b) { return a.area > b.area; });
+  return polys;
+}
+
+void simplify_ring(Ring2& ring, std::vector<int>& labels, double tolerance) {
+  if (labels.size() != ring.size()) labels.assign(ring.size(), kBridgeEdge);
+  // Passes that drop non-adjacent vertices, so every kept vertex is followed by at most one dropped one and the
+  // merged edge simply takes the dropped vertex's outgoing label.
+  for (bool changed = true; changed && ring.size() > 3;) {
+    changed = false;
+    const size_t n = ring.size();
+    std::vector<char> drop(n, 0);
+    size_t dropped = 0;
+    for (size_t i = 0; i < n && n - dropped > 3; ++i) {
+      const size_t ip = (i + n - 1) % n, in = (i + 1) % n;
+      if (drop[ip] || (i == n - 1 && drop[0])) continue;
+      const Point2 d1 = ring[i] - ring[ip], d2 = ring[in] - ring[i];
+      const bool dup = d1.norm() <= tolerance;
+      const Point2 chord = ring[in] - ring[ip];
+      const double cl = chord.norm();
+      const double cross = d1.x() * d2.y() - d1.y() * d2.x();
+      const bool straight =
+          labels[ip] == labels[i] && cl > 0 && std::abs(cross) / cl <= tolerance && d1.dot(d2) > 0;
+      if (dup || straight) {
+        drop[i] = 1;
+        ++dropped;
+      }
+    }
+    if (!dropped) break;
+    changed = true;
+    Ring2 r;
+    std::vector<int> l;
+    for (size_t i = 0; i < n; ++i) {
+      if (drop[i]) continue;
+      r.push_back(ring[i]);
+      l.push_back(drop[(i + 1) % n] ? labels[(i + 1) % n] : labels[i]);
+    }
+    ring.swap(r);
+    labels.swap(l);
+  }
+}
+
+std::vector<GapBridge> bridges_from_labels(const std::vector<SectionPolygon>& polygons) {
+  std::vector<GapBridge> out;
+  auto scan = [&](const Ring2& r, const std::vector<int>& l) {
+    const int n = static_cast<int>(r.size());
+    if (n < 2 || static_cast<int>(l.size()) != n) return;
+    int start = -1;
+    for (int i = 0; i < n; ++i)
+      if (l[i] != kBridgeEdge) {
+        start = i;
+        break;
+      }
+    if (start < 0) return;  // all bridge: no articulator boundary at all
+    for (int k = 1; k <= n; ++k) {
+      const int i = (start + k) % n;
+      if (l[i] != kBridgeEdge) continue;
+      int j = i;
+      while (l[j % n] == kBridgeEdge) ++j;
+      GapBridge g;
+      g.a = r[i];
+      g.b = r[j % n];
+      g.articulator_a = l[(i + n - 1) % n];
+      g.articulator_b = l[j % n];
+      g.width = (g.b - g.a).norm();
+      out.push_back(g);
+      k += (j - i);
+    }
+  };
+  for (const SectionPolygon& p : polygons) {
+    scan(p.shape.outer, p.shape.outer_labels);
+    for (size_t h = 0; h < p.shape.holes.size(); ++h) scan(p.shape.holes[h], p.shape.hole_labels[h]);
+  }
+  return out;
+}
+
+}  // namespace vtrecon::detail

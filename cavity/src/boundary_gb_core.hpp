@@ -1,0 +1,18 @@
+#pragma once
+// The boolean stage shared by GB and CF (internal): validation of the seed against the window, the exact free
+// component, and the translation of its outcome (region, leak, seed inside a solid) into a Section.
+#include <string>
+#include <vector>
+
+#include <vtrecon/cavity/detect_boundary_gb.hpp>
+
+#include "boundary_booleans.hpp"
+
+namespace vtrecon::detail {
+
+std::string point_text(const Point2& p);
+
+Section run_booleans(const PlaneSlice& slice, const Point2& seed, const BoundaryWindow& window, int window_segments,
+                     const std::vector<Solid>& solids, const std::string& method, std::string notes);
+
+}  // namespace vtrecon::detail

@@ -1,0 +1,683 @@
+#include <vtrecon/cavity/loft_branching.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include <Eigen/Geometry>
+
+#include <vtrecon/cavity/certify_surface.hpp>
+#include <vtrecon/error.hpp>
+#include <vtrecon/mesh/labels.hpp>
+
+#include "loft_cgal2d.hpp"
+#include "loft_common.hpp"
+
+namespace vtrecon {
+
+namespace {
+
+// Edge label of a partition cut inside a polygon: not on any articulator, the faces rising from it take the
+// label of the partner contour.
+constexpr int kCutEdge = -1000;
+
+struct IdRing {
+  std::vector<int> ids;     // indices into the plane's vertex list
+  std::vector<int> labels;  // edge ids[k] -> ids[k+1]
+};
+
+// A part of a polygon's outer region assigned to one partner polygon of the neighbouring section.
+struct Piece {
+  Ring2 pts;          // CCW, plane coordinates
+  int partner = -1;   // polygon index in the neighbouring section, -1 for a part without partner (capped)
+  IdRing ring;
+};
+
+// How the slab on one side of a plane uses a polygon.
+struct SideUse {
+  enum Kind { none, rings, pieces } kind = none;
+  std::vector<char> kept_holes;  // rings: holes that continue into this slab (the others are filled there)
+  std::vector<Piece> parts;      // pieces
+  int partner = -1;              // rings: partner polygon in the neighbouring section
+};
+
+struct Poly {
+  detail::CleanRing outer;
+  std::vector<detail::CleanRing> holes;
+  PolygonWithHoles2 shape;  // cleaned, for overlaps
+  double area = 0.0;
+  Point2 centroid = Point2::Zero();
+  Eigen::AlignedBox2d box;
+  IdRing outer_ids;
+  std::vector<IdRing> hole_ids;
+  SideUse side[2];  // 0: slab towards the previous section, 1: towards the next
+};
+
+struct PlaneData {
+  Plane plane;
+  std::vector<Poly> polys;
+  std::vector<Point2> verts;  // every vertex of this plane
+  int base = 0;               // offset of verts in the mesh
+  double eps = 1e-9;
+};
+
+// One tiling job: contour `ring_a` (plane i) to contour `ring_b` (plane i+1). A ring reference is
+// (polygon, which): which = -1 outer, >= 0 hole, <= -2 piece (-2 - index) on the slab's side of that polygon.
+struct RingRef {
+  int poly = -1, which = -1;
+};
+struct Tile {
+  int slab = 0;
+  RingRef a, b;
+};
+
+PolygonWithHoles2 project(const Poly& p, const Plane& from, const Plane& to) {
+  PolygonWithHoles2 out;
+  auto map = [&](const Ring2& r) {
+    Ring2 o;
+    o.reserve(r.size());
+    for (const Point2& q : r) o.push_back(to.to_2d(from.to_3d(q)));
+    return o;
+  };
+  out.outer = map(p.shape.outer);
+  for (const Ring2& h : p.shape.holes) out.holes.push_back(map(h));
+  return out;
+}
+
+Eigen::AlignedBox2d box_of(const Ring2& r) {
+  Eigen::AlignedBox2d b;
+  for (const Point2& p : r) b.extend(p);
+  return b;
+}
+
+// Convex polygon `cell` clipped by the half-plane n.x <= c.
+Ring2 clip_halfplane(const Ring2& cell, const Point2& n, double c) {
+  Ring2 out;
+  const size_t m = cell.size();
+  for (size_t i = 0; i < m; ++i) {
+    const Point2& p = cell[i];
+    const Point2& q = cell[(i + 1) % m];
+    const double dp = n.dot(p) - c, dq = n.dot(q) - c;
+    if (dp <= 0) out.push_back(p);
+    if ((dp < 0 && dq > 0) || (dp > 0 && dq < 0)) out.push_back(p + (q - p) * (dp / (dp - dq)));
+  }
+  return out;
+}
+
+// Power-diagram cells of the partner centroids (weights: partner area / pi, i.e. squared equivalent radii), so
+// that a partition line between a wide and a narrow branch sits nearer the narrow one.
+std::vector<Ring2> power_cells(const std::vector<Point2>& c, const std::vector<double>& w,
+                               const Eigen::AlignedBox2d& box) {
+  const Point2 lo = box.min(), hi = box.max();
+  const Ring2 frame{lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}};
+  std::vector<Ring2> cells;
+  for (size_t j = 0; j < c.size(); ++j) {
+    Ring2 cell = frame;
+    for (size_t k = 0; k < c.size() && cell.size() >= 3; ++k) {
+      if (k == j) continue;
+      const Point2 n = 2.0 * (c[k] - c[j]);
+      const double rhs = c[k].squaredNorm() - c[j].squaredNorm() - w[k] + w[j];
+      cell = clip_halfplane(cell, n, rhs);
+    }
+    cells.push_back(cell);
+  }
+  return cells;
+}
+
+double seg_distance(const Point2& p, const Point2& a, const Point2& b, double* param = nullptr) {
+  const Point2 d = b - a;
+  const double l2 = d.squaredNorm();
+  const double f = l2 > 0 ? std::clamp((p - a).dot(d) / l2, 0.0, 1.0) : 0.0;
+  if (param) *param = f;
+  return (a + f * d - p).norm();
+}
+
+// Minimal-area band of triangles between two closed contours on consecutive planes (dynamic programme over
+// the m x n grid of vertex pairings, start pair by centroid-relative proximity).
+void tile_rings(const IdRing& A, const IdRing& B, const MatrixX3d& V, int dir, std::vector<std::array<int, 3>>& F,
+                std::vector<int>& L) {
+  const int m = static_cast<int>(A.ids.size()), n = static_cast<int>(B.ids.size());
+  Eigen::Vector3d ca = Eigen::Vector3d::Zero(), cb = Eigen::Vector3d::Zero();
+  for (int id : A.ids) ca += V.row(id).transpose();
+  for (int id : B.ids) cb += V.row(id).transpose();
+  ca /= m;
+  cb /= n;
+  const Eigen::Vector3d a0 = V.row(A.ids[0]).transpose() - ca;
+  int b0 = 0;
+  double best = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < n; ++k) {
+    const double d = (V.row(B.ids[k]).transpose() - cb - a0).squaredNorm();
+    if (d < best) best = d, b0 = k;
+  }
+  auto pa = [&](int i) -> Eigen::Vector3d { return V.row(A.ids[i % m]).transpose(); };
+  auto pb = [&](int j) -> Eigen::Vector3d { return V.row(B.ids[(j + b0) % n]).transpose(); };
+  auto tri_area = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+    return 0.5 * (b - a).cross(c - a).norm();
+  };
+  const int W = n + 1;
+  std::vector<double> cost(static_cast<size_t>(m + 1) * W, std::numeric_limits<double>::infinity());
+  std::vector<char> from(static_cast<size_t>(m + 1) * W, 0);  // 1: came by advancing A, 2: by advancing B
+  cost[0] = 0.0;
+  for (int i = 0; i <= m; ++i) {
+    for (int j = 0; j <= n; ++j) {
+      const double c = cost[static_cast<size_t>(i) * W + j];
+      if (!std::isfinite(c)) continue;
+      if (i < m) {
+        const double v = c + tri_area(pa(i), pa(i + 1), pb(j));
+        double& t = cost[static_cast<size_t>(i + 1) * W + j];
+        if (v < t) t = v, from[static_cast<size_t>(i + 1) * W + j] = 1;
+      }
+      if (j < n) {
+        const double v = c + tri_area(pa(i), pb(j + 1), pb(j));
+        double& t = cost[static_cast<size_t>(i) * W + j + 1];
+        if (v < t) t = v, from[static_cast<size_t>(i) * W + j + 1] = 2;
+      }
+    }
+  }
+  int i = m, j = n;
+  while (i > 0 || j > 0) {
+    const char f = from[static_cast<size_t>(i) * W + j];
+    std::array<int, 3> t;
+    int label;
+    if (f == 1) {
+      --i;
+      t = {A.ids[i % m], A.ids[(i + 1) % m], B.ids[(j + b0) % n]};
+      label = A.labels[i % m];
+      if (label == kCutEdge) label = B.labels[(j + b0) % n];
+    } else {
+      --j;
+      t = {A.ids[i % m], B.ids[(j + 1 + b0) % n], B.ids[(j + b0) % n]};
+      label = B.labels[(j + b0) % n];
+      if (label == kCutEdge) label = A.labels[i % m];
+    }
+    if (dir < 0) std::swap(t[1], t[2]);
+    F.push_back(t);
+    L.push_back(detail::surface_label_of_edge(label));
+  }
+}
+
+}  // namespace
+
+BranchingLoftResult loft_branching(std::span<const Section> sections, const BranchingLoftOptions& options) {
+  const auto t_start = std::chrono::steady_clock::now();
+  BranchingLoftResult result;
+  BranchingLoftDiagnostics& diag = result.diagnostics;
+  if (sections.size() < 2)
+    throw InputError("loft_branching: " + std::to_string(sections.size()) + " sections; expected at least 2");
+  if (!(options.min_overlap_fraction >= 0.0 && options.min_overlap_fraction < 1.0))
+    throw InputError("loft_branching: min_overlap_fraction = " + std::to_string(options.min_overlap_fraction) +
+                     "; expected a value in [0, 1)");
+  const int S = static_cast<int>(sections.size());
+  diag.sections = S;
+
+  // --- input ---
+  std::vector<PlaneData> planes(S);
+  std::vector<Eigen::Vector3d> centroids(S);
+  std::vector<Plane> plane_list(S);
+  for (int i = 0; i < S; ++i) {
+    const Section& s = sections[i];
+    PlaneData& pd = planes[i];
+    pd.plane = s.plane;
+    plane_list[i] = s.plane;
+    double scale = 1.0, total = 0.0;
+    Point2 c = Point2::Zero();
+    for (size_t k = 0; k < s.polygons.size(); ++k) {
+      const PolygonWithHoles2& sh = s.polygons[k].shape;
+      const std::string ctx = "section " + std::to_string(i) + " polygon " + std::to_string(k);
+      if (!sh.hole_labels.empty() && sh.hole_labels.size() != sh.holes.size())
+        throw InputError(ctx + ": " + std::to_string(sh.hole_labels.size()) + " hole label arrays for " +
+                         std::to_string(sh.holes.size()) + " holes; expected one per hole or none");
+      Poly p;
+      p.outer = detail::clean_ring(sh.outer, sh.outer_labels, true, ctx + " outer contour");
+      for (size_t h = 0; h < sh.holes.size(); ++h)
+        p.holes.push_back(detail::clean_ring(sh.holes[h], sh.hole_labels.empty() ? std::vector<int>{}
+                                                                                  : sh.hole_labels[h],
+                                             false, ctx + " hole " + std::to_string(h)));
+      p.shape.outer = p.outer.pts;
+      for (const auto& h : p.holes) p.shape.holes.push_back(h.pts);
+      p.area = area(p.shape);
+      if (!(p.area > 0)) throw InputError(ctx + ": holes cover the outer contour; expected a positive area");
+      p.centroid = vtrecon::centroid(p.shape);
+      p.box = box_of(p.outer.pts);
+      scale = std::max(scale, p.box.max().cwiseAbs().maxCoeff());
+      scale = std::max(scale, p.box.min().cwiseAbs().maxCoeff());
+      c += p.area * p.centroid;
+      total += p.area;
+      pd.polys.push_back(std::move(p));
+    }
+    if (pd.polys.empty())
+      throw InputError("section " + std::to_string(i) + ": no polygon; expected at least one per section");
+    pd.eps = 1e-7 * scale;
+    centroids[i] = s.plane.to_3d(c / total);
+    diag.polygons += static_cast<int>(pd.polys.size());
+  }
+  const int dir = detail::sequence_direction(centroids, plane_list);
+
+  // --- pass 1: correspondences and partitions, slab by slab ---
+  std::vector<Tile> tiles;
+  for (int s = 0; s + 1 < S; ++s) {
+    PlaneData& PA = planes[s];
+    PlaneData& PB = planes[s + 1];
+    const int na = static_cast<int>(PA.polys.size()), nb = static_cast<int>(PB.polys.size());
+    std::vector<PolygonWithHoles2> b_in_a(nb), a_in_b(na);
+    for (int b = 0; b < nb; ++b) b_in_a[b] = project(PB.polys[b], PB.plane, PA.plane);
+    for (int a = 0; a < na; ++a) a_in_b[a] = project(PA.polys[a], PA.plane, PB.plane);
+    struct Link {
+      int a, b;
+      double overlap;
+    };
+    std::vector<Link> links;
+    for (int a = 0; a < na; ++a) {
+      for (int b = 0; b < nb; ++b) {
+        if (!PA.polys[a].box.intersects(box_of(b_in_a[b].outer))) continue;
+        const double ov = detail::overlap_area(PA.polys[a].shape, b_in_a[b]);
+        if (ov > options.min_overlap_fraction * std::min(PA.polys[a].area, area(b_in_a[b])) && ov > 0)
+          links.push_back({a, b, ov});
+      }
+    }
+    std::sort(links.begin(), links.end(), [](const Link& x, const Link& y) { return x.overlap > y.overlap; });
+    // Keep a forest of stars (one-to-one, one-to-many, many-to-one): each star is tiled by partitioning its
+    // centre. A polygon already partitioned towards the previous section may not be partitioned again.
+    std::vector<std::vector<int>> adj_a(na), adj_b(nb);
+    for (const Link& l : links) {
+      const int da = static_cast<int>(adj_a[l.a].size()), db = static_cast<int>(adj_b[l.b].size());
+      bool ok;
+      if (da == 0 && db == 0) {
+        ok = true;
+      } else if (da > 0 && db > 0) {
+        ok = false;
+      } else if (da > 0) {  // a would gain a second partner: a must be a centre (its partners have only a)
+        ok = adj_b[adj_a[l.a][0]].size() == 1 && PA.polys[l.a].side[0].kind != SideUse::pieces;
+      } else {  // b gains a second partner
+        ok = adj_a[adj_b[l.b][0]].size() == 1;
+      }
+      if (!ok) {
+        ++diag.dropped_links;
+        diag.events.push_back("sections " + std::to_string(s) + "-" + std::to_string(s + 1) + ": overlap of polygon " +
+                              std::to_string(l.a) + " with polygon " + std::to_string(l.b) +
+                              " not tiled (many-to-many junction)");
+        continue;
+      }
+      adj_a[l.a].push_back(l.b);
+      adj_b[l.b].push_back(l.a);
+    }
+    const double frac = options.min_overlap_fraction;
+    for (int a = 0; a < na; ++a) {
+      Poly& pa = PA.polys[a];
+      if (adj_a[a].empty()) continue;
+      if (adj_a[a].size() == 1 && adj_b[adj_a[a][0]].size() == 1) {
+        // One-to-one: outer to outer, holes matched by overlap, unmatched holes capped in their plane.
+        const int b = adj_a[a][0];
+        Poly& pb = PB.polys[b];
+        pa.side[1] = {SideUse::rings, std::vector<char>(pa.holes.size(), 0), {}, b};
+        pb.side[0] = {SideUse::rings, std::vector<char>(pb.holes.size(), 0), {}, a};
+        tiles.push_back({s, {a, -1}, {b, -1}});
+        ++diag.correspondences;
+        struct HoleLink {
+          int ha, hb;
+          double ov;
+        };
+        std::vector<HoleLink> hl;
+        for (size_t ha = 0; ha < pa.holes.size(); ++ha) {
+          PolygonWithHoles2 qa;
+          qa.outer = pa.holes[ha].pts;
+          const double aa = std::abs(signed_area(qa.outer));
+          for (size_t hb = 0; hb < pb.holes.size(); ++hb) {
+            PolygonWithHoles2 qb;
+            qb.outer = b_in_a[b].holes[hb];
+            const double ov = detail::overlap_area(qa, qb);
+            if (ov > 0 && ov > frac * std::min(aa, std::abs(signed_area(qb.outer))))
+              hl.push_back({static_cast<int>(ha), static_cast<int>(hb), ov});
+          }
+        }
+        std::sort(hl.begin(), hl.end(), [](const HoleLink& x, const HoleLink& y) { return x.ov > y.ov; });
+        for (const HoleLink& h : hl) {
+          if (pa.side[1].kept_holes[h.ha] || pb.side[0].kept_holes[h.hb]) continue;
+          pa.side[1].kept_holes[h.ha] = 1;
+          pb.side[0].kept_holes[h.hb] = 1;
+          tiles.push_back({s, {a, h.ha}, {b, h.hb}});
+        }
+        continue;
+      }
+      if (adj_a[a].size() >= 2) {
+        // a splits: partition a into one part per partner of the next section.
+        const std::vector<int>& partners = adj_a[a];
+        std::vector<Point2> c;
+        std::vector<double> w;
+        Eigen::AlignedBox2d box = pa.box;
+        for (int b : partners) {
+          c.push_back(vtrecon::centroid(b_in_a[b]));
+          w.push_back(area(b_in_a[b]) / std::numbers::pi);
+          box.extend(box_of(b_in_a[b].outer));
+        }
+        const Point2 pad = Point2::Constant(1.0 + 0.1 * box.diagonal().norm());
+        box = Eigen::AlignedBox2d(box.min() - pad, box.max() + pad);
+        const std::vector<Ring2> cells = power_cells(c, w, box);
+        pa.side[1] = {SideUse::pieces, {}, {}, -1};
+        for (size_t k = 0; k < partners.size(); ++k) {
+          std::vector<Ring2> parts = detail::clip_ring_to_convex(pa.outer.pts, cells[k]);
+          size_t big = 0;
+          for (size_t q = 1; q < parts.size(); ++q)
+            if (std::abs(signed_area(parts[q])) > std::abs(signed_area(parts[big]))) big = q;
+          Poly& pb = PB.polys[partners[k]];
+          if (parts.empty()) {
+            pb.side[0] = {};
+            continue;
+          }
+          for (size_t q = 0; q < parts.size(); ++q) {
+            Piece piece;
+            piece.pts = std::move(parts[q]);
+            piece.partner = q == big ? partners[k] : -1;
+            if (q == big) {
+              tiles.push_back({s, {a, -2 - static_cast<int>(pa.side[1].parts.size())}, {partners[k], -1}});
+              ++diag.correspondences;
+            }
+            pa.side[1].parts.push_back(std::move(piece));
+          }
+          pb.side[0] = {SideUse::rings, std::vector<char>(pb.holes.size(), 0), {}, a};
+        }
+        ++diag.splits;
+        diag.events.push_back("section " + std::to_string(s) + ": polygon " + std::to_string(a) + " splits into " +
+                              std::to_string(partners.size()));
+      }
+    }
+    for (int b = 0; b < nb; ++b) {
+      if (adj_b[b].size() < 2) continue;
+      // b merges several polygons of the previous section: partition b into one part per partner.
+      Poly& pb = PB.polys[b];
+      const std::vector<int>& partners = adj_b[b];
+      std::vector<Point2> c;
+      std::vector<double> w;
+      Eigen::AlignedBox2d box = pb.box;
+      for (int a : partners) {
+        c.push_back(vtrecon::centroid(a_in_b[a]));
+        w.push_back(area(a_in_b[a]) / std::numbers::pi);
+        box.extend(box_of(a_in_b[a].outer));
+      }
+      const Point2 pad = Point2::Constant(1.0 + 0.1 * box.diagonal().norm());
+      box = Eigen::AlignedBox2d(box.min() - pad, box.max() + pad);
+      const std::vector<Ring2> cells = power_cells(c, w, box);
+      pb.side[0] = {SideUse::pieces, {}, {}, -1};
+      for (size_t k = 0; k < partners.size(); ++k) {
+        std::vector<Ring2> parts = detail::clip_ring_to_convex(pb.outer.pts, cells[k]);
+        size_t big = 0;
+        for (size_t q = 1; q < parts.size(); ++q)
+          if (std::abs(signed_area(parts[q])) > std::abs(signed_area(parts[big]))) big = q;
+        Poly& pa = PA.polys[partners[k]];
+        if (parts.empty()) {
+          pa.side[1] = {};
+          continue;
+        }
+        for (size_t q = 0; q < parts.size(); ++q) {
+          Piece piece;
+          piece.pts = std::move(parts[q]);
+          piece.partner = q == big ? partners[k] : -1;
+          if (q == big) {
+            tiles.push_back({s, {partners[k], -1}, {b, -2 - static_cast<int>(pb.side[0].parts.size())}});
+            ++diag.correspondences;
+          }
+          pb.side[0].parts.push_back(std::move(piece));
+        }
+        pa.side[1] = {SideUse::rings, std::vector<char>(pa.holes.size(), 0), {}, b};
+      }
+      ++diag.merges;
+      diag.events.push_back("section " + std::to_string(s + 1) + ": polygon " + std::to_string(b) + " merges " +
+                            std::to_string(partners.size()) + " polygons");
+    }
+  }
+
+  // --- pass 2: vertices. Partition cuts add vertices on outer contours (shared by both slabs) and inside. ---
+  for (int i = 0; i < S; ++i) {
+    PlaneData& pd = planes[i];
+    const double eps = pd.eps;
+    std::vector<Point2> interior;  // cut vertices inside polygons, shared by the parts on both sides of a cut
+    for (Poly& p : pd.polys) {
+      const int n = static_cast<int>(p.outer.pts.size());
+      // Points of the parts lying on outer edges, inserted in order along each edge.
+      std::vector<std::vector<std::pair<double, Point2>>> on_edge(n);
+      for (int side = 0; side < 2; ++side)
+        for (const Piece& piece : p.side[side].parts)
+          for (const Point2& q : piece.pts) {
+            bool at_vertex = false;
+            for (const Point2& v : p.outer.pts)
+              if ((v - q).norm() <= eps) at_vertex = true;
+            if (at_vertex) continue;
+            for (int e = 0; e < n; ++e) {
+              double f;
+              if (seg_distance(q, p.outer.pts[e], p.outer.pts[(e + 1) % n], &f) <= eps) {
+                bool dup = false;
+                for (const auto& [g, r] : on_edge[e])
+                  if ((r - q).norm() <= eps) dup = true;
+                if (!dup) on_edge[e].push_back({f, q});
+                break;
+              }
+            }
+          }
+      std::vector<Point2> ring_pts;
+      p.outer_ids = {};
+      for (int e = 0; e < n; ++e) {
+        ring_pts.push_back(p.outer.pts[e]);
+        p.outer_ids.labels.push_back(p.outer.labels[e]);
+        std::sort(on_edge[e].begin(), on_edge[e].end(),
+                  [](const auto& x, const auto& y) { return x.first < y.first; });
+        for (const auto& [f, q] : on_edge[e]) {
+          ring_pts.push_back(q);
+          p.outer_ids.labels.push_back(p.outer.labels[e]);
+        }
+      }
+      const int base = static_cast<int>(pd.verts.size());
+      for (size_t k = 0; k < ring_pts.size(); ++k) {
+        p.outer_ids.ids.push_back(base + static_cast<int>(k));
+        pd.verts.push_back(ring_pts[k]);
+      }
+      p.hole_ids.clear();
+      for (const auto& h : p.holes) {
+        IdRing r;
+        for (size_t k = 0; k < h.pts.size(); ++k) {
+          r.ids.push_back(static_cast<int>(pd.verts.size()));
+          pd.verts.push_back(h.pts[k]);
+        }
+        r.labels = h.labels;
+        p.hole_ids.push_back(std::move(r));
+      }
+      // Parts as vertex ids: contour vertices by position, contour vertices along an edge of the part filled in
+      // (a part edge along the contour may span several contour edges), cut vertices shared through `interior`.
+      const int m = static_cast<int>(p.outer_ids.ids.size());
+      auto ring_index = [&](const Point2& q) {
+        for (int k = 0; k < m; ++k)
+          if ((pd.verts[p.outer_ids.ids[k]] - q).norm() <= eps) return k;
+        return -1;
+      };
+      for (int side = 0; side < 2; ++side)
+        for (Piece& piece : p.side[side].parts) {
+          std::vector<int> ids, pos;  // pos: index on the outer contour or -1
+          for (const Point2& q : piece.pts) {
+            const int k = ring_index(q);
+            int id;
+            if (k >= 0) {
+              id = p.outer_ids.ids[k];
+            } else {
+              int found = -1;
+              for (size_t t = 0; t < interior.size(); ++t)
+                if ((interior[t] - q).norm() <= eps) found = static_cast<int>(t);
+              if (found < 0) {
+                found = static_cast<int>(interior.size());
+                interior.push_back(q);
+              }
+              id = -1 - found;  // resolved after all contours of this plane have their ids
+            }
+            if (!ids.empty() && ids.back() == id) continue;
+            ids.push_back(id);
+            pos.push_back(k);
+          }
+          while (ids.size() > 1 && ids.back() == ids.front()) ids.pop_back(), pos.pop_back();
+          IdRing r;
+          const int pn = static_cast<int>(ids.size());
+          for (int k = 0; k < pn; ++k) {
+            const int k1 = (k + 1) % pn;
+            r.ids.push_back(ids[k]);
+            if (pos[k] >= 0 && pos[k1] >= 0) {
+              // Walk forward along the contour; the part follows it when every vertex in between lies on the
+              // part's edge.
+              const Point2 A = pd.verts[ids[k]], B = pd.verts[ids[k1]];
+              std::vector<int> between;
+              bool follows = true;
+              for (int t = (pos[k] + 1) % m; t != pos[k1]; t = (t + 1) % m) {
+                if (seg_distance(pd.verts[p.outer_ids.ids[t]], A, B) > eps ||
+                    static_cast<int>(between.size()) > m) {
+                  follows = false;
+                  break;
+                }
+                between.push_back(t);
+              }
+              if (follows) {
+                int prev = pos[k];
+                for (int t : between) {
+                  r.labels.push_back(p.outer_ids.labels[prev]);
+                  r.ids.push_back(p.outer_ids.ids[t]);
+                  prev = t;
+                }
+                r.labels.push_back(p.outer_ids.labels[prev]);
+                continue;
+              }
+            }
+            r.labels.push_back(kCutEdge);
+          }
+          piece.ring = std::move(r);
+        }
+    }
+    const int interior_base = static_cast<int>(pd.verts.size());
+    pd.verts.insert(pd.verts.end(), interior.begin(), interior.end());
+    for (Poly& p : pd.polys)
+      for (int side = 0; side < 2; ++side)
+        for (Piece& piece : p.side[side].parts)
+          for (int& id : piece.ring.ids)
+            if (id < 0) id = interior_base + (-1 - id);
+  }
+  int nv = 0;
+  for (PlaneData& pd : planes) pd.base = nv, nv += static_cast<int>(pd.verts.size());
+  TriMesh& mesh = result.mesh;
+  mesh.name = "cavity_branching";
+  mesh.V.resize(nv, 3);
+  for (const PlaneData& pd : planes)
+    for (size_t k = 0; k < pd.verts.size(); ++k) mesh.V.row(pd.base + k) = pd.plane.to_3d(pd.verts[k]).transpose();
+
+  // --- pass 3: faces ---
+  std::vector<std::array<int, 3>> F;
+  std::vector<int> L;
+  auto global = [&](const PlaneData& pd, IdRing r) {
+    for (int& id : r.ids) id += pd.base;
+    return r;
+  };
+  auto ring_of = [&](int plane, int side, const RingRef& ref) -> const IdRing& {
+    const Poly& p = planes[plane].polys[ref.poly];
+    if (ref.which == -1) return p.outer_ids;
+    if (ref.which >= 0) return p.hole_ids[ref.which];
+    return p.side[side].parts[-2 - ref.which].ring;
+  };
+  for (const Tile& t : tiles) {
+    const IdRing ra = global(planes[t.slab], ring_of(t.slab, 1, t.a));
+    const IdRing rb = global(planes[t.slab + 1], ring_of(t.slab + 1, 0, t.b));
+    tile_rings(ra, rb, mesh.V, dir, F, L);
+  }
+  // Caps: where the slabs below and above a plane use different regions of a polygon, the difference is a face
+  // in the plane. `toward_next` says which way its outward normal points along the sequence.
+  for (int i = 0; i < S; ++i) {
+    const PlaneData& pd = planes[i];
+    const int label = i == 0 ? surface_label::inlet : (i == S - 1 ? surface_label::outlet : surface_label::cap);
+    auto cap = [&](const std::vector<const IdRing*>& rings, bool toward_next, const std::string& what) {
+      std::vector<Ring2> pts;
+      std::vector<int> ids;
+      for (const IdRing* r : rings) {
+        Ring2 q;
+        for (int id : r->ids) q.push_back(pd.verts[id]), ids.push_back(id + pd.base);
+        pts.push_back(std::move(q));
+      }
+      const auto tris = detail::triangulate_rings(pts, "section " + std::to_string(i) + " " + what);
+      // CCW in plane coordinates = normal +n; +n points along the sequence when dir > 0.
+      const bool flip = toward_next ? dir < 0 : dir > 0;
+      for (auto t : tris) {
+        std::array<int, 3> f{ids[t[0]], ids[t[1]], ids[t[2]]};
+        if (flip) std::swap(f[1], f[2]);
+        F.push_back(f);
+        L.push_back(label);
+      }
+    };
+    for (size_t k = 0; k < pd.polys.size(); ++k) {
+      const Poly& p = pd.polys[k];
+      const SideUse& D = p.side[0];
+      const SideUse& U = p.side[1];
+      const std::string what = "polygon " + std::to_string(k);
+      if (D.kind == SideUse::none && U.kind == SideUse::none) {
+        ++diag.isolated_polygons;
+        diag.events.push_back("section " + std::to_string(i) + ": " + what + " overlaps nothing; left out");
+        continue;
+      }
+      for (int side = 0; side < 2; ++side) {
+        const SideUse& X = p.side[side];
+        const SideUse& Y = p.side[1 - side];
+        if (Y.kind != SideUse::none) continue;
+        // Nothing on the other side: cap what this side uses; the solid lies on this side.
+        const bool toward_next = side == 0;
+        if (X.kind == SideUse::rings) {
+          std::vector<const IdRing*> rings{&p.outer_ids};
+          for (size_t h = 0; h < p.holes.size(); ++h)
+            if (X.kept_holes[h]) rings.push_back(&p.hole_ids[h]);
+          cap(rings, toward_next, what);
+        } else {
+          for (const Piece& piece : X.parts)
+            if (piece.partner >= 0) cap({&piece.ring}, toward_next, what + " part");
+        }
+        if (i > 0 && i < S - 1) {
+          if (side == 0) ++diag.branch_ends;
+          else ++diag.branch_starts;
+          diag.events.push_back("section " + std::to_string(i) + ": " + what +
+                                (side == 0 ? " ends (capped)" : " starts (capped)"));
+        }
+      }
+      if (D.kind == SideUse::none || U.kind == SideUse::none) continue;
+      // Both sides used: holes kept on one side only, and parts without partner.
+      for (size_t h = 0; h < p.holes.size(); ++h) {
+        const bool below = D.kind == SideUse::rings && D.kept_holes[h];
+        const bool above = U.kind == SideUse::rings && U.kept_holes[h];
+        if (below == above) continue;
+        // Kept below only: the solid above fills it, so the face looks towards the previous section.
+        cap({&p.hole_ids[h]}, !below, what + " hole " + std::to_string(h));
+        ++diag.holes_capped;
+      }
+      for (int side = 0; side < 2; ++side)
+        for (const Piece& piece : p.side[side].parts)
+          if (piece.partner < 0) cap({&piece.ring}, side == 1, what + " unpaired part");
+    }
+  }
+
+  mesh.F.resize(static_cast<Eigen::Index>(F.size()), 3);
+  mesh.labels.resize(static_cast<Eigen::Index>(F.size()));
+  for (size_t f = 0; f < F.size(); ++f) {
+    mesh.F.row(f) << F[f][0], F[f][1], F[f][2];
+    mesh.labels[f] = L[f];
+  }
+  detail::compact_mesh(mesh);
+  if (options.certify) result.check = certify_surface(mesh, "branching loft");
+  diag.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  return result;
+}
+
+nlohmann::json to_json(const BranchingLoftDiagnostics& d) {
+  return {{"sections", d.sections},
+          {"polygons", d.polygons},
+          {"correspondences", d.correspondences},
+          {"splits", d.splits},
+          {"merges", d.merges},
+          {"branch_ends", d.branch_ends},
+          {"branch_starts", d.branch_starts},
+          {"holes_capped", d.holes_capped},
+          {"dropped_links", d.dropped_links},
+          {"isolated_polygons", d.isolated_polygons},
+          {"events", d.events},
+          {"seconds", d.seconds}};
+}
+
+}  // namespace vtrecon

@@ -1,0 +1,32 @@
+#pragma once
+// Surface mesh IO at the edge of the library: every format assimp reads in, OBJ/STL/PLY out.
+// Loaded meshes are welded (STL and OBJ importers hand back one vertex per face corner), converted to mm and
+// transformed, so that topology checks and slicing see one shared vertex per position.
+#include <Eigen/Core>
+#include <filesystem>
+
+#include <vtrecon/mesh/scene.hpp>
+#include <vtrecon/mesh/trimesh.hpp>
+
+namespace vtrecon {
+
+struct LoadOptions {
+  Units units = Units::mm;                                   // units of the file's coordinates
+  Eigen::Matrix4d transform = Eigen::Matrix4d::Identity();   // applied after unit conversion, in mm
+  // Vertices closer than this (mm, after unit conversion) are merged; 0 merges only identical positions.
+  double weld_tolerance = 0.0;
+};
+
+// Reads a triangle mesh. PLY is read by our own reader so that a face property "label" comes back as labels;
+// every other format goes through assimp (polygons triangulated, points and lines dropped, node transforms
+// applied). Throws InputError naming the file when it is missing, unreadable, holds no triangles, or has
+// NaN/infinite coordinates.
+TriMesh load_mesh(const std::filesystem::path& file, const LoadOptions& options = {});
+
+// Writes .obj, .stl (binary) or .ply (binary little endian, double vertices, int face property "label" when the
+// mesh has labels), chosen by extension. Written to "<file>.tmp" and renamed, so a failure leaves no file.
+// Throws InputError for an unknown extension or an invalid mesh (index out of range, non-finite vertex) and
+// RunError when the file cannot be written.
+void save_mesh(const TriMesh& mesh, const std::filesystem::path& file);
+
+}  // namespace vtrecon

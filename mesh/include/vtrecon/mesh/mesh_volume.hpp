@@ -1,0 +1,63 @@
+#pragma once
+// Tetrahedral meshing of a certified, labelled, closed cavity surface (CGAL Mesh_3, polyhedral domain with
+// features). The curves where two surface labels meet (the glottis and lip cap rims, wall/bridge borders) are
+// protected as features, so they stay sharp, and every boundary triangle of the result keeps the label of the
+// surface patch it lies on.
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include <vtrecon/mesh/tet_mesh.hpp>
+#include <vtrecon/mesh/trimesh.hpp>
+
+namespace vtrecon {
+
+// Defaults target acoustics up to 10 kHz with linear elements: the wavelength at 10 kHz in warm air is ~35 mm,
+// so 2.5 mm elements give ~14 elements per wavelength; facet_distance refines curved (narrow) parts further.
+struct VolumeMeshOptions {
+  double facet_angle_deg = 25.0;        // lower bound on boundary-facet angles (Mesh_3 guarantees termination <= 30)
+  double facet_size_mm = 2.5;           // upper bound on boundary-facet Delaunay-ball radius
+  double facet_distance_mm = 0.05;      // upper bound on facet-to-surface distance (approximation accuracy)
+  double edge_size_mm = 2.0;            // upper bound on segment length along protected feature curves
+  double cell_radius_edge_ratio = 2.0;  // upper bound on circumradius / shortest edge of a tetrahedron
+  double cell_size_mm = 2.5;            // upper bound on tetrahedron circumradius
+  // Also protect edges whose dihedral angle deviates from flat by more than this (degrees); 0 protects only the
+  // borders between different labels.
+  double feature_angle_deg = 0.0;
+  // Optimisers run with iteration limits only, never time limits, so results do not depend on the machine.
+  bool odt = false;
+  int odt_max_iterations = 20;
+  bool lloyd = false;
+  int lloyd_max_iterations = 20;
+  bool perturb = true;                  // sliver perturbation (stops when no sliver can be improved)
+  bool exude = true;                    // sliver exudation (stops when no sliver can be improved)
+  double sliver_bound_deg = 12.0;       // perturbation/exudation target for the smallest dihedral angle
+  unsigned seed = 0;                    // fixed seed of every random choice: same input, same mesh
+  bool check_input = true;              // refuse surfaces that check_mesh does not certify
+};
+
+struct VolumeMeshDiagnostics {
+  nlohmann::json input_check;           // check_mesh report of the input surface (empty when not checked)
+  std::vector<int> labels;              // distinct input surface labels (one Mesh_3 surface patch each)
+  int feature_curves = 0;               // protected polylines (closed rims count once)
+  int feature_edges = 0;                // input edges on protected polylines
+  int refine_vertices = 0;              // triangulation vertices after refinement
+  std::string odt_result, lloyd_result, perturb_result, exude_result;  // CGAL optimiser exit codes
+  double seconds_refine = 0, seconds_optimise = 0;
+};
+
+struct VolumeMeshResult {
+  TetMesh mesh;
+  VolumeMeshDiagnostics diagnostics;
+};
+
+// Throws InputError when an option is out of range, the surface is empty, or (check_input) the surface is not
+// certified — the message carries the check report; throws RunError when Mesh_3 produces no tetrahedra.
+// progress (optional) receives fractions in [0, 1].
+VolumeMeshResult mesh_volume(const TriMesh& surface, const VolumeMeshOptions& options = {},
+                             const std::function<void(double)>& progress = {});
+
+nlohmann::json to_json(const VolumeMeshOptions& options);
+nlohmann::json to_json(const VolumeMeshDiagnostics& diagnostics);
+
+}  // namespace vtrecon

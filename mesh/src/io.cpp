@@ -1,0 +1,415 @@
+#include <vtrecon/mesh/io.hpp>
+
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <algorithm>
+#include <assimp/Importer.hpp>
+#include <bit>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "atomic_write.hpp"
+#include <vtrecon/error.hpp>
+#include <vtrecon/mesh/weld.hpp>
+
+namespace vtrecon {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string lower_extension(const fs::path& p) {
+  std::string e = p.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return e;
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// PLY reader (ascii, binary little/big endian). Assimp drops custom face properties, and labels must survive.
+
+enum class PlyType { i8, u8, i16, u16, i32, u32, f32, f64 };
+
+int ply_size(PlyType t) {
+  switch (t) {
+    case PlyType::i8: case PlyType::u8: return 1;
+    case PlyType::i16: case PlyType::u16: return 2;
+    case PlyType::i32: case PlyType::u32: case PlyType::f32: return 4;
+    case PlyType::f64: return 8;
+  }
+  return 1;
+}
+
+bool ply_type(const std::string& s, PlyType& t) {
+  if (s == "char" || s == "int8") t = PlyType::i8;
+  else if (s == "uchar" || s == "uint8") t = PlyType::u8;
+  else if (s == "short" || s == "int16") t = PlyType::i16;
+  else if (s == "ushort" || s == "uint16") t = PlyType::u16;
+  else if (s == "int" || s == "int32") t = PlyType::i32;
+  else if (s == "uint" || s == "uint32") t = PlyType::u32;
+  else if (s == "float" || s == "float32") t = PlyType::f32;
+  else if (s == "double" || s == "float64") t = PlyType::f64;
+  else return false;
+  return true;
+}
+
+struct PlyProperty {
+  std::string name;
+  bool list = false;
+  PlyType count_type = PlyType::u8, type = PlyType::f32;
+};
+
+struct PlyElement {
+  std::string name;
+  long long count = 0;
+  std::vector<PlyProperty> props;
+};
+
+class PlyReader {
+ public:
+  PlyReader(const fs::path& file, std::string data) : file_(file), data_(std::move(data)) {}
+
+  TriMesh read() {
+    parse_header();
+    TriMesh m;
+    std::vector<double> V;
+    std::vector<int> F, L;
+    bool have_labels = false;
+    for (const PlyElement& e : elements_) {
+      const bool is_vertex = e.name == "vertex", is_face = e.name == "face";
+      int ix = -1, iy = -1, iz = -1, iidx = -1, ilabel = -1;
+      for (int p = 0; p < static_cast<int>(e.props.size()); ++p) {
+        const auto& n = e.props[p].name;
+        if (is_vertex && n == "x") ix = p;
+        if (is_vertex && n == "y") iy = p;
+        if (is_vertex && n == "z") iz = p;
+        if (is_face && (n == "vertex_indices" || n == "vertex_index") && e.props[p].list) iidx = p;
+        if (is_face && n == "label" && !e.props[p].list) ilabel = p;
+      }
+      if (is_vertex && (ix < 0 || iy < 0 || iz < 0)) fail("element vertex has no x, y, z properties");
+      if (is_face && iidx < 0) fail("element face has no list property vertex_indices");
+      if (is_face && ilabel >= 0) have_labels = true;
+      std::vector<double> idx;
+      for (long long i = 0; i < e.count; ++i) {
+        double xyz[3] = {0, 0, 0};
+        double label = 0;
+        idx.clear();
+        for (int p = 0; p < static_cast<int>(e.props.size()); ++p) {
+          const PlyProperty& pr = e.props[p];
+          if (pr.list) {
+            const double cnt = value(pr.count_type);
+            if (!(cnt >= 0) || cnt > 1e6) fail("bad list length in element " + e.name);
+            for (int k = 0; k < static_cast<int>(cnt); ++k) {
+              const double v = value(pr.type);
+              if (p == iidx) idx.push_back(v);
+            }
+          } else {
+            const double v = value(pr.type);
+            if (p == ix) xyz[0] = v;
+            if (p == iy) xyz[1] = v;
+            if (p == iz) xyz[2] = v;
+            if (p == ilabel) label = v;
+          }
+        }
+        if (is_vertex) V.insert(V.end(), xyz, xyz + 3);
+        if (is_face) {
+          if (idx.size() < 3) fail("face " + std::to_string(i) + " has fewer than 3 vertices");
+          for (size_t k = 1; k + 1 < idx.size(); ++k) {  // fan: polygons become triangles
+            F.push_back(static_cast<int>(idx[0]));
+            F.push_back(static_cast<int>(idx[k]));
+            F.push_back(static_cast<int>(idx[k + 1]));
+            L.push_back(static_cast<int>(label));
+          }
+        }
+      }
+    }
+    const Eigen::Index n = static_cast<Eigen::Index>(V.size() / 3), f = static_cast<Eigen::Index>(F.size() / 3);
+    m.V = Eigen::Map<MatrixX3d>(V.data(), n, 3);
+    m.F = Eigen::Map<MatrixX3i>(F.data(), f, 3);
+    for (Eigen::Index i = 0; i < m.F.size(); ++i)
+      if (m.F.data()[i] < 0 || m.F.data()[i] >= n)
+        fail("face " + std::to_string(i / 3) + " refers to vertex " + std::to_string(m.F.data()[i]) +
+             ", expected 0.." + std::to_string(n - 1));
+    if (have_labels) m.labels = Eigen::Map<Eigen::VectorXi>(L.data(), f);
+    return m;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& what) const {
+    throw InputError(file_.string() + ": invalid PLY: " + what);
+  }
+
+  void parse_header() {
+    size_t pos = 0;
+    auto next_line = [&]() -> std::string {
+      if (pos >= data_.size()) fail("header ends before end_header");
+      size_t e = data_.find('\n', pos);
+      if (e == std::string::npos) fail("header ends before end_header");
+      std::string line = data_.substr(pos, e - pos);
+      pos = e + 1;
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      return line;
+    };
+    if (next_line() != "ply") fail("first line is not 'ply'");
+    bool have_format = false;
+    for (;;) {
+      std::istringstream ss(next_line());
+      std::string kw;
+      ss >> kw;
+      if (kw == "end_header") break;
+      if (kw == "comment" || kw == "obj_info" || kw.empty()) continue;
+      if (kw == "format") {
+        std::string f;
+        ss >> f;
+        if (f == "ascii") ascii_ = true;
+        else if (f == "binary_little_endian") big_ = false;
+        else if (f == "binary_big_endian") big_ = true;
+        else fail("unknown format '" + f + "'");
+        have_format = true;
+      } else if (kw == "element") {
+        PlyElement e;
+        ss >> e.name >> e.count;
+        if (!ss || e.count < 0) fail("bad element line");
+        elements_.push_back(e);
+      } else if (kw == "property") {
+        if (elements_.empty()) fail("property before any element");
+        PlyProperty p;
+        std::string t;
+        ss >> t;
+        if (t == "list") {
+          std::string ct, it;
+          ss >> ct >> it >> p.name;
+          p.list = true;
+          if (!ply_type(ct, p.count_type) || !ply_type(it, p.type)) fail("unknown list types " + ct + " " + it);
+        } else {
+          ss >> p.name;
+          if (!ply_type(t, p.type)) fail("unknown property type '" + t + "'");
+        }
+        elements_.back().props.push_back(p);
+      } else {
+        fail("unknown header keyword '" + kw + "'");
+      }
+    }
+    if (!have_format) fail("no format line");
+    pos_ = pos;
+  }
+
+  double value(PlyType t) {
+    if (ascii_) {
+      while (pos_ < data_.size() && std::isspace(static_cast<unsigned char>(data_[pos_]))) ++pos_;
+      if (pos_ >= data_.size()) fail("file ends early (truncated?)");
+      const char* b = data_.data() + pos_;
+      char* e = nullptr;
+      const double v = std::strtod(b, &e);
+      if (e == b) fail("expected a number at byte " + std::to_string(pos_));
+      pos_ += static_cast<size_t>(e - b);
+      return v;
+    }
+    const int n = ply_size(t);
+    if (pos_ + static_cast<size_t>(n) > data_.size()) fail("file ends early (truncated?)");
+    unsigned char buf[8];
+    std::memcpy(buf, data_.data() + pos_, static_cast<size_t>(n));
+    pos_ += static_cast<size_t>(n);
+    if (big_ != (std::endian::native == std::endian::big)) std::reverse(buf, buf + n);
+    switch (t) {
+      case PlyType::i8: { std::int8_t v; std::memcpy(&v, buf, 1); return v; }
+      case PlyType::u8: return buf[0];
+      case PlyType::i16: { std::int16_t v; std::memcpy(&v, buf, 2); return v; }
+      case PlyType::u16: { std::uint16_t v; std::memcpy(&v, buf, 2); return v; }
+      case PlyType::i32: { std::int32_t v; std::memcpy(&v, buf, 4); return v; }
+      case PlyType::u32: { std::uint32_t v; std::memcpy(&v, buf, 4); return v; }
+      case PlyType::f32: { float v; std::memcpy(&v, buf, 4); return v; }
+      case PlyType::f64: { double v; std::memcpy(&v, buf, 8); return v; }
+    }
+    return 0;
+  }
+
+  fs::path file_;
+  std::string data_;
+  std::vector<PlyElement> elements_;
+  bool ascii_ = false, big_ = false;
+  size_t pos_ = 0;
+};
+
+std::string read_all(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string() + ": cannot open for reading");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TriMesh read_with_assimp(const fs::path& file) {
+  Assimp::Importer importer;
+  // Points and lines are removed rather than failing the load: some exporters leave stray ones.
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  const aiScene* sc = importer.ReadFile(
+      file.string(), aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_PreTransformVertices);
+  if (!sc) {
+    std::string why = importer.GetErrorString();
+    throw InputError(file.string() + ": cannot read mesh: " + (why.empty() ? "unknown format" : why));
+  }
+  size_t nv = 0, nf = 0;
+  for (unsigned i = 0; i < sc->mNumMeshes; ++i) {
+    nv += sc->mMeshes[i]->mNumVertices;
+    nf += sc->mMeshes[i]->mNumFaces;
+  }
+  TriMesh m;
+  m.V.resize(static_cast<Eigen::Index>(nv), 3);
+  m.F.resize(static_cast<Eigen::Index>(nf), 3);
+  Eigen::Index v0 = 0, f = 0;
+  for (unsigned i = 0; i < sc->mNumMeshes; ++i) {
+    const aiMesh* am = sc->mMeshes[i];
+    for (unsigned v = 0; v < am->mNumVertices; ++v)
+      m.V.row(v0 + v) << am->mVertices[v].x, am->mVertices[v].y, am->mVertices[v].z;
+    for (unsigned k = 0; k < am->mNumFaces; ++k) {
+      const aiFace& af = am->mFaces[k];
+      if (af.mNumIndices != 3) continue;
+      for (int c = 0; c < 3; ++c) m.F(f, c) = static_cast<int>(v0 + af.mIndices[c]);
+      ++f;
+    }
+    v0 += am->mNumVertices;
+  }
+  m.F.conservativeResize(f, 3);
+  return m;
+}
+
+void require_finite(const TriMesh& m, const fs::path& file) {
+  for (Eigen::Index i = 0; i < m.V.rows(); ++i)
+    if (!m.V.row(i).allFinite())
+      throw InputError(file.string() + ": vertex " + std::to_string(i) +
+                       " has a NaN or infinite coordinate; expected finite numbers");
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Writers
+
+void put_double(std::string& s, double v) {
+  char buf[32];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest exact representation: lossless round trip
+  s.append(buf, r.ptr);
+}
+
+template <class T>
+void put_le(std::ostream& out, T v) {
+  if constexpr (std::endian::native == std::endian::big) {
+    unsigned char b[sizeof(T)];
+    std::memcpy(b, &v, sizeof(T));
+    std::reverse(b, b + sizeof(T));
+    out.write(reinterpret_cast<const char*>(b), sizeof(T));
+  } else {
+    out.write(reinterpret_cast<const char*>(&v), sizeof(T));
+  }
+}
+
+void write_obj(const TriMesh& m, std::ostream& out) {
+  std::string s = "# written by vtrecon\n";
+  if (!m.name.empty()) s += "o " + m.name + "\n";
+  for (Eigen::Index i = 0; i < m.V.rows(); ++i) {
+    s += "v ";
+    put_double(s, m.V(i, 0));
+    s += ' ';
+    put_double(s, m.V(i, 1));
+    s += ' ';
+    put_double(s, m.V(i, 2));
+    s += '\n';
+  }
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+    s += "f " + std::to_string(m.F(f, 0) + 1) + ' ' + std::to_string(m.F(f, 1) + 1) + ' ' +
+         std::to_string(m.F(f, 2) + 1) + '\n';
+  out << s;
+}
+
+void write_stl(const TriMesh& m, std::ostream& out) {
+  char header[80] = {};
+  // A binary STL header must not start with "solid", or readers take the file for ASCII STL.
+  std::snprintf(header, sizeof header, "binary STL written by vtrecon: %s", m.name.c_str());
+  out.write(header, 80);
+  put_le<std::uint32_t>(out, static_cast<std::uint32_t>(m.F.rows()));
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
+    const Eigen::Vector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
+    Eigen::Vector3d n = (b - a).cross(c - a);
+    if (n.norm() > 0) n.normalize();
+    for (int k = 0; k < 3; ++k) put_le<float>(out, static_cast<float>(n[k]));
+    for (const auto* p : {&a, &b, &c})
+      for (int k = 0; k < 3; ++k) put_le<float>(out, static_cast<float>((*p)[k]));
+    put_le<std::uint16_t>(out, 0);
+  }
+}
+
+void write_ply(const TriMesh& m, std::ostream& out) {
+  const bool labels = m.has_labels();
+  out << "ply\nformat binary_little_endian 1.0\ncomment written by vtrecon";
+  if (!m.name.empty()) out << ": " << m.name;
+  out << "\nelement vertex " << m.V.rows() << "\nproperty double x\nproperty double y\nproperty double z\n"
+      << "element face " << m.F.rows() << "\nproperty list uchar int vertex_indices\n";
+  if (labels) out << "property int label\n";
+  out << "end_header\n";
+  for (Eigen::Index i = 0; i < m.V.rows(); ++i)
+    for (int k = 0; k < 3; ++k) put_le<double>(out, m.V(i, k));
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
+    put_le<std::uint8_t>(out, 3);
+    for (int k = 0; k < 3; ++k) put_le<std::int32_t>(out, m.F(f, k));
+    if (labels) put_le<std::int32_t>(out, m.labels(f));
+  }
+}
+
+}  // namespace
+
+TriMesh load_mesh(const fs::path& file, const LoadOptions& options) {
+  std::error_code ec;
+  if (!fs::exists(file, ec)) throw InputError(file.string() + ": no such file");
+  if (fs::is_directory(file, ec)) throw InputError(file.string() + ": is a directory, expected a mesh file");
+  if (fs::file_size(file, ec) == 0) throw InputError(file.string() + ": empty file, expected a mesh");
+  if (!(options.weld_tolerance >= 0) || !std::isfinite(options.weld_tolerance))
+    throw InputError(file.string() + ": weld tolerance must be a finite number >= 0");
+
+  TriMesh raw = lower_extension(file) == ".ply" ? PlyReader(file, read_all(file)).read() : read_with_assimp(file);
+  require_finite(raw, file);
+  if (raw.F.rows() == 0) throw InputError(file.string() + ": the file holds no triangles, expected a surface mesh");
+
+  const double s = units_to_mm(options.units);
+  if (s != 1.0) raw.V *= s;
+  if (!options.transform.isIdentity(0.0)) {
+    const Eigen::Matrix3d R = options.transform.topLeftCorner<3, 3>();
+    const Eigen::RowVector3d t = options.transform.topRightCorner<3, 1>().transpose();
+    raw.V = (raw.V * R.transpose()).rowwise() + t;
+  }
+  WeldOptions wo;
+  wo.tolerance = options.weld_tolerance;
+  // Exact welding keeps every face (a face whose corners coincide is degenerate input that check_mesh must
+  // see); a tolerance weld removes the faces it collapses itself.
+  wo.remove_collapsed_faces = options.weld_tolerance > 0;
+  TriMesh m = weld_vertices(raw, wo).mesh;
+  if (m.F.rows() == 0) throw InputError(file.string() + ": no triangles left after welding");
+  m.name = file.stem().string();
+  return m;
+}
+
+void save_mesh(const TriMesh& mesh, const fs::path& file) {
+  const std::string ext = lower_extension(file);
+  if (ext != ".obj" && ext != ".stl" && ext != ".ply")
+    throw InputError(file.string() + ": unknown mesh extension '" + ext + "', expected .obj, .stl or .ply");
+  const Eigen::Index n = mesh.V.rows();
+  for (Eigen::Index i = 0; i < mesh.F.size(); ++i)
+    if (mesh.F.data()[i] < 0 || mesh.F.data()[i] >= n)
+      throw InputError(file.string() + ": cannot save: face " + std::to_string(i / 3) + " refers to vertex " +
+                       std::to_string(mesh.F.data()[i]) + " of " + std::to_string(n));
+  if (!mesh.V.allFinite()) throw InputError(file.string() + ": cannot save: non-finite vertex coordinates");
+  detail::write_atomic(
+      file,
+      [&](std::ostream& out) {
+        if (ext == ".obj") write_obj(mesh, out);
+        else if (ext == ".stl") write_stl(mesh, out);
+        else write_ply(mesh, out);
+      },
+      ext != ".obj");
+}
+
+}  // namespace vtrecon

@@ -1,0 +1,374 @@
+// The only translation unit that instantiates CGAL Mesh_3 (its compile costs minutes and gigabytes).
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Mesh_complex_3_in_triangulation_3.h>
+#include <CGAL/Mesh_criteria_3.h>
+#include <CGAL/Mesh_triangulation_3.h>
+#include <CGAL/Polyhedral_mesh_domain_with_features_3.h>
+#include <CGAL/Random.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/make_mesh_3.h>
+#include <CGAL/property_map.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+#include <unordered_map>
+#include <utility>
+
+#include <vtrecon/error.hpp>
+#include <vtrecon/mesh/check.hpp>
+#include <vtrecon/mesh/labels.hpp>
+#include <vtrecon/mesh/mesh_volume.hpp>
+
+namespace vtrecon {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = K::Point_3;
+using SurfaceMesh = CGAL::Surface_mesh<Point>;
+using Domain = CGAL::Polyhedral_mesh_domain_with_features_3<K, SurfaceMesh>;
+// Sequential on purpose: the parallel refinement's result depends on thread scheduling.
+using Tr = CGAL::Mesh_triangulation_3<Domain, CGAL::Default, CGAL::Sequential_tag>::type;
+using C3t3 = CGAL::Mesh_complex_3_in_triangulation_3<Tr, Domain::Corner_index, Domain::Curve_index>;
+using Criteria = CGAL::Mesh_criteria_3<Tr>;
+using Polyline = std::vector<Point>;
+using FeatureCurve = std::pair<Polyline, std::vector<int>>;  // polyline and its incident surface patches
+
+std::string code_name(CGAL::Mesh_optimization_return_code c) {
+  switch (c) {
+    case CGAL::BOUND_REACHED: return "bound_reached";
+    case CGAL::TIME_LIMIT_REACHED: return "time_limit_reached";
+    case CGAL::CANT_IMPROVE_ANYMORE: return "cant_improve_anymore";
+    case CGAL::CONVERGENCE_REACHED: return "convergence_reached";
+    case CGAL::MAX_ITERATION_NUMBER_REACHED: return "max_iteration_number_reached";
+    case CGAL::ALL_VERTICES_FROZEN: return "all_vertices_frozen";
+    default: return "unknown";
+  }
+}
+
+void require(bool ok, const std::string& field, const std::string& expected, double value) {
+  if (!ok) {
+    std::ostringstream s;
+    s << "mesh_volume: option " << field << " = " << value << ", expected " << expected;
+    throw InputError(s.str());
+  }
+}
+
+void validate(const VolumeMeshOptions& o) {
+  auto pos = [](double v) { return std::isfinite(v) && v > 0; };
+  require(pos(o.facet_angle_deg) && o.facet_angle_deg <= 30, "facet_angle_deg", "in (0, 30]", o.facet_angle_deg);
+  require(pos(o.facet_size_mm), "facet_size_mm", "> 0", o.facet_size_mm);
+  require(pos(o.facet_distance_mm), "facet_distance_mm", "> 0", o.facet_distance_mm);
+  require(pos(o.edge_size_mm), "edge_size_mm", "> 0", o.edge_size_mm);
+  // Below 2 Mesh_3's Delaunay refinement is not guaranteed to terminate.
+  require(std::isfinite(o.cell_radius_edge_ratio) && o.cell_radius_edge_ratio >= 2, "cell_radius_edge_ratio",
+          ">= 2", o.cell_radius_edge_ratio);
+  require(pos(o.cell_size_mm), "cell_size_mm", "> 0", o.cell_size_mm);
+  require(std::isfinite(o.feature_angle_deg) && o.feature_angle_deg >= 0 && o.feature_angle_deg < 180,
+          "feature_angle_deg", "in [0, 180)", o.feature_angle_deg);
+  require(o.odt_max_iterations >= 1 && o.odt_max_iterations <= 1000, "odt_max_iterations", "in [1, 1000]",
+          o.odt_max_iterations);
+  require(o.lloyd_max_iterations >= 1 && o.lloyd_max_iterations <= 1000, "lloyd_max_iterations", "in [1, 1000]",
+          o.lloyd_max_iterations);
+  require(std::isfinite(o.sliver_bound_deg) && o.sliver_bound_deg > 0 && o.sliver_bound_deg < 60,
+          "sliver_bound_deg", "in (0, 60)", o.sliver_bound_deg);
+}
+
+// Protects Mesh_3 (and the caller's memory) from options that would ask for an absurd number of elements.
+void check_budget(const TriMesh& s, const VolumeMeshOptions& o, double volume, double area) {
+  constexpr double kMaxElements = 2e7;
+  // Mesh_3 tetrahedra average roughly 0.1 R^3 for circumradius bound R; boundary facets ~0.5 s^2.
+  const double h = std::min(o.cell_size_mm, o.facet_size_mm);
+  const double tets = std::abs(volume) / (0.1 * h * h * h);
+  const double facets = area / (0.5 * o.facet_size_mm * o.facet_size_mm);
+  if (tets > kMaxElements || facets > kMaxElements) {
+    std::ostringstream m;
+    m << "mesh_volume: surface '" << s.name << "' (volume " << volume << " mm^3, area " << area
+      << " mm^2) with cell_size_mm = " << o.cell_size_mm << " and facet_size_mm = " << o.facet_size_mm
+      << " would need about " << std::max(tets, facets) << " elements (limit " << kMaxElements
+      << "); expected sizes that fit the surface (check its units)";
+    throw InputError(m.str());
+  }
+}
+
+struct EdgeFaces {
+  int f0 = -1, f1 = -1;
+};
+
+// Feature curves: chains of input edges between faces of different labels (plus sharp edges on request), split
+// where the chain branches or the pair of incident patches changes, so polylines meet only at their endpoints.
+std::vector<FeatureCurve> feature_curves(const TriMesh& s, const std::vector<int>& patch,
+                                         double feature_angle_deg, int& feature_edges) {
+  std::map<std::pair<int, int>, EdgeFaces> edges;
+  for (int f = 0; f < s.num_faces(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      int a = s.F(f, k), b = s.F(f, (k + 1) % 3);
+      auto& e = edges[{std::min(a, b), std::max(a, b)}];
+      (e.f0 < 0 ? e.f0 : e.f1) = f;
+    }
+  auto normal = [&](int f) {
+    Eigen::Vector3d a = s.V.row(s.F(f, 0)), b = s.V.row(s.F(f, 1)), c = s.V.row(s.F(f, 2));
+    return (b - a).cross(c - a).normalized().eval();
+  };
+  const double cos_limit = std::cos(feature_angle_deg * M_PI / 180.0);
+  struct FE {
+    int a, b;
+    std::pair<int, int> patches;
+  };
+  std::vector<FE> fe;
+  for (const auto& [key, e] : edges) {
+    if (e.f1 < 0) continue;
+    int p0 = patch[e.f0], p1 = patch[e.f1];
+    bool feature = p0 != p1;
+    if (!feature && feature_angle_deg > 0) feature = normal(e.f0).dot(normal(e.f1)) < cos_limit;
+    if (feature) fe.push_back({key.first, key.second, {std::min(p0, p1), std::max(p0, p1)}});
+  }
+  feature_edges = static_cast<int>(fe.size());
+  std::unordered_map<int, std::vector<int>> incident;  // vertex -> feature edges
+  for (int i = 0; i < static_cast<int>(fe.size()); ++i) {
+    incident[fe[i].a].push_back(i);
+    incident[fe[i].b].push_back(i);
+  }
+  auto is_end = [&](int v) {
+    const auto& inc = incident.at(v);
+    return inc.size() != 2 || fe[inc[0]].patches != fe[inc[1]].patches;
+  };
+  std::vector<char> used(fe.size(), 0);
+  std::vector<FeatureCurve> curves;
+  auto point = [&](int v) { return Point(s.V(v, 0), s.V(v, 1), s.V(v, 2)); };
+  auto walk = [&](int start_vertex, int start_edge) {
+    FeatureCurve c;
+    const auto pp = fe[start_edge].patches;
+    c.second = pp.first == pp.second ? std::vector<int>{pp.first} : std::vector<int>{pp.first, pp.second};
+    c.first.push_back(point(start_vertex));
+    int v = start_vertex, e = start_edge;
+    while (true) {
+      used[e] = 1;
+      v = fe[e].a == v ? fe[e].b : fe[e].a;
+      c.first.push_back(point(v));
+      if (v == start_vertex || is_end(v)) break;
+      const auto& inc = incident.at(v);
+      e = inc[0] == e ? inc[1] : inc[0];
+      if (used[e]) break;
+    }
+    curves.push_back(std::move(c));
+  };
+  // Deterministic order: std::map above gives edges sorted by vertex pair.
+  std::vector<int> verts;
+  for (const auto& [v, inc] : incident) verts.push_back(v);
+  std::sort(verts.begin(), verts.end());
+  for (int v : verts)
+    if (is_end(v))
+      for (int e : incident.at(v))
+        if (!used[e]) walk(v, e);
+  for (int e = 0; e < static_cast<int>(fe.size()); ++e)
+    if (!used[e]) walk(fe[e].a, e);  // closed loops: the walk returns to its start, first point == last point
+  return curves;
+}
+
+}  // namespace
+
+VolumeMeshResult mesh_volume(const TriMesh& surface, const VolumeMeshOptions& options,
+                             const std::function<void(double)>& progress) {
+  using clock = std::chrono::steady_clock;
+  validate(options);
+  auto report = [&](double f) {
+    if (progress) progress(f);
+  };
+  const std::string name = surface.name.empty() ? std::string("<unnamed>") : surface.name;
+  if (surface.num_faces() < 4 || surface.num_vertices() < 4)
+    throw InputError("mesh_volume: surface '" + name + "' has " + std::to_string(surface.num_faces()) +
+                     " faces, expected a closed surface (at least 4 faces)");
+  if (surface.labels.size() != 0 && surface.labels.size() != surface.F.rows())
+    throw InputError("mesh_volume: surface '" + name + "' has " + std::to_string(surface.labels.size()) +
+                     " labels for " + std::to_string(surface.num_faces()) + " faces, expected one per face");
+  VolumeMeshResult result;
+  auto& diag = result.diagnostics;
+  double volume = 0, area = 0;
+  if (options.check_input) {
+    const MeshCheck check = check_mesh(surface);
+    diag.input_check = to_json(check);
+    if (!check.certified()) {
+      std::string why;
+      for (const auto& p : check.problems()) why += (why.empty() ? "" : "; ") + p;
+      throw InputError("mesh_volume: surface '" + name + "' is not certified (" + why +
+                       "), refusing to mesh it; check report: " + diag.input_check.dump());
+    }
+    volume = check.volume;
+    area = check.area;
+  } else {
+    for (int f = 0; f < surface.num_faces(); ++f) {
+      Eigen::Vector3d a = surface.V.row(surface.F(f, 0)), b = surface.V.row(surface.F(f, 1)),
+                      c = surface.V.row(surface.F(f, 2));
+      volume += a.dot(b.cross(c)) / 6.0;
+      area += 0.5 * (b - a).cross(c - a).norm();
+    }
+  }
+  check_budget(surface, options, volume, area);
+
+  // Mesh_3 surface patches are numbered 1..K (0 means "no patch" inside CGAL), one per distinct label.
+  std::vector<int> face_patch(surface.num_faces(), 1);
+  if (surface.has_labels()) {
+    std::set<int> distinct(surface.labels.data(), surface.labels.data() + surface.labels.size());
+    diag.labels.assign(distinct.begin(), distinct.end());
+    for (int f = 0; f < surface.num_faces(); ++f)
+      face_patch[f] = 1 + static_cast<int>(std::lower_bound(diag.labels.begin(), diag.labels.end(),
+                                                            surface.labels[f]) - diag.labels.begin());
+  } else {
+    diag.labels = {surface_label::unknown};
+  }
+
+  SurfaceMesh sm;
+  std::vector<SurfaceMesh::Vertex_index> vh(surface.num_vertices());
+  for (int v = 0; v < surface.num_vertices(); ++v)
+    vh[v] = sm.add_vertex(Point(surface.V(v, 0), surface.V(v, 1), surface.V(v, 2)));
+  auto pid = sm.add_property_map<SurfaceMesh::Face_index, int>("f:patch_id", 1).first;
+  for (int f = 0; f < surface.num_faces(); ++f) {
+    auto fh = sm.add_face(vh[surface.F(f, 0)], vh[surface.F(f, 1)], vh[surface.F(f, 2)]);
+    if (fh == SurfaceMesh::null_face())
+      throw InputError("mesh_volume: surface '" + name + "': face " + std::to_string(f) +
+                       " cannot be added to a 2-manifold halfedge mesh, expected a closed 2-manifold surface");
+    put(pid, fh, face_patch[f]);
+  }
+  auto curves = feature_curves(surface, face_patch, options.feature_angle_deg, diag.feature_edges);
+  diag.feature_curves = static_cast<int>(curves.size());
+  report(0.05);
+
+  // Every random choice (initial points, perturbation directions) is drawn from generators seeded here.
+  CGAL::get_default_random() = CGAL::Random(options.seed);
+  CGAL::Random domain_rng(options.seed);
+  Domain domain(sm, &domain_rng);
+  if (!curves.empty())
+    domain.add_features_and_incidences(curves.begin(), curves.end(), CGAL::First_of_pair_property_map<FeatureCurve>(),
+                                       CGAL::Second_of_pair_property_map<FeatureCurve>());
+
+  namespace p = CGAL::parameters;
+  Criteria criteria(p::edge_size = options.edge_size_mm, p::facet_angle = options.facet_angle_deg,
+                    p::facet_size = options.facet_size_mm, p::facet_distance = options.facet_distance_mm,
+                    p::cell_radius_edge_ratio = options.cell_radius_edge_ratio, p::cell_size = options.cell_size_mm);
+  auto t0 = clock::now();
+  C3t3 c3t3 = CGAL::make_mesh_3<C3t3>(domain, criteria, p::features(domain), p::no_perturb(), p::no_exude(),
+                                      p::no_odt(), p::no_lloyd(), p::manifold());
+  auto t1 = clock::now();
+  diag.seconds_refine = std::chrono::duration<double>(t1 - t0).count();
+  diag.refine_vertices = static_cast<int>(c3t3.triangulation().number_of_vertices());
+  report(0.6);
+  // time_limit = 0 means none; ODT/Lloyd stop at the iteration limit or convergence, perturbation and exudation
+  // when no sliver below the bound can be improved any more.
+  if (options.odt)
+    diag.odt_result = code_name(CGAL::odt_optimize_mesh_3(c3t3, domain, p::time_limit = 0,
+                                                          p::max_iteration_number = options.odt_max_iterations));
+  if (options.lloyd)
+    diag.lloyd_result = code_name(CGAL::lloyd_optimize_mesh_3(
+        c3t3, domain, p::time_limit = 0, p::max_iteration_number = options.lloyd_max_iterations));
+  report(0.75);
+  if (options.perturb)
+    diag.perturb_result = code_name(
+        CGAL::perturb_mesh_3(c3t3, domain, p::time_limit = 0, p::sliver_bound = options.sliver_bound_deg));
+  report(0.9);
+  if (options.exude)
+    diag.exude_result =
+        code_name(CGAL::exude_mesh_3(c3t3, p::time_limit = 0, p::sliver_bound = options.sliver_bound_deg));
+  diag.seconds_optimise = std::chrono::duration<double>(clock::now() - t1).count();
+
+  // Only vertices of tetrahedra inside the domain are kept, renumbered in cell order (deterministic).
+  TetMesh& out = result.mesh;
+  out.name = surface.name;
+  std::unordered_map<Tr::Vertex_handle, int> index;
+  std::vector<Eigen::Vector3d> nodes;
+  auto node = [&](Tr::Vertex_handle v) {
+    auto [it, inserted] = index.try_emplace(v, static_cast<int>(nodes.size()));
+    if (inserted) {
+      const auto& q = v->point().point();
+      nodes.emplace_back(q.x(), q.y(), q.z());
+    }
+    return it->second;
+  };
+  std::vector<std::array<int, 4>> tets;
+  std::vector<int> sub;
+  for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c) {
+    std::array<int, 4> t{node(c->vertex(0)), node(c->vertex(1)), node(c->vertex(2)), node(c->vertex(3))};
+    const Eigen::Vector3d &a = nodes[t[0]], &b = nodes[t[1]], &cc = nodes[t[2]], &d = nodes[t[3]];
+    if ((b - a).cross(cc - a).dot(d - a) < 0) std::swap(t[2], t[3]);
+    tets.push_back(t);
+    sub.push_back(static_cast<int>(c3t3.subdomain_index(c)));
+  }
+  if (tets.empty())
+    throw RunError("mesh_volume: Mesh_3 produced no tetrahedra inside surface '" + name +
+                   "' (is the surface much smaller than cell_size_mm / facet_size_mm?)");
+  std::vector<std::array<int, 3>> tris;
+  std::vector<int> tri_label;
+  for (auto f = c3t3.facets_in_complex_begin(); f != c3t3.facets_in_complex_end(); ++f) {
+    Tr::Facet facet = *f;
+    if (!c3t3.is_in_complex(facet.first)) facet = c3t3.triangulation().mirror_facet(facet);
+    if (!c3t3.is_in_complex(facet.first)) continue;  // a facet between two outside cells bounds no tetrahedron
+    const auto cell = facet.first;
+    const int i = facet.second;
+    std::array<int, 3> t{};
+    for (int k = 0, j = 0; k < 4; ++k)
+      if (k != i) t[j++] = node(cell->vertex(k));
+    const int opposite = node(cell->vertex(i));
+    const Eigen::Vector3d &a = nodes[t[0]], &b = nodes[t[1]], &cc = nodes[t[2]];
+    if ((b - a).cross(cc - a).dot(nodes[opposite] - a) > 0) std::swap(t[1], t[2]);  // normal away from the cell
+    tris.push_back(t);
+    const int patch_index = static_cast<int>(c3t3.surface_patch_index(*f));
+    tri_label.push_back(patch_index >= 1 && patch_index <= static_cast<int>(diag.labels.size())
+                            ? diag.labels[patch_index - 1]
+                            : surface_label::unknown);
+  }
+  out.V.resize(static_cast<Eigen::Index>(nodes.size()), 3);
+  for (size_t v = 0; v < nodes.size(); ++v) out.V.row(static_cast<Eigen::Index>(v)) = nodes[v];
+  out.T.resize(static_cast<Eigen::Index>(tets.size()), 4);
+  out.subdomains.resize(static_cast<Eigen::Index>(tets.size()));
+  for (size_t t = 0; t < tets.size(); ++t) {
+    for (int k = 0; k < 4; ++k) out.T(static_cast<Eigen::Index>(t), k) = tets[t][k];
+    out.subdomains[static_cast<Eigen::Index>(t)] = sub[t];
+  }
+  out.B.resize(static_cast<Eigen::Index>(tris.size()), 3);
+  out.boundary_labels.resize(static_cast<Eigen::Index>(tris.size()));
+  for (size_t t = 0; t < tris.size(); ++t) {
+    for (int k = 0; k < 3; ++k) out.B(static_cast<Eigen::Index>(t), k) = tris[t][k];
+    out.boundary_labels[static_cast<Eigen::Index>(t)] = tri_label[t];
+  }
+  report(1.0);
+  return result;
+}
+
+nlohmann::json to_json(const VolumeMeshOptions& o) {
+  return {{"facet_angle_deg", o.facet_angle_deg},
+          {"facet_size_mm", o.facet_size_mm},
+          {"facet_distance_mm", o.facet_distance_mm},
+          {"edge_size_mm", o.edge_size_mm},
+          {"cell_radius_edge_ratio", o.cell_radius_edge_ratio},
+          {"cell_size_mm", o.cell_size_mm},
+          {"feature_angle_deg", o.feature_angle_deg},
+          {"odt", o.odt},
+          {"odt_max_iterations", o.odt_max_iterations},
+          {"lloyd", o.lloyd},
+          {"lloyd_max_iterations", o.lloyd_max_iterations},
+          {"perturb", o.perturb},
+          {"exude", o.exude},
+          {"sliver_bound_deg", o.sliver_bound_deg},
+          {"seed", o.seed},
+          {"check_input", o.check_input}};
+}
+
+nlohmann::json to_json(const VolumeMeshDiagnostics& d) {
+  nlohmann::json j = {{"labels", d.labels},
+                      {"feature_curves", d.feature_curves},
+                      {"feature_edges", d.feature_edges},
+                      {"refine_vertices", d.refine_vertices},
+                      {"seconds_refine", d.seconds_refine},
+                      {"seconds_optimise", d.seconds_optimise}};
+  if (!d.odt_result.empty()) j["odt_result"] = d.odt_result;
+  if (!d.lloyd_result.empty()) j["lloyd_result"] = d.lloyd_result;
+  if (!d.perturb_result.empty()) j["perturb_result"] = d.perturb_result;
+  if (!d.exude_result.empty()) j["exude_result"] = d.exude_result;
+  if (!d.input_check.is_null()) j["input_check"] = d.input_check;
+  return j;
+}
+
+}  // namespace vtrecon

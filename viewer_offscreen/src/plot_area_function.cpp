@@ -1,0 +1,193 @@
+#include <vtrecon/viewer_offscreen/plot_area_function.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <vtrecon/error.hpp>
+#include <vtrecon/viewer_offscreen/palette.hpp>
+
+#include "cairo_image.hpp"
+
+namespace vtrecon {
+
+AreaCurve area_curve_from_sections(std::span<const Section> sections, const std::string& label) {
+  AreaCurve c;
+  c.label = label;
+  for (const Section& s : sections) {
+    c.s_mm.push_back(s.s);
+    c.area_mm2.push_back(s.area);
+  }
+  return c;
+}
+
+namespace {
+
+void check_curve(const AreaCurve& c, const std::string& what) {
+  if (c.s_mm.size() != c.area_mm2.size())
+    throw InputError("plot_area_function: " + what + " has " + std::to_string(c.s_mm.size()) + " s values and " +
+                     std::to_string(c.area_mm2.size()) + " areas; expected the same number");
+  if (c.s_mm.empty()) throw InputError("plot_area_function: " + what + " is empty");
+  for (std::size_t i = 0; i < c.s_mm.size(); ++i)
+    if (!std::isfinite(c.s_mm[i]) || !std::isfinite(c.area_mm2[i]))
+      throw InputError("plot_area_function: " + what + " point " + std::to_string(i) + " is not finite");
+}
+
+// Tick step 1, 2 or 5 x 10^n giving about `target` intervals over `span`.
+double tick_step(double span, int target) {
+  const double raw = span / std::max(target, 1);
+  const double p = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0, 10.0})
+    if (m * p >= raw) return m * p;
+  return 10 * p;
+}
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", std::abs(v) < 1e-12 ? 0.0 : v);
+  return buf;
+}
+
+}  // namespace
+
+Image plot_area_function(const AreaCurve& measured, const AreaCurve* reference, const AreaPlotOptions& o) {
+  check_image_size(o.width, o.height, "plot_area_function");
+  check_curve(measured, "curve '" + measured.label + "'");
+  if (reference) check_curve(*reference, "reference '" + reference->label + "'");
+  const double yscale = o.area_in_cm2 ? 0.01 : 1.0;
+  double smin = *std::min_element(measured.s_mm.begin(), measured.s_mm.end());
+  double smax = *std::max_element(measured.s_mm.begin(), measured.s_mm.end());
+  double amax = *std::max_element(measured.area_mm2.begin(), measured.area_mm2.end()) * yscale;
+  if (reference) {
+    smin = std::min(smin, *std::min_element(reference->s_mm.begin(), reference->s_mm.end()));
+    smax = std::max(smax, *std::max_element(reference->s_mm.begin(), reference->s_mm.end()));
+    amax = std::max(amax, *std::max_element(reference->area_mm2.begin(), reference->area_mm2.end()) * yscale);
+  }
+  smin = std::min(smin, 0.0);
+  if (smax - smin < 1e-9) smax = smin + 1.0;
+  if (amax <= 0) amax = 1.0;
+  const double sstep = tick_step(smax - smin, 8), astep = tick_step(amax * 1.05, 6);
+  smin = std::floor(smin / sstep) * sstep;
+  smax = std::ceil(smax / sstep) * sstep;
+  const double atop = std::ceil(amax * 1.05 / astep) * astep;
+
+  const double font_px = std::clamp(o.height / 32.0, 9.0, 28.0);
+  const double left = 5.0 * font_px, right = 1.5 * font_px, top = 2.8 * font_px, bottom = 3.2 * font_px;
+  const double pw = o.width - left - right, ph = o.height - top - bottom;
+  if (pw < 10 || ph < 10)
+    throw InputError("plot_area_function: size " + std::to_string(o.width) + "x" + std::to_string(o.height) +
+                     " leaves no room for the plot; expected at least about 200x150");
+  auto X = [&](double s) { return left + (s - smin) / (smax - smin) * pw; };
+  auto Y = [&](double a) { return top + ph - a / atop * ph; };
+
+  cairo_surface_t* surf = detail::make_surface(o.width, o.height, nullptr, "plot_area_function");
+  cairo_t* cr = cairo_create(surf);
+  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, font_px);
+  // Grid and ticks.
+  cairo_set_line_width(cr, 1);
+  for (double s = smin; s <= smax + 1e-9 * sstep; s += sstep) {
+    cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
+    cairo_move_to(cr, std::round(X(s)) + 0.5, top);
+    cairo_line_to(cr, std::round(X(s)) + 0.5, top + ph);
+    cairo_stroke(cr);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_text_extents_t e;
+    const std::string t = num(s);
+    cairo_text_extents(cr, t.c_str(), &e);
+    cairo_move_to(cr, X(s) - e.x_advance / 2, top + ph + 1.3 * font_px);
+    cairo_show_text(cr, t.c_str());
+  }
+  for (double a = 0; a <= atop + 1e-9 * astep; a += astep) {
+    cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
+    cairo_move_to(cr, left, std::round(Y(a)) + 0.5);
+    cairo_line_to(cr, left + pw, std::round(Y(a)) + 0.5);
+    cairo_stroke(cr);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_text_extents_t e;
+    const std::string t = num(a);
+    cairo_text_extents(cr, t.c_str(), &e);
+    cairo_move_to(cr, left - e.x_advance - 0.4 * font_px, Y(a) + 0.35 * font_px);
+    cairo_show_text(cr, t.c_str());
+  }
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_rectangle(cr, left + 0.5, top + 0.5, pw, ph);
+  cairo_stroke(cr);
+  // Axis titles and title.
+  {
+    const std::string xl = "distance from the glottis s (mm)";
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, xl.c_str(), &e);
+    cairo_move_to(cr, left + pw / 2 - e.x_advance / 2, o.height - 0.6 * font_px);
+    cairo_show_text(cr, xl.c_str());
+    const std::string yl = o.area_in_cm2 ? "area (cm\u00b2)" : "area (mm\u00b2)";
+    cairo_text_extents(cr, yl.c_str(), &e);
+    cairo_save(cr);
+    cairo_move_to(cr, 1.2 * font_px, top + ph / 2 + e.x_advance / 2);
+    cairo_rotate(cr, -M_PI / 2);
+    cairo_show_text(cr, yl.c_str());
+    cairo_restore(cr);
+    cairo_set_font_size(cr, 1.2 * font_px);
+    cairo_move_to(cr, left, 1.8 * font_px);
+    cairo_show_text(cr, o.title.c_str());
+    cairo_set_font_size(cr, font_px);
+  }
+  auto curve = [&](const AreaCurve& c, Rgb col, bool dashed, bool dots) {
+    std::vector<std::size_t> idx(c.s_mm.size());
+    for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
+    std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return c.s_mm[a] < c.s_mm[b]; });
+    cairo_save(cr);
+    cairo_rectangle(cr, left, top, pw, ph);
+    cairo_clip(cr);
+    cairo_set_source_rgb(cr, col.r, col.g, col.b);
+    cairo_set_line_width(cr, std::max(1.5, font_px / 7));
+    if (dashed) {
+      const double d[2] = {font_px * 0.5, font_px * 0.3};
+      cairo_set_dash(cr, d, 2, 0);
+    }
+    for (std::size_t k = 0; k < idx.size(); ++k) {
+      const double x = X(c.s_mm[idx[k]]), y = Y(c.area_mm2[idx[k]] * yscale);
+      if (k == 0) cairo_move_to(cr, x, y);
+      else cairo_line_to(cr, x, y);
+    }
+    cairo_stroke(cr);
+    cairo_set_dash(cr, nullptr, 0, 0);
+    if (dots && idx.size() <= 200)
+      for (std::size_t i : idx) {
+        cairo_arc(cr, X(c.s_mm[i]), Y(c.area_mm2[i] * yscale), std::max(2.0, font_px / 6), 0, 2 * M_PI);
+        cairo_fill(cr);
+      }
+    cairo_restore(cr);
+  };
+  if (reference) curve(*reference, palette::reference, true, false);
+  curve(measured, palette::cavity, false, true);
+  // Legend, top right inside the plot.
+  {
+    double y = top + 1.4 * font_px;
+    const double x = left + pw - 14 * font_px;
+    auto entry = [&](const std::string& label, Rgb col, bool dashed) {
+      cairo_set_source_rgb(cr, col.r, col.g, col.b);
+      cairo_set_line_width(cr, std::max(1.5, font_px / 7));
+      if (dashed) {
+        const double d[2] = {font_px * 0.5, font_px * 0.3};
+        cairo_set_dash(cr, d, 2, 0);
+      }
+      cairo_move_to(cr, x, y - 0.35 * font_px);
+      cairo_line_to(cr, x + 2 * font_px, y - 0.35 * font_px);
+      cairo_stroke(cr);
+      cairo_set_dash(cr, nullptr, 0, 0);
+      cairo_set_source_rgb(cr, 0, 0, 0);
+      cairo_move_to(cr, x + 2.5 * font_px, y);
+      cairo_show_text(cr, label.c_str());
+      y += 1.4 * font_px;
+    };
+    entry(measured.label.empty() ? "measured" : measured.label, palette::cavity, false);
+    if (reference) entry(reference->label.empty() ? "reference" : reference->label, palette::reference, true);
+  }
+  cairo_destroy(cr);
+  Image img = detail::surface_to_image(surf);
+  cairo_surface_destroy(surf);
+  return img;
+}
+
+}  // namespace vtrecon
