@@ -5,10 +5,14 @@ add_library(vtrecon_cavity
   src/loft_tube.cpp
   src/loft_branching.cpp
   src/certify_surface.cpp
+  src/compare_surfaces.cpp
+  src/remesh_surface.cpp
   src/boundary_booleans.cpp
   src/boundary_common.cpp
   src/detect_boundary_gb.cpp
   src/detect_boundary_cf.cpp
+  src/detect_boundary_gc.cpp
+  src/detect_boundary_los.cpp
 )
 target_include_directories(vtrecon_cavity PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vtrecon_cavity PUBLIC vtrecon_mesh PRIVATE CGAL::CGAL TBB::tbb)

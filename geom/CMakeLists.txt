@@ -2,6 +2,7 @@
 add_library(vtrecon_geom
   src/plane.cpp
   src/embree_scene.cpp
+  src/slice_mesh.cpp
   src/polygon.cpp
 )
 target_include_directories(vtrecon_geom PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

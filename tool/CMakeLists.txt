@@ -2,6 +2,7 @@
 add_executable(vtrecon
   main.cpp
   cmd_check.cpp
+  cmd_compare.cpp
   cmd_acoustics.cpp
   progress.cpp
 )

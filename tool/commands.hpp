@@ -10,6 +10,7 @@ namespace vtrecon::tool {
 using Action = std::function<int()>;
 
 void register_check(CLI::App& app, Action& action);
+void register_compare(CLI::App& app, Action& action);
 void register_acoustics(CLI::App& app, Action& action);
 
 }  // namespace vtrecon::tool

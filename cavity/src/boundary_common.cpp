@@ -269,7 +269,8 @@ void simplify_ring(Ring2& ring, std::vector<int>& labels, double tolerance) {
       const double cross = d1.x() * d2.y() - d1.y() * d2.x();
       const bool straight =
           labels[ip] == labels[i] && cl > 0 && std::abs(cross) / cl <= tolerance && d1.dot(d2) > 0;
-      if (dup || straight) {
+      const bool spike = cl <= tolerance;  // p -> q -> p: a zero-width antenna left by snapping
+      if (dup || straight || spike) {
         drop[i] = 1;
         ++dropped;
       }

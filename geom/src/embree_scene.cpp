@@ -406,7 +406,9 @@ std::vector<EmbreeScene::TriangleRef> EmbreeScene::triangles_near_plane(const Ei
         const int* f = m.geoms[t.geometry].F.data() + 3 * static_cast<size_t>(t.primitive);
         double lo = std::numeric_limits<double>::infinity(), hi = -lo;
         for (int j = 0; j < 3; ++j) {
-          const double s = normal.dot(m.vertex(t.geometry, f[j])) - offset;
+          // Written out (not Eigen's dot) so slice_mesh.cpp can evaluate the very same expression, bit for bit.
+          const double* p = m.geoms[t.geometry].V.data() + 3 * static_cast<size_t>(f[j]);
+          const double s = normal.x() * p[0] + normal.y() * p[1] + normal.z() * p[2] - offset;
           lo = std::min(lo, s);
           hi = std::max(hi, s);
         }

@@ -145,7 +145,7 @@ MeshCheck check_mesh(const TriMesh& mesh, const CheckOptions& options) {
         }
       }
   }
-  r.closed = nf > 0 && r.boundary_edges == 0 && r.non_manifold_edges == 0;
+  r.closed = nf > 0 && r.boundary_edges == 0;
   r.manifold = r.non_manifold_edges == 0 && r.non_manifold_vertices == 0;
   r.oriented = r.inconsistent_edges == 0;
 

@@ -196,6 +196,7 @@ FemSurface extract_fem_surface(const FemMesh& fem) {
 
   FemSurface out;
   std::vector<int> tri;
+  std::vector<std::vector<int>> quads;
   for (auto& [key, entry] : faces) {
     if (entry.first != 1) continue;  // interior faces are shared by two cells
     Face& f = entry.second;
@@ -214,11 +215,29 @@ FemSurface extract_fem_surface(const FemMesh& fem) {
       tri.insert(tri.end(), f.nodes.begin(), f.nodes.end());
     } else {
       ++out.boundary_quads;
-      const auto& n = f.nodes;
-      const double d02 = (fem.nodes.row(n[0]) - fem.nodes.row(n[2])).squaredNorm();
-      const double d13 = (fem.nodes.row(n[1]) - fem.nodes.row(n[3])).squaredNorm();
-      if (d02 <= d13) tri.insert(tri.end(), {n[0], n[1], n[2], n[0], n[2], n[3]});
-      else tri.insert(tri.end(), {n[0], n[1], n[3], n[1], n[2], n[3]});
+      quads.push_back(f.nodes);
+    }
+  }
+  // Split quads along the shorter diagonal unless that edge exists already: where two boundary quads share three
+  // nodes (notches in hex models), the same diagonal in both would make a non-manifold edge.
+  std::set<std::pair<int, int>> edges;
+  auto edge = [](int a, int b) { return std::make_pair(std::min(a, b), std::max(a, b)); };
+  for (size_t i = 0; i < tri.size(); i += 3)
+    for (int k = 0; k < 3; ++k) edges.insert(edge(tri[i + k], tri[i + (k + 1) % 3]));
+  for (const auto& n : quads)
+    for (int k = 0; k < 4; ++k) edges.insert(edge(n[k], n[(k + 1) % 4]));
+  for (const auto& n : quads) {
+    const double d02 = (fem.nodes.row(n[0]) - fem.nodes.row(n[2])).squaredNorm();
+    const double d13 = (fem.nodes.row(n[1]) - fem.nodes.row(n[3])).squaredNorm();
+    bool use02 = d02 <= d13;
+    if (use02 && edges.count(edge(n[0], n[2])) && !edges.count(edge(n[1], n[3]))) use02 = false;
+    else if (!use02 && edges.count(edge(n[1], n[3])) && !edges.count(edge(n[0], n[2]))) use02 = true;
+    if (use02) {
+      tri.insert(tri.end(), {n[0], n[1], n[2], n[0], n[2], n[3]});
+      edges.insert(edge(n[0], n[2]));
+    } else {
+      tri.insert(tri.end(), {n[0], n[1], n[3], n[1], n[2], n[3]});
+      edges.insert(edge(n[1], n[3]));
     }
   }
 

@@ -9,6 +9,7 @@
 #include <CGAL/make_mesh_3.h>
 #include <CGAL/property_map.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
 #include <cmath>

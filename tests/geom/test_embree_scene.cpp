@@ -164,7 +164,8 @@ TEST(EmbreeScene, TrianglesNearPlaneEqualBruteForce) {
       for (int p = 0; p < shapes[g].num_faces(); ++p) {
         double lo = 1e300, hi = -1e300;
         for (int k = 0; k < 3; ++k) {
-          const double sd = n.dot(shapes[g].vertex(shapes[g].F[3 * p + k])) - d;
+          const Eigen::Vector3d v = shapes[g].vertex(shapes[g].F[3 * p + k]);
+          const double sd = n.x() * v.x() + n.y() * v.y() + n.z() * v.z() - d;
           lo = std::min(lo, sd);
           hi = std::max(hi, sd);
         }

@@ -101,7 +101,7 @@ Camera fit_camera(ViewPreset view, const Eigen::AlignedBox3d& bounds_in, const A
   if (!(aspect > 0) || !std::isfinite(aspect)) aspect = 1.0;
   margin = std::clamp(margin, 0.0, 0.9);
 
-  Eigen::Vector3d back, up = f.superior;  // back: from the target towards the eye
+  Eigen::Vector3d back = f.left, up = f.superior;  // back: from the target towards the eye
   switch (view) {
     case ViewPreset::lateral: back = f.left; break;
     case ViewPreset::frontal: back = f.anterior; break;

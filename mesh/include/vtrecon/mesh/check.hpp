@@ -29,7 +29,7 @@ struct MeshCheck {
   int non_manifold_edges = 0;          // edges used by more than two faces
   int non_manifold_vertices = 0;       // vertices whose faces form more than one fan (pinch points)
   int inconsistent_edges = 0;          // two-face edges traversed in the same direction by both faces
-  bool closed = false;                 // faces > 0, no boundary and no non-manifold edges
+  bool closed = false;                 // faces > 0 and no boundary edges (see manifold for the rest)
   bool manifold = false;               // no non-manifold edges or vertices
   bool oriented = false;               // no inconsistent edges (orientation consistent across every edge)
   bool outward = false;                // closed, oriented and enclosing a positive volume

@@ -1,0 +1,190 @@
+#include <vtrecon/cavity/detect_boundary_los.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include <vtrecon/error.hpp>
+
+#include "boundary_common.hpp"
+#include "boundary_gb_core.hpp"
+
+namespace vtrecon {
+
+Section detect_boundary_los(const EmbreeScene& scene, const Plane& plane, const Point2& view, const LosOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  detail::validate_point(view, "view point", "LoS");
+  if (!plane.origin.allFinite() || !plane.u.allFinite() || !plane.v.allFinite() || !plane.normal.allFinite())
+    throw InputError("LoS: the plane's origin and frame must be finite");
+  if (opt.rays < 8) throw InputError("LoS: rays must be at least 8, got " + std::to_string(opt.rays));
+  if (!(opt.max_distance > 0.0) || !std::isfinite(opt.max_distance))
+    throw InputError("LoS: max_distance must be a positive number of mm, got " + std::to_string(opt.max_distance));
+  if (!(opt.jump_abs > 0.0) || !(opt.jump_rel >= 0.0) || !(opt.max_bridge_angle_deg > 0.0))
+    throw InputError("LoS: jump_abs and max_bridge_angle_deg must be positive, jump_rel >= 0");
+
+  const int n = opt.rays;
+  Section sec;
+  sec.plane = plane;
+  sec.seed = view;
+  sec.diagnostics.method = "LoS";
+  sec.diagnostics.rays_cast = n;
+
+  const Eigen::Vector3d origin = plane.to_3d(view);
+  std::vector<Ray> rays(n);
+  std::vector<Point2> dir2(n);
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * std::numbers::pi * i / n;
+    dir2[i] = Point2(std::cos(a), std::sin(a));
+    rays[i].origin = origin;
+    rays[i].direction = dir2[i].x() * plane.u + dir2[i].y() * plane.v;
+    rays[i].t_near = 0.0;
+    rays[i].t_far = opt.max_distance;
+  }
+  std::vector<RayHit> hits(n);
+  scene.intersect(rays, hits);
+
+  std::vector<double> t(n);
+  std::vector<char> bad(n, 0);
+  std::vector<int> geom(n, -1);
+  int back_same = 0, hit_count = 0, first_geom = -1;
+  bool one_geom = true;
+  for (int i = 0; i < n; ++i) {
+    bad[i] = !hits[i].hit() || !(hits[i].t <= opt.max_distance);
+    t[i] = bad[i] ? std::numeric_limits<double>::infinity() : hits[i].t;
+    geom[i] = hits[i].geometry;
+    if (!bad[i]) {
+      ++hit_count;
+      if (first_geom < 0) first_geom = geom[i];
+      one_geom = one_geom && geom[i] == first_geom;
+      if (hits[i].normal.dot(rays[i].direction) > 0) ++back_same;
+    }
+  }
+  if (hit_count == n && one_geom && back_same >= 0.9 * n)
+    throw RunError("LoS: the view point " + detail::point_text(view) + " lies inside articulator " +
+                   std::to_string(first_geom) + " (every ray hits its inner side); seed the plane from the previous " +
+                   "section's centroid or the midline");
+
+  auto finish = [&]() {
+    update_measures(sec);
+    sec.diagnostics.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return sec;
+  };
+  if (hit_count == 0) {
+    sec.diagnostics.leaked = true;
+    sec.diagnostics.leak_point = view + opt.max_distance * dir2[0];
+    sec.diagnostics.message = "LoS: no ray hits an articulator within max_distance = " +
+                              std::to_string(opt.max_distance) + " mm: the plane cuts no articulator around the view point";
+    return finish();
+  }
+
+  // Far side seen through a gap: maximal jump-free runs of good rays that lie farther than their neighbours on
+  // both sides (a neighbour may also be an escaped run). Repeated until stable, for gaps seen through gaps.
+  auto thr = [&](double a, double b) { return std::max(opt.jump_abs, opt.jump_rel * std::min(a, b)); };
+  for (int pass = 0; pass < 16; ++pass) {
+    // Runs start where the previous ray is bad or a jump lies between them.
+    std::vector<int> starts;
+    for (int i = 0; i < n; ++i) {
+      const int p = (i + n - 1) % n;
+      if (bad[i]) continue;
+      if (bad[p] || std::abs(t[i] - t[p]) > thr(t[i], t[p])) starts.push_back(i);
+    }
+    if (starts.empty()) break;  // one closed jump-free run
+    bool changed = false;
+    for (int s : starts) {
+      int e = s;  // last ray of the run
+      while (true) {
+        const int nx = (e + 1) % n;
+        if (bad[nx] || std::abs(t[nx] - t[e]) > thr(t[nx], t[e]) || nx == s) break;
+        e = nx;
+      }
+      const int before = (s + n - 1) % n, after = (e + 1) % n;
+      const bool left_far = !bad[before] && t[s] > t[before] + thr(t[s], t[before]);
+      const bool right_far = !bad[after] && t[e] > t[after] + thr(t[e], t[after]);
+      const bool left_ok = bad[before] || left_far, right_ok = bad[after] || right_far;
+      if ((left_far || right_far) && left_ok && right_ok) {
+        for (int k = s;; k = (k + 1) % n) {
+          bad[k] = 1;
+          if (k == e) break;
+        }
+        changed = true;
+      }
+    }
+    if (!changed) break;
+  }
+
+  // Bridge every run of bad rays from the good rays on either side.
+  std::vector<Point2> pts(n);
+  std::vector<char> bridged(n, 0);
+  for (int i = 0; i < n; ++i)
+    if (!bad[i]) pts[i] = view + t[i] * dir2[i];
+  int good0 = -1;
+  for (int i = 0; i < n; ++i)
+    if (!bad[i]) {
+      good0 = i;
+      break;
+    }
+  if (good0 < 0) {
+    sec.diagnostics.leaked = true;
+    sec.diagnostics.leak_point = view + opt.max_distance * dir2[0];
+    sec.diagnostics.message = "LoS: every ray escaped (no jump-free boundary around the view point)";
+    return finish();
+  }
+  const double dtheta = 360.0 / n;
+  for (int k = 1; k <= n; ++k) {
+    const int i = (good0 + k) % n;
+    if (!bad[i]) continue;
+    const int a = (i + n - 1) % n;  // good
+    int b = i;
+    int len = 0;
+    while (bad[b]) {
+      b = (b + 1) % n;
+      ++len;
+    }
+    const Point2 A = pts[a], B = pts[b];
+    const Point2 mid = 0.5 * (A + B);
+    if (len * dtheta > opt.max_bridge_angle_deg) {
+      sec.diagnostics.leaked = true;
+      sec.diagnostics.leak_point = view + opt.max_distance * dir2[(i + len / 2) % n];
+      sec.diagnostics.message = "LoS: " + std::to_string(len) + " consecutive rays (" +
+                                std::to_string(len * dtheta) + " deg) escape between " + detail::point_text(A) +
+                                " and " + detail::point_text(B) + ": more than max_bridge_angle_deg = " +
+                                std::to_string(opt.max_bridge_angle_deg) + ", the region is not closed";
+      sec.polygons.clear();
+      return finish();
+    }
+    for (int m = 0, r = i; m < len; ++m, r = (r + 1) % n) {
+      // view + s d = A + u (B - A)
+      const Point2 d = dir2[r], e = B - A, w = A - view;
+      const double den = d.x() * e.y() - d.y() * e.x();
+      double s = std::numeric_limits<double>::quiet_NaN();
+      if (std::abs(den) > 1e-15) s = (w.x() * e.y() - w.y() * e.x()) / den;
+      pts[r] = (s > 0) ? Point2(view + s * d) : mid;
+      bridged[r] = 1;
+    }
+    sec.diagnostics.rays_bridged += len;
+    k += len - 1;
+  }
+
+  SectionPolygon poly;
+  poly.shape.outer = pts;
+  poly.shape.outer_labels.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    poly.shape.outer_labels[i] = (bridged[i] || bridged[j]) ? kBridgeEdge : geom[i];
+  }
+  detail::simplify_ring(poly.shape.outer, poly.shape.outer_labels, 1e-9);
+  if (signed_area(poly.shape.outer) < 0) {
+    // The view point is outside its own boundary (it sits in a concavity seen from behind): report, do not return.
+    sec.diagnostics.leaked = true;
+    sec.diagnostics.leak_point = view;
+    sec.diagnostics.message = "LoS: the hit points do not wind around the view point; it is not inside the region";
+    return finish();
+  }
+  sec.polygons.push_back(std::move(poly));
+  update_measures(sec);
+  sec.diagnostics.bridges = detail::bridges_from_labels(sec.polygons);
+  return finish();
+}
+
+}  // namespace vtrecon
