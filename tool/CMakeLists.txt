@@ -4,6 +4,9 @@ add_executable(vtrecon
   cmd_check.cpp
   cmd_compare.cpp
   cmd_acoustics.cpp
+  cmd_quality.cpp
+  cmd_volume.cpp
+  cmd_phantom.cpp
   progress.cpp
 )
 target_compile_definitions(vtrecon PRIVATE VTRECON_VERSION="${PROJECT_VERSION}")

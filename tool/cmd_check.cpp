@@ -105,18 +105,18 @@ int run_check(const CheckArgs& a) {
     const std::string ext = lower_ext(p);
     if (ext == ".json") {
       Scene s = load_scene(p);
-      spdlog::info("{}: scene with {} articulators", f, s.articulators.size());
+      spdlog::debug("{}: scene with {} articulators", f, s.articulators.size());
       for (Articulator& art : s.articulators)
         items.push_back({f, "scene", art.name, role_name(art.role), art.file.string(), std::move(art.mesh)});
     } else if (ext == ".node" || ext == ".elem" || ext == ".ele") {
       fs::path node = p;
       node.replace_extension(".node");
       TriMesh m = load_fem_surface(node, lo);
-      spdlog::info("{}: FEM outer surface with {} vertices, {} faces", f, m.num_vertices(), m.num_faces());
+      spdlog::debug("{}: FEM outer surface with {} vertices, {} faces", f, m.num_vertices(), m.num_faces());
       items.push_back({f, "fem", node.stem().string(), "", node.string(), std::move(m)});
     } else {
       TriMesh m = load_mesh(p, lo);
-      spdlog::info("{}: {} vertices, {} faces", f, m.num_vertices(), m.num_faces());
+      spdlog::debug("{}: {} vertices, {} faces", f, m.num_vertices(), m.num_faces());
       items.push_back({f, "mesh", m.name, "", f, std::move(m)});
     }
   }
@@ -168,7 +168,7 @@ int run_check(const CheckArgs& a) {
       fs::remove(tmp, ec);
       throw RunError(a.output + ": cannot rename the report into place");
     }
-    spdlog::info("report written to {}", a.output);
+    spdlog::debug("report written to {}", a.output);
   }
   if (a.json) std::cout << report.dump(2) << std::endl;
   else print_table(rows);

@@ -10,7 +10,10 @@ namespace vtrecon::tool {
 using Action = std::function<int()>;
 
 void register_check(CLI::App& app, Action& action);
+void register_phantom(CLI::App& app, Action& action);
 void register_compare(CLI::App& app, Action& action);
 void register_acoustics(CLI::App& app, Action& action);
+void register_quality(CLI::App& app, Action& action);
+void register_volume(CLI::App& app, Action& action);
 
 }  // namespace vtrecon::tool

@@ -28,8 +28,11 @@ int main(int argc, char** argv) {
 
   vtrecon::tool::Action action;
   vtrecon::tool::register_check(app, action);
+  vtrecon::tool::register_phantom(app, action);
   vtrecon::tool::register_compare(app, action);
   vtrecon::tool::register_acoustics(app, action);
+  vtrecon::tool::register_quality(app, action);
+  vtrecon::tool::register_volume(app, action);
 
   // Logs go to stderr so that --json reports on stdout stay machine-readable.
   auto logger = spdlog::stderr_color_mt("vtrecon");

@@ -234,7 +234,8 @@ Section detect_boundary_cf(const PlaneSlice& slice, const Point2& seed, const Cf
     bool near_region = false;
     for (const GapBridge& r : on_region) {
       const Point2 q = detail::closest_on_segment(r.a, r.b, m);
-      if ((q - m).norm() <= opt.max_gap + 2.0 * opt.bridge_half_width) near_region = true;
+      // The region's bridge edge is a side of this bridge's quad: half a quad width from its centre line.
+      if ((q - m).norm() <= 2.0 * opt.bridge_half_width + 1e-9) near_region = true;
     }
     if (!near_region) continue;
     bool dup = false;

@@ -372,14 +372,56 @@ Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const Gc
         on[i] = nn.segment;
       }
     }
-    std::vector<int>& l = labels[k];
-    l.resize(r.size());
+    std::vector<int> l(r.size());
     for (size_t i = 0; i < r.size(); ++i) {
       const size_t j = (i + 1) % r.size();
       l[i] = (on[i] >= 0 && on[j] >= 0 && along_boundary(on[i], on[j], r[i], r[j])) ? segs[on[i]].articulator
                                                                                      : kBridgeEdge;
     }
-    detail::simplify_ring(r, l, 1e-7);
+    // Shortest bridges: the contour leaves one wall at P and meets the other at Q somewhere on the rounded union
+    // border; the gap is really spanned by the shortest segment from the end of one wall to the other wall. Replace
+    // P -> Q by P -> Q' -> Q (Q' on P's chain nearest to Q) or P -> P' -> Q (P' on Q's chain nearest to P), twice so
+    // both ends can move.
+    struct Pt {
+      Point2 p;
+      int seg;
+    };
+    Ring2 r2;
+    std::vector<int> l2;
+    for (size_t i = 0; i < r.size(); ++i) {
+      const size_t j = (i + 1) % r.size();
+      std::vector<Pt> pts{{r[i], on[i]}, {r[j], on[j]}};
+      std::vector<int> lab{l[i]};
+      for (int pass = 0; pass < 2 && on[i] >= 0 && on[j] >= 0; ++pass) {
+        const auto bk = std::find(lab.begin(), lab.end(), kBridgeEdge);
+        if (bk == lab.end()) break;
+        const size_t b = bk - lab.begin();
+        const Pt P = pts[b], Q = pts[b + 1];
+        const double w = (Q.p - P.p).norm();
+        const int cp = segs[P.seg].chain, cq = segs[Q.seg].chain;
+        const auto qa = grid.nearest(Q.p, w, [&](const Segment2& sg) { return sg.chain == cp; });
+        const auto pb = grid.nearest(P.p, w, [&](const Segment2& sg) { return sg.chain == cq; });
+        const bool ok_a = qa.segment >= 0 && qa.distance < w - 1e-9 && along_boundary(P.seg, qa.segment, P.p, qa.point);
+        const bool ok_b = pb.segment >= 0 && pb.distance < w - 1e-9 && along_boundary(pb.segment, Q.seg, pb.point, Q.p);
+        if (ok_a && (!ok_b || qa.distance <= pb.distance)) {
+          pts.insert(pts.begin() + b + 1, {qa.point, qa.segment});
+          lab[b] = segs[P.seg].articulator;
+          lab.insert(lab.begin() + b + 1, kBridgeEdge);
+        } else if (ok_b) {
+          pts.insert(pts.begin() + b + 1, {pb.point, pb.segment});
+          lab.insert(lab.begin() + b + 1, segs[Q.seg].articulator);
+        } else {
+          break;
+        }
+      }
+      for (size_t m = 0; m + 1 < pts.size(); ++m) {
+        r2.push_back(pts[m].p);
+        l2.push_back(lab[m]);
+      }
+    }
+    r.swap(r2);
+    labels[k] = std::move(l2);
+    detail::simplify_ring(r, labels[k], 1e-7);
   }
   sec.polygons = detail::assemble_polygons(std::move(rings), std::move(labels));
   update_measures(sec);

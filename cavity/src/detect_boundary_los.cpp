@@ -1,5 +1,6 @@
 #include <vtrecon/cavity/detect_boundary_los.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -47,23 +48,24 @@ Section detect_boundary_los(const EmbreeScene& scene, const Plane& plane, const 
   std::vector<double> t(n);
   std::vector<char> bad(n, 0);
   std::vector<int> geom(n, -1);
-  int back_same = 0, hit_count = 0, first_geom = -1;
-  bool one_geom = true;
+  int hit_count = 0;
+  std::vector<int> back(std::max(scene.num_geometries(), 1), 0);  // rays hitting each geometry's inner side
   for (int i = 0; i < n; ++i) {
     bad[i] = !hits[i].hit() || !(hits[i].t <= opt.max_distance);
     t[i] = bad[i] ? std::numeric_limits<double>::infinity() : hits[i].t;
     geom[i] = hits[i].geometry;
     if (!bad[i]) {
       ++hit_count;
-      if (first_geom < 0) first_geom = geom[i];
-      one_geom = one_geom && geom[i] == first_geom;
-      if (hits[i].normal.dot(rays[i].direction) > 0) ++back_same;
+      if (hits[i].normal.dot(rays[i].direction) > 0 && geom[i] < static_cast<int>(back.size())) ++back[geom[i]];
     }
   }
-  if (hit_count == n && one_geom && back_same >= 0.9 * n)
+  // Outward-oriented meshes: rays leaving an articulator hit its triangles from behind.
+  const auto inside = std::max_element(back.begin(), back.end());
+  if (*inside >= 0.9 * n)
     throw RunError("LoS: the view point " + detail::point_text(view) + " lies inside articulator " +
-                   std::to_string(first_geom) + " (every ray hits its inner side); seed the plane from the previous " +
-                   "section's centroid or the midline");
+                   std::to_string(inside - back.begin()) + " (" + std::to_string(*inside) + " of " +
+                   std::to_string(n) + " rays hit its inner side); seed the plane from the previous section's " +
+                   "centroid or the midline");
 
   auto finish = [&]() {
     update_measures(sec);

@@ -78,11 +78,12 @@ std::vector<std::array<int, 3>> triangulate_rings(const std::vector<Ring2>& ring
       const int n = static_cast<int>(r.size());
       handles.clear();
       for (int i = 0; i < n; ++i) {
+        const size_t before = cdt.number_of_vertices();
         CDT::Vertex_handle v = cdt.insert(Epick::Point_2(r[i].x(), r[i].y()));
-        if (v->info() != 0)
+        if (cdt.number_of_vertices() == before)
           throw InputError(context + ": contour vertex " + std::to_string(i) +
                            " coincides with another contour vertex (rings touch); expected disjoint simple rings");
-        v->info() = offset + i + 1;  // 0 = unset; stored one-based
+        v->info() = offset + i + 1;  // stored one-based
         handles.push_back(v);
       }
       for (int i = 0; i < n; ++i) cdt.insert_constraint(handles[i], handles[(i + 1) % n]);

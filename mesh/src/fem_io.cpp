@@ -1,5 +1,6 @@
 #include <vtrecon/mesh/fem_io.hpp>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <fstream>

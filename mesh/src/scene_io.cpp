@@ -1,5 +1,7 @@
 #include <vtrecon/mesh/scene_io.hpp>
 
+#include <Eigen/Geometry>
+#include <Eigen/LU>
 #include <cmath>
 #include <fstream>
 #include <map>

@@ -2,6 +2,8 @@
 // exact volumes are known, remeshing, certification and surface comparison.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 #include <numbers>
 #include <set>
@@ -50,6 +52,19 @@ Section section_at(double z, std::vector<SectionPolygon> polys) {
   return s;
 }
 
+TubeLoftOptions tube_opts(int samples, bool certify = true) {
+  TubeLoftOptions o;
+  o.samples = samples;
+  o.certify = certify;
+  return o;
+}
+
+RemeshOptions remesh_opts(double target) {
+  RemeshOptions o;
+  o.target_edge_mm = target;
+  return o;
+}
+
 double volume(const TriMesh& m) {
   double v = 0;
   for (int f = 0; f < m.num_faces(); ++f) {
@@ -83,7 +98,7 @@ std::vector<Section> cylinder_sections(double r, double length, int planes, int 
 
 TEST(LoftTube, TwoCirclesGiveACylinderOfExactVolume) {
   const std::vector<Section> s = cylinder_sections(10.0, 50.0, 2);
-  const TubeLoftResult r = loft_tube(s, {.samples = 128});
+  const TubeLoftResult r = loft_tube(s, tube_opts(128));
   expect_certified(r.mesh);
   const double exact = kPi * 100.0 * 50.0;
   EXPECT_NEAR(volume(r.mesh), exact, 0.005 * exact);
@@ -108,7 +123,7 @@ TEST(LoftTube, EdgeLabelsBecomeWallAndBridgeLabels) {
   std::vector<Section> s = cylinder_sections(10.0, 20.0, 3, 64);
   for (Section& sec : s)
     for (int k = 0; k < 64; ++k) sec.polygons[0].shape.outer_labels[k] = k < 32 ? 3 : kBridgeEdge;
-  const TubeLoftResult r = loft_tube(s, {.samples = 64});
+  const TubeLoftResult r = loft_tube(s, tube_opts(64));
   expect_certified(r.mesh);
   const int wall3 = count_label(r.mesh, surface_label::wall(3)), bridge = count_label(r.mesh, surface_label::bridge);
   EXPECT_EQ(wall3 + bridge, 2 * 2 * 64);
@@ -118,7 +133,9 @@ TEST(LoftTube, EdgeLabelsBecomeWallAndBridgeLabels) {
     const int l = r.mesh.labels[f];
     if (l != surface_label::wall(3) && l != surface_label::bridge) continue;
     const double y = (r.mesh.V(r.mesh.F(f, 0), 1) + r.mesh.V(r.mesh.F(f, 1), 1) + r.mesh.V(r.mesh.F(f, 2), 1)) / 3;
-    if (std::abs(y) > 1.5) EXPECT_EQ(l == surface_label::wall(3), y > 0) << "face " << f << " y " << y;
+    if (std::abs(y) > 1.5) {
+      EXPECT_EQ(l == surface_label::wall(3), y > 0) << "face " << f << " y " << y;
+    }
   }
 }
 
@@ -186,7 +203,7 @@ TEST(LoftTube, RejectsBadInput) {
   std::swap(s[0], s[1]);  // not ordered along the normals
   EXPECT_THROW(loft_tube(s), InputError);
   s = cylinder_sections(5, 10, 3);
-  EXPECT_THROW(loft_tube(s, {.samples = 4}), InputError);
+  EXPECT_THROW(loft_tube(s, tube_opts(4)), InputError);
 }
 
 TEST(LoftBranching, TwoCirclesGiveACylinderOfExactVolume) {
@@ -318,7 +335,7 @@ TEST(LoftBranching, HoleThatOpensAndPolygonAppearing) {
 }
 
 TEST(Certify, OpenSurfaceIsRefusedWithTheReport) {
-  TubeLoftResult r = loft_tube(cylinder_sections(5, 10, 3, 64), {.samples = 32});
+  TubeLoftResult r = loft_tube(cylinder_sections(5, 10, 3, 64), tube_opts(32));
   TriMesh open = r.mesh;
   open.F.conservativeResize(open.F.rows() - 1, 3);
   open.labels.conservativeResize(open.F.rows());
@@ -336,8 +353,8 @@ TEST(Certify, OpenSurfaceIsRefusedWithTheReport) {
 }
 
 TEST(Remesh, KeepsLabelsCapsAndCertification) {
-  const TubeLoftResult r = loft_tube(cylinder_sections(10.0, 40.0, 11, 200), {.samples = 96});
-  const RemeshResult m = remesh_surface(r.mesh, {.target_edge_mm = 1.5});
+  const TubeLoftResult r = loft_tube(cylinder_sections(10.0, 40.0, 11, 200), tube_opts(96));
+  const RemeshResult m = remesh_surface(r.mesh, remesh_opts(1.5));
   expect_certified(m.mesh);
   std::set<int> before(r.mesh.labels.begin(), r.mesh.labels.end()), after(m.mesh.labels.begin(), m.mesh.labels.end());
   EXPECT_EQ(before, after);
@@ -354,8 +371,8 @@ TEST(Remesh, KeepsLabelsCapsAndCertification) {
 }
 
 TEST(Compare, ConcentricCylindersDifferByTheRadiusStep) {
-  const TubeLoftResult a = loft_tube(cylinder_sections(10.0, 30.0, 7), {.samples = 256, .certify = false});
-  const TubeLoftResult b = loft_tube(cylinder_sections(10.5, 30.0, 7), {.samples = 256, .certify = false});
+  const TubeLoftResult a = loft_tube(cylinder_sections(10.0, 30.0, 7), tube_opts(256, false));
+  const TubeLoftResult b = loft_tube(cylinder_sections(10.5, 30.0, 7), tube_opts(256, false));
   const SurfaceComparison same = compare_surfaces(a.mesh, a.mesh);
   EXPECT_LT(same.max, 1e-6);
   const SurfaceComparison c = compare_surfaces(a.mesh, b.mesh);

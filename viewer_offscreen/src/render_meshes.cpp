@@ -5,6 +5,7 @@
 #include <GL/gl.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -298,10 +299,13 @@ RenderResult OffscreenRenderer::render(const RenderInput& input, const Camera& c
   // Transparent triangles (meshes and planes), far to near, blended, not writing depth.
   for (const PlaneDraw& p : input.planes) {
     const auto c = plane_corners(p);
-    const Eigen::Vector3d n = view.dir_to_eye(p.plane.normal).normalized();
+    // The normal from the winding, so GL's two-sided lighting agrees with it whatever the plane's handedness.
+    std::array<Eigen::Vector3d, 4> ce;
+    for (int i = 0; i < 4; ++i) ce[i] = view.to_eye(c[i]);
+    const Eigen::Vector3d n = (ce[1] - ce[0]).cross(ce[2] - ce[0]).normalized();
     const int tri[6] = {0, 1, 2, 0, 2, 3};
     for (int i : tri) {
-      const Eigen::Vector3d e = view.to_eye(c[i]);
+      const Eigen::Vector3d& e = ce[i];
       transparent.push_back({{float(e.x()), float(e.y()), float(e.z())},
                              {float(n.x()), float(n.y()), float(n.z())},
                              {float(p.color.r), float(p.color.g), float(p.color.b), float(p.opacity)}});

@@ -1,0 +1,4 @@
+# Tool-level tests: run the built vtrecon binary (VTRECON_TOOL) and assert exit codes, messages and outputs.
+vtrecon_add_test(test_tool
+  SOURCES test_tool_check.cpp
+  LIBS vtrecon_mesh nlohmann_json::nlohmann_json)

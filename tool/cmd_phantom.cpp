@@ -1,0 +1,175 @@
+// vtrecon phantom: writes a phantom scene with a known cavity (see docs/phantom.md).
+#include <spdlog/spdlog.h>
+
+#include <Eigen/Geometry>
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "commands.hpp"
+#include "progress.hpp"
+#include <vtrecon/biomech/make_phantom.hpp>
+#include <vtrecon/error.hpp>
+
+namespace vtrecon::tool {
+
+namespace {
+
+struct PhantomArgs {
+  std::string out, vowel, areafunction, from, to, branches = "none", units = "mm", rotate, translate;
+  std::vector<std::string> seams;
+  int frames = 0;
+  double gap = 0, overlap = 0, tissue = 10, bend_radius = 0, resolution = 1, noise = 0;
+  unsigned seed = 1;
+  bool list_seams = false;
+};
+
+// A preset name or a CSV path.
+AreaFunction shape_from(const std::string& s, const char* option) {
+  if (s.find('/') != std::string::npos || s.find(".csv") != std::string::npos) return load_area_function_csv(s);
+  try {
+    return area_function_preset(s);
+  } catch (const InputError& e) {
+    throw InputError(std::string(option) + ": " + e.what());
+  }
+}
+
+Eigen::Vector3d parse_triple(const std::string& text, const char* option) {
+  std::stringstream ss(text);
+  std::string item;
+  std::vector<double> v;
+  while (std::getline(ss, item, ',')) {
+    try {
+      size_t used = 0;
+      v.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw InputError(std::string(option) + ": expected three comma-separated numbers, found \"" + text + "\"");
+    }
+  }
+  if (v.size() != 3) throw InputError(std::string(option) + ": expected three comma-separated numbers, found \"" + text + "\"");
+  return {v[0], v[1], v[2]};
+}
+
+int run_phantom(const PhantomArgs& a) {
+  if (a.list_seams) {
+    for (const auto& [name, kind] : phantom_seam_names()) std::cout << name << "  (default: " << kind << ")\n";
+    return 0;
+  }
+  if (a.out.empty()) throw InputError("phantom: --out DIR is required");
+  PhantomOptions o;
+  o.gap_mm = a.gap;
+  o.overlap_mm = a.overlap;
+  o.tissue_mm = a.tissue;
+  o.bend_radius_mm = a.bend_radius;
+  o.resolution = a.resolution;
+  o.noise_mm = a.noise;
+  o.seed = a.seed;
+  if (a.branches == "all") o.branches = phantom_branch_names();
+  else if (a.branches != "none" && !a.branches.empty()) {
+    std::stringstream ss(a.branches);
+    std::string b;
+    while (std::getline(ss, b, ',')) o.branches.push_back(b);
+  }
+  for (const auto& s : a.seams) {
+    const auto eq = s.find('='), colon = s.find(':');
+    if (eq == std::string::npos || colon == std::string::npos || colon < eq)
+      throw InputError("phantom: --seam expects NAME=gap:MM or NAME=overlap:MM, found \"" + s + "\"");
+    SeamSetting st;
+    st.seam = s.substr(0, eq);
+    st.kind = s.substr(eq + 1, colon - eq - 1);
+    try {
+      size_t used = 0;
+      const std::string num = s.substr(colon + 1);
+      st.value_mm = std::stod(num, &used);
+      if (used != num.size()) throw std::invalid_argument(num);
+    } catch (const std::exception&) {
+      throw InputError("phantom: --seam " + s + ": the value is not a number");
+    }
+    o.seams.push_back(st);
+  }
+  Units units = Units::mm;
+  if (a.units == "cm") units = Units::cm;
+  else if (a.units == "m") units = Units::m;
+  Eigen::Matrix4d M = Eigen::Matrix4d::Identity();
+  if (!a.rotate.empty()) {
+    const Eigen::Vector3d r = parse_triple(a.rotate, "--rotate") * (3.14159265358979323846 / 180.0);
+    M.topLeftCorner<3, 3>() = (Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX())).toRotationMatrix();
+  }
+  if (!a.translate.empty()) M.topRightCorner<3, 1>() = parse_triple(a.translate, "--translate");
+  o.placement = M;
+
+  const bool sequence = !a.from.empty() || !a.to.empty() || a.frames > 0;
+  if (sequence) {
+    if (a.from.empty() || a.to.empty() || a.frames < 2)
+      throw InputError("phantom: a sequence needs --from SHAPE --to SHAPE --frames N (N >= 2)");
+    if (!a.vowel.empty() || !a.areafunction.empty())
+      throw InputError("phantom: --vowel/--areafunction cannot be combined with --from/--to");
+    const AreaFunction from = shape_from(a.from, "--from"), to = shape_from(a.to, "--to");
+    if (!o.branches.empty())
+      spdlog::warn("phantom: side branches are cut with booleans, so articulator connectivity varies across frames");
+    ProgressBar bar("phantom sequence");
+    const auto t0 = std::chrono::steady_clock::now();
+    make_phantom_sequence(o, from, to, a.frames, [&](int k, const PhantomResult& r) {
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%03d", k);
+      write_phantom(r, o, std::filesystem::path(a.out) / name, units);
+      bar.update(static_cast<double>(k + 1) / a.frames);
+      spdlog::debug("frame {}: cavity volume {:.1f} mm^3", k, r.cavity_volume_mesh_mm3);
+    });
+    bar.finish();
+    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::cout << "wrote " << a.frames << " frames (" << a.from << " -> " << a.to << ") to " << a.out << " in " << sec
+              << " s\n";
+    return 0;
+  }
+  if (!a.vowel.empty() && !a.areafunction.empty())
+    throw InputError("phantom: give either --vowel or --areafunction, not both");
+  o.area_function = !a.areafunction.empty() ? load_area_function_csv(a.areafunction)
+                                            : area_function_preset(a.vowel.empty() ? "a" : a.vowel);
+  ProgressBar bar("phantom");
+  PhantomResult r = make_phantom(o, [&](double f) { bar.update(f); });
+  write_phantom(r, o, a.out, units);
+  bar.finish();
+  std::cout << "phantom " << r.area_function.name << ": " << r.scene.articulators.size() << " articulators, "
+            << r.branches.size() << " side branches, length " << r.midline.length() << " mm\n";
+  for (const auto& art : r.scene.articulators)
+    std::cout << "  " << art.name << ": " << art.mesh.num_faces() << " triangles\n";
+  std::cout << "  cavity: " << r.cavity.num_faces() << " triangles, volume " << r.cavity_volume_mesh_mm3
+            << " mm^3 (expected " << r.cavity_volume_expected_mm3 << ")\n";
+  std::cout << "generated in " << r.seconds << " s; wrote " << (std::filesystem::path(a.out) / "scene.json").string()
+            << "\n";
+  return 0;
+}
+
+}  // namespace
+
+void register_phantom(CLI::App& app, Action& action) {
+  auto a = std::make_shared<PhantomArgs>();
+  CLI::App* c = app.add_subcommand("phantom", "Write a phantom scene with a known ground-truth cavity");
+  c->add_option("--out", a->out, "Output folder (scene.json, one PLY per articulator, ground truth)");
+  c->add_option("--vowel", a->vowel, "Bundled area function: a, i or u (default a)");
+  c->add_option("--areafunction", a->areafunction, "Area-function CSV (x_cm_from_glottis,area_cm2)");
+  c->add_option("--from", a->from, "Sequence: first shape (preset name or CSV)");
+  c->add_option("--to", a->to, "Sequence: last shape (preset name or CSV)");
+  c->add_option("--frames", a->frames, "Sequence: number of frames (>= 2), written to OUT/frame_NNN/");
+  c->add_option("--branches", a->branches, "Side branches: none, all, or a list of piriform,vallecula,sublingual,interdental");
+  c->add_option("--gap", a->gap, "Slit width (mm) at every seam of kind gap");
+  c->add_option("--overlap", a->overlap, "Penetration depth (mm) at every seam of kind overlap");
+  c->add_option("--seam", a->seams, "Per-seam defect NAME=gap:MM or NAME=overlap:MM (repeatable; see --list-seams)");
+  c->add_flag("--list-seams", a->list_seams, "List the seams and their default kinds, then exit");
+  c->add_option("--tissue", a->tissue, "Tissue thickness around the cavity, mm (8..30)");
+  c->add_option("--bend-radius", a->bend_radius, "Radius of the pharynx-mouth bend, mm (0 = automatic)");
+  c->add_option("--resolution", a->resolution, "Sampling density factor of every mesh (0.25..8)");
+  c->add_option("--noise", a->noise, "Surface noise on non-wall vertices, mm (0..0.3)");
+  c->add_option("--seed", a->seed, "Seed of the noise");
+  c->add_option("--rotate", a->rotate, "Global rotation rx,ry,rz in degrees (applied x, then y, then z)");
+  c->add_option("--translate", a->translate, "Global translation x,y,z in mm");
+  c->add_option("--units", a->units, "Units of the written meshes")->check(CLI::IsMember({"mm", "cm", "m"}));
+  c->callback([&action, a]() { action = [a]() { return run_phantom(*a); }; });
+}
+
+}  // namespace vtrecon::tool
