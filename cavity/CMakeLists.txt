@@ -1,6 +1,8 @@
 # cavity: slicing grids, cross-sections, boundary detection (GB, CF, LoS, GC), lofting, reconstruction driver.
 add_library(vtrecon_cavity
   src/section.cpp
+  src/slicing_grid.cpp
+  src/estimate_midline.cpp
   src/loft_cgal2d.cpp
   src/loft_tube.cpp
   src/loft_branching.cpp

@@ -7,6 +7,7 @@ add_executable(vtrecon
   cmd_quality.cpp
   cmd_volume.cpp
   cmd_phantom.cpp
+  cmd_render.cpp
   progress.cpp
 )
 target_compile_definitions(vtrecon PRIVATE VTRECON_VERSION="${PROJECT_VERSION}")

@@ -15,5 +15,6 @@ void register_compare(CLI::App& app, Action& action);
 void register_acoustics(CLI::App& app, Action& action);
 void register_quality(CLI::App& app, Action& action);
 void register_volume(CLI::App& app, Action& action);
+void register_render(CLI::App& app, Action& action);
 
 }  // namespace vtrecon::tool

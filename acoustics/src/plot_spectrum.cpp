@@ -41,7 +41,9 @@ void plot_spectrum_png(const TransferFunction& tf, FormantQuantity quantity, con
   std::vector<double> db(tf.frequency.size());
   for (size_t i = 0; i < db.size(); ++i)
     db[i] = 20.0 * std::log10(std::max(std::abs(select(tf.response[i], quantity)), 1e-300));
-  const double f0 = tf.frequency.front(), f1 = tf.frequency.back();
+  // Start the axis at 0 Hz when the grid starts near it, so that the axis reads naturally.
+  const double f1 = tf.frequency.back();
+  const double f0 = tf.frequency.front() <= 0.05 * f1 ? 0.0 : tf.frequency.front();
   const double ymax_data = *std::max_element(db.begin(), db.end());
   const double ystep = nice_step(o.dynamic_range, 6);
   const double ymax = std::ceil((ymax_data + 1.0) / ystep) * ystep;
@@ -104,6 +106,7 @@ void plot_spectrum_png(const TransferFunction& tf, FormantQuantity quantity, con
 
   // Formant markers under the curve.
   const double dashes[] = {5.0, 4.0};
+  double label_end[4] = {-1e9, -1e9, -1e9, -1e9};  // right end of the last label on each of four rows
   for (size_t k = 0; k < formants.size(); ++k) {
     const double f = formants[k].frequency;
     if (f < f0 || f > f1) continue;
@@ -114,7 +117,12 @@ void plot_spectrum_png(const TransferFunction& tf, FormantQuantity quantity, con
     cairo_stroke(cr);
     cairo_set_dash(cr, nullptr, 0, 0);
     std::snprintf(buf, sizeof buf, "F%zu %.0f", k + 1, f);
-    text_at(buf, X(f) + 4, top + 4, 0.0, 0.0);
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, buf, &e);
+    int row = 0;
+    while (row < 3 && X(f) + 4 < label_end[row] + 4) ++row;  // close formants: next row down
+    text_at(buf, X(f) + 4, top + 4 + row * 17, 0.0, 0.0);
+    label_end[row] = X(f) + 4 + e.x_advance;
   }
 
   // The curve.

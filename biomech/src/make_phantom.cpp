@@ -251,7 +251,7 @@ TriMesh tube_surface(int ni, int nj, const std::function<Eigen::Vector3d(int, in
 }
 
 void orient_outward(TriMesh& m) {
-  if (detail::mesh_volume(m) < 0) m.F.col(1).swap(m.F.col(2));
+  if (detail::enclosed_volume(m) < 0) m.F.col(1).swap(m.F.col(2));
 }
 
 void append(TriMesh& dst, const TriMesh& src) {
@@ -629,9 +629,9 @@ PhantomResult make_phantom(const PhantomOptions& opt, const std::function<void(d
       br.s_begin_mm = ps.s0;
       br.s_open_mm = ps.s_open;
       br.s_end_mm = ps.s1;
-      br.pocket_volume_mm3 = detail::mesh_volume(pm);
+      br.pocket_volume_mm3 = detail::enclosed_volume(pm);
       const TriMesh inside = detail::mesh_boolean(pm, local, detail::BooleanOp::intersection, ps.name.c_str());
-      br.added_volume_mm3 = br.pocket_volume_mm3 - detail::mesh_volume(inside);
+      br.added_volume_mm3 = br.pocket_volume_mm3 - detail::enclosed_volume(inside);
       added_total += br.added_volume_mm3;
       res.branches.push_back(br);
       append(all_pockets, pm);
@@ -695,7 +695,7 @@ PhantomResult make_phantom(const PhantomOptions& opt, const std::function<void(d
     }
   }
   res.cavity = std::move(cavity);
-  res.cavity_volume_mesh_mm3 = detail::mesh_volume(res.cavity);
+  res.cavity_volume_mesh_mm3 = detail::enclosed_volume(res.cavity);
 
   // ---- stations: every mm, between mesh rings where possible
   for (double s = 0.5; s < L; s += 1.0) {

@@ -4,6 +4,8 @@
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Surface_mesh.h>
 
+#include <Eigen/Geometry>
+
 #include <string>
 #include <vector>
 
@@ -62,7 +64,7 @@ TriMesh mesh_boolean(const TriMesh& a, const TriMesh& b, BooleanOp op, const cha
   return from_sm(out, a.name);
 }
 
-double mesh_volume(const TriMesh& m) {
+double enclosed_volume(const TriMesh& m) {
   double v = 0;
   for (int f = 0; f < m.F.rows(); ++f) {
     const Eigen::Vector3d p0 = m.V.row(m.F(f, 0)), p1 = m.V.row(m.F(f, 1)), p2 = m.V.row(m.F(f, 2));

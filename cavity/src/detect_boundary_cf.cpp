@@ -149,11 +149,35 @@ Section detect_boundary_cf(const PlaneSlice& slice, const Point2& seed, const Cf
         }
       }
       if (corner) continue;
-      const Ring2 quad = bridge_quad(p, nn.point, opt.bridge_half_width, overshoot);
-      if (contains(quad, seed)) continue;
-      solids.push_back({quad, kBridgeEdge});
       cands.push_back({p, nn.point, nn.distance, ch.articulator, sb.articulator, c, i, sb.chain});
     }
+  }
+  // One bridge per run of consecutive candidate vertices (same chain, same facing chain), at the run's narrowest
+  // point (the throat, as in the thesis), or at every vertex of an exact plateau (parallel walls): any quad across
+  // a channel seals it, and the throat leaves the funnel in front of it to the region.
+  std::sort(cands.begin(), cands.end(), [](const Candidate& l, const Candidate& r) {
+    return l.chain != r.chain ? l.chain < r.chain : (l.chain_b != r.chain_b ? l.chain_b < r.chain_b : l.vertex < r.vertex);
+  });
+  std::vector<GapBridge> found;
+  for (size_t i = 0; i < cands.size();) {
+    size_t j = i;
+    double dmin = cands[i].d;
+    while (j + 1 < cands.size() && cands[j + 1].chain == cands[i].chain && cands[j + 1].chain_b == cands[i].chain_b &&
+           cands[j + 1].vertex == cands[j].vertex + 1) {
+      ++j;
+      dmin = std::min(dmin, cands[j].d);
+    }
+    bool reported = false;
+    for (size_t k = i; k <= j; ++k) {
+      const Candidate& c = cands[k];
+      if (c.d > dmin * (1.0 + 1e-9) + 1e-12) continue;
+      const Ring2 quad = bridge_quad(c.p, c.q, opt.bridge_half_width, overshoot);
+      if (contains(quad, seed)) continue;
+      solids.push_back({quad, kBridgeEdge});
+      if (!reported) found.push_back({c.p, c.q, c.a, c.b, c.d});
+      reported = true;
+    }
+    i = j + 1;
   }
 
   // Filling: lenses between consecutive crossings of two closed chains.
@@ -212,30 +236,15 @@ Section detect_boundary_cf(const PlaneSlice& slice, const Point2& seed, const Cf
   if (fills) notes += (notes.empty() ? "" : "; ") + std::to_string(fills) + " sliver lens(es) filled";
   Section sec = detail::run_booleans(slice, seed, opt.window, opt.window_segments, solids, "CF", notes);
 
-  // Report one bridge per run of bridged vertices (the narrowest point), for the bridges that bound the region.
-  std::vector<GapBridge> found;
-  std::sort(cands.begin(), cands.end(), [](const Candidate& l, const Candidate& r) {
-    return l.chain != r.chain ? l.chain < r.chain : (l.chain_b != r.chain_b ? l.chain_b < r.chain_b : l.vertex < r.vertex);
-  });
-  for (size_t i = 0; i < cands.size();) {
-    size_t j = i, best = i;
-    while (j + 1 < cands.size() && cands[j + 1].chain == cands[i].chain && cands[j + 1].chain_b == cands[i].chain_b &&
-           cands[j + 1].vertex == cands[j].vertex + 1) {
-      ++j;
-      if (cands[j].d < cands[best].d) best = j;
-    }
-    const Candidate& c = cands[best];
-    found.push_back({c.p, c.q, c.a, c.b, c.d});
-    i = j + 1;
-  }
+  // Report the bridges that bound the region (one per gap: the two sides' throats are merged).
   const std::vector<GapBridge> on_region = detail::bridges_from_labels(sec.polygons);
   for (const GapBridge& g : found) {
     const Point2 m = 0.5 * (g.a + g.b);
     bool near_region = false;
     for (const GapBridge& r : on_region) {
       const Point2 q = detail::closest_on_segment(r.a, r.b, m);
-      // The region's bridge edge is a side of this bridge's quad: half a quad width from its centre line.
-      if ((q - m).norm() <= 2.0 * opt.bridge_half_width + 1e-9) near_region = true;
+      // The region's bridge run runs along a side of this bridge's quad.
+      if ((q - m).norm() <= 0.5 * g.width + 2.0 * opt.bridge_half_width + 1e-9) near_region = true;
     }
     if (!near_region) continue;
     bool dup = false;

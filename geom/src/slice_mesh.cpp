@@ -86,23 +86,22 @@ class GeometryCutter {
       if (group_begin[g + 1] - group_begin[g] > 2) ++diag.branch_points;
 
     std::vector<char> used(segments_.size(), 0);
-    // Next unused segment at group g; prefers one that starts there (consistent orientation). Returns the segment
-    // and whether it is traversed forwards.
-    auto next_at = [&](int g, bool want_start, int& seg, bool& forward) {
-      int fallback = -1;
+    // Next unused segment at group g and the group at its other end. Prefers the segment whose orientation agrees
+    // with the walk (starting at g when walking forwards, ending at g when walking backwards); takes the other kind
+    // when the mesh is not consistently oriented there.
+    auto next_at = [&](int g, bool want_start, int& seg, int& other) {
+      int pick = -1;
       for (int i = group_begin[g]; i < group_begin[g + 1]; ++i) {
-        const EndRef& e = ends[i];
-        if (used[e.segment]) continue;
-        if (e.is_start == want_start) {
-          seg = e.segment;
-          forward = want_start;
-          return true;
+        if (used[ends[i].segment]) continue;
+        if (ends[i].is_start == want_start) {
+          pick = i;
+          break;
         }
-        if (fallback < 0) fallback = i;
+        if (pick < 0) pick = i;
       }
-      if (fallback < 0) return false;
-      seg = ends[fallback].segment;
-      forward = !want_start;
+      if (pick < 0) return false;
+      seg = ends[pick].segment;
+      other = group_of[2 * seg + (ends[pick].is_start ? 1 : 0)];
       return true;
     };
 
@@ -118,11 +117,10 @@ class GeometryCutter {
           closed = true;
           break;
         }
-        int seg;
-        bool fwd;
-        if (!next_at(g, true, seg, fwd)) break;
+        int seg, other;
+        if (!next_at(g, true, seg, other)) break;
         used[seg] = 1;
-        groups.push_back(group_of[2 * seg + (fwd ? 1 : 0)]);
+        groups.push_back(other);
       }
       if (!closed) {
         // Backward from the start of s0: collect, then prepend.
@@ -130,10 +128,8 @@ class GeometryCutter {
         int g = groups.front();
         for (;;) {
           int seg;
-          bool fwd;
-          if (!next_at(g, false, seg, fwd)) break;
+          if (!next_at(g, false, seg, g)) break;
           used[seg] = 1;
-          g = group_of[2 * seg + (fwd ? 0 : 1)];
           back.push_back(g);
         }
         groups.insert(groups.begin(), back.rbegin(), back.rend());

@@ -238,6 +238,66 @@ class PlyReader {
   size_t pos_ = 0;
 };
 
+// ---------------------------------------------------------------------------------------------------------------
+// OBJ reader. Assimp hands back one vertex per face corner in face order; ours keeps the file's vertex order,
+// which sequences of frames with fixed connectivity (ArtiSynth exports) rely on.
+
+TriMesh read_obj(const fs::path& file, const std::string& data) {
+  std::vector<double> V;
+  std::vector<int> F;
+  std::vector<long long> poly;
+  size_t pos = 0;
+  int line = 0;
+  auto fail = [&](const std::string& what) -> void {
+    throw InputError(file.string() + ":" + std::to_string(line) + ": invalid OBJ: " + what);
+  };
+  while (pos < data.size()) {
+    size_t end = data.find('\n', pos);
+    if (end == std::string::npos) end = data.size();
+    const char* p = data.data() + pos;
+    const char* e = data.data() + end;
+    pos = end + 1;
+    ++line;
+    while (p < e && (*p == ' ' || *p == '\t')) ++p;
+    if (p + 1 < e && p[0] == 'v' && (p[1] == ' ' || p[1] == '\t')) {
+      p += 2;
+      for (int k = 0; k < 3; ++k) {
+        while (p < e && (*p == ' ' || *p == '\t')) ++p;
+        char* q = nullptr;
+        const double x = std::strtod(p, &q);
+        if (q == p || q > e) fail("expected 3 coordinates after 'v'");
+        V.push_back(x);
+        p = q;
+      }
+    } else if (p + 1 < e && p[0] == 'f' && (p[1] == ' ' || p[1] == '\t')) {
+      p += 2;
+      poly.clear();
+      for (;;) {
+        while (p < e && (*p == ' ' || *p == '\t' || *p == '\r')) ++p;
+        if (p >= e) break;
+        char* q = nullptr;
+        long long idx = std::strtoll(p, &q, 10);
+        if (q == p) fail("expected a vertex index in 'f'");
+        p = q;
+        while (p < e && *p != ' ' && *p != '\t' && *p != '\r') ++p;  // skip /vt/vn
+        const long long nv = static_cast<long long>(V.size() / 3);
+        if (idx < 0) idx = nv + idx + 1;  // relative index
+        if (idx < 1 || idx > nv)
+          fail("face refers to vertex " + std::to_string(idx) + ", expected 1.." + std::to_string(nv) +
+               " (vertices defined so far)");
+        poly.push_back(idx - 1);
+      }
+      if (poly.size() < 3) fail("face with fewer than 3 vertices");
+      for (size_t k = 1; k + 1 < poly.size(); ++k)
+        F.insert(F.end(), {static_cast<int>(poly[0]), static_cast<int>(poly[k]), static_cast<int>(poly[k + 1])});
+    }
+  }
+  TriMesh m;
+  m.V = Eigen::Map<MatrixX3d>(V.data(), static_cast<Eigen::Index>(V.size() / 3), 3);
+  m.F = Eigen::Map<MatrixX3i>(F.data(), static_cast<Eigen::Index>(F.size() / 3), 3);
+  return m;
+}
+
 std::string read_all(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file.string() + ": cannot open for reading");
@@ -371,7 +431,10 @@ TriMesh load_mesh(const fs::path& file, const LoadOptions& options) {
   if (!(options.weld_tolerance >= 0) || !std::isfinite(options.weld_tolerance))
     throw InputError(file.string() + ": weld tolerance must be a finite number >= 0");
 
-  TriMesh raw = lower_extension(file) == ".ply" ? PlyReader(file, read_all(file)).read() : read_with_assimp(file);
+  const std::string ext = lower_extension(file);
+  TriMesh raw = ext == ".ply"   ? PlyReader(file, read_all(file)).read()
+                : ext == ".obj" ? read_obj(file, read_all(file))
+                                : read_with_assimp(file);
   require_finite(raw, file);
   if (raw.F.rows() == 0) throw InputError(file.string() + ": the file holds no triangles, expected a surface mesh");
 

@@ -82,7 +82,7 @@ TEST(TubeModel, RadiationVariants) {
 TEST(TubeModel, InputImpedanceOfLosslessOpenTube) {
   // Z_in = j (rho c / A) tan(k L) for a lossless tube with p = 0 at the far end.
   const auto o = TubeModelOptions::lossless(Radiation::open_end);
-  const double f = 1000.0, k = 2 * std::numbers::pi * f / 350.0;
+  const double f = 700.0, k = 2 * std::numbers::pi * f / 350.0;
   const cplx z = evaluate_tract(kTube, o, f).z_in;
   const double want = 1.14 * 350 / 4e-4 * std::tan(k * 0.175);
   EXPECT_NEAR(z.imag(), want, 1e-6 * std::abs(want));

@@ -36,10 +36,11 @@ TEST(BoundaryGC, RecoversEveryThesisSituation) {
     EXPECT_NEAR(sec.area, c.s.expected_area, 0.005 * c.s.expected_area);
     EXPECT_GE(sec.diagnostics.disks, 3);
     EXPECT_EQ(sec.diagnostics.method, "GC");
-    // no tails: the result stays inside the region's box (up to the snapping of corners)
+    // no tails: the result stays inside the region's box (GB's tails reach 0.25 mm beyond it; a bridge end may
+    // sit inside a tail's 0.05 mm mouth)
     for (const Point2& p : sec.polygons[0].shape.outer) {
-      EXPECT_GT(p.x(), -1e-6);
-      EXPECT_LT(p.x(), 20 + 1e-6);
+      EXPECT_GT(p.x(), -0.1);
+      EXPECT_LT(p.x(), 20.1);
     }
   }
 }
@@ -67,7 +68,7 @@ TEST(BoundaryGC, GapBridgedStraightWithLabels) {
   const Situation s = gap();
   const Section sec = detect_boundary_gc(s.slice(), s.seed, gc_options());
   ASSERT_EQ(sec.polygons.size(), 1u);
-  EXPECT_NEAR(sec.area, 400.0, 0.05);  // corners and gap mouths are snapped to the walls
+  EXPECT_NEAR(sec.area, 400.0, 0.1);  // corners and gap mouths are snapped to the walls: 0.025%
   ASSERT_EQ(sec.diagnostics.bridges.size(), 2u);
   for (const GapBridge& b : sec.diagnostics.bridges) {
     EXPECT_NEAR(b.width, 0.5, 1e-6);

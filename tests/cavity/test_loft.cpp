@@ -260,19 +260,22 @@ TEST(LoftBranching, TwoCirclesMerging) {
   EXPECT_EQ(r.diagnostics.merges, 1);
   EXPECT_EQ(r.diagnostics.splits, 0);
   EXPECT_EQ(r.check.components, 1);
-  const BranchingLoftResult y = loft_branching(y_sections());
-  EXPECT_NEAR(volume(r.mesh), volume(y.mesh), 0.01 * volume(y.mesh));
+  const double lo = kPi * 36 * 4 + 2 * kPi * 9 * 6, hi = kPi * 36 * 6 + 2 * kPi * 9 * 4;
+  EXPECT_GT(volume(r.mesh), lo);
+  EXPECT_LT(volume(r.mesh), hi);
 }
 
 TEST(LoftBranching, SideBranchThatEnds) {
-  // Main tract z = 0..20; a side branch leaves it at z = 8 and ends blind at z = 14 (a piriform fossa).
+  // Main tract z = 0..20 narrowing at z = 8, where a side branch leaves it; the branch ends blind at z = 14.
   std::vector<Section> s;
   for (int i = 0; i <= 10; ++i) {
     const double z = 2.0 * i;
-    if (z < 8 || z > 14)
+    if (z < 8)
       s.push_back(section_at(z, {poly(circle(0, 0, 6, 160), {}, 1)}));
+    else if (z > 14)
+      s.push_back(section_at(z, {poly(circle(-1, 0, 5, 140), {}, 1)}));
     else
-      s.push_back(section_at(z, {poly(circle(-1, 0, 5, 140), {}, 1), poly(circle(5.5, 0, 2, 60), {}, 2)}));
+      s.push_back(section_at(z, {poly(circle(-1, 0, 5, 140), {}, 1), poly(circle(6.5, 0, 1.8, 60), {}, 2)}));
   }
   const BranchingLoftResult r = loft_branching(s);
   expect_certified(r.mesh);
@@ -289,9 +292,9 @@ TEST(LoftBranching, SideBranchThatEnds) {
   EXPECT_GT(caps, 0);
   EXPECT_GT(count_label(r.mesh, surface_label::wall(2)), 0);
   // Volume: the tract plus the branch (6 mm of r = 2) within the partition's slab approximations.
-  const double tract = kPi * 36 * 20;
-  EXPECT_GT(volume(r.mesh), 0.95 * tract);
-  EXPECT_LT(volume(r.mesh), tract + kPi * 4 * 8);
+  const double branch = kPi * 1.8 * 1.8;
+  EXPECT_GT(volume(r.mesh), kPi * (36 * 6 + 25 * 14) + 4 * branch);
+  EXPECT_LT(volume(r.mesh), kPi * (36 * 8 + 25 * 12) + 8 * branch);
 }
 
 TEST(LoftBranching, HoleThatCloses) {

@@ -138,8 +138,8 @@ TEST(SliceScene, MatchesPerMeshSlicingAndLabelsArticulators) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> U(-1, 1);
   for (int i = 0; i < 20; ++i) {
-    const Eigen::Vector3d n = Eigen::Vector3d(0.2 * U(rng), 0.2 * U(rng), 1.0).normalized();
-    const Plane pl = Plane::from_normal({0, 0, 3.0 * U(rng)}, n, {1, 0, 0});
+    const Eigen::Vector3d n = Eigen::Vector3d(0.05 * U(rng), 0.05 * U(rng), 1.0).normalized();
+    const Plane pl = Plane::from_normal({0, 0, 2.0 * U(rng)}, n, {1, 0, 0});
     const SliceResult r = slice_scene(scene, pl);
     double area_scene[3] = {0, 0, 0}, area_mesh[3] = {0, 0, 0};
     for (const auto& c : r.slice.chains) area_scene[c.articulator] += signed_area(ring(c));

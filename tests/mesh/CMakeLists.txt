@@ -2,3 +2,7 @@
 vtrecon_add_test(test_mesh
   SOURCES test_io.cpp test_check.cpp test_fem.cpp test_scene.cpp
   LIBS vtrecon_mesh)
+# Volume meshing (Mesh_3), tet quality, exports read back by gmsh and meshio, `vtrecon quality`.
+vtrecon_add_test(test_volume
+  SOURCES test_volume_mesh.cpp test_volume_quality.cpp test_volume_export.cpp
+  LIBS vtrecon_mesh)

@@ -181,7 +181,9 @@ TEST(Scene, BadinScene) {
     EXPECT_EQ(c.boundary_loops, e.boundary_loops);
     EXPECT_EQ(c.components, e.components);
     EXPECT_EQ(c.closed, e.closed);
-    EXPECT_NEAR(c.volume, e.volume, 0.1);
+    if (c.closed && c.oriented) {  // the signed volume of an open mesh depends on the origin
+      EXPECT_NEAR(c.volume, e.volume, 0.1);
+    }
   }
   const auto& larynx = s.articulators[6];
   ASSERT_EQ(larynx.name, "larynx");

@@ -16,6 +16,14 @@ using namespace vtrecon;
 
 namespace {
 
+MeshDraw md(const TriMesh* m, Rgb c = palette::cavity, double opacity = 1.0) {
+  MeshDraw d;
+  d.mesh = m;
+  d.color = c;
+  d.opacity = opacity;
+  return d;
+}
+
 double luminance(Rgb8 c) { return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b; }
 
 // Fractional coverage of a single-colour object over a uniform background, summed over pixels: edge pixels count
@@ -55,7 +63,7 @@ void expect_near_rgb(Rgb8 got, Rgb8 want, int tol) {
 TEST(RenderMeshes, UnitCubeFromTheFrontCoversExpectedFraction) {
   const TriMesh cube = test::make_box({-0.5, -0.5, -0.5}, {0.5, 0.5, 0.5});
   RenderInput in;
-  in.meshes.push_back({&cube, Rgb::from_hex(0x333333)});
+  in.meshes.push_back(md(&cube, Rgb::from_hex(0x333333)));
   RenderOptions o;
   o.width = 301;  // odd size: the cube's edges fall inside pixels, so antialiasing is exercised
   o.height = 241;
@@ -72,7 +80,7 @@ TEST(RenderMeshes, UnitCubeFromTheFrontCoversExpectedFraction) {
 TEST(RenderMeshes, SphereSilhouetteHasExpectedRadius) {
   const TriMesh sphere = test::make_icosphere({0, 0, 0}, 10.0, 5);
   RenderInput in;
-  in.meshes.push_back({&sphere, Rgb::from_hex(0x000000)});
+  in.meshes.push_back(md(&sphere, Rgb::from_hex(0x000000)));
   RenderOptions o;
   o.width = 400;
   o.height = 400;
@@ -104,7 +112,7 @@ TEST(RenderMeshes, CentreColourIsTheRoleColourUnderDocumentedLighting) {
   const TriMesh cube = test::make_box({-5, -5, -5}, {5, 5, 5});
   for (Role role : {Role::tongue, Role::velum, Role::pharynx, Role::mandible}) {
     RenderInput in;
-    in.meshes.push_back({&cube, role_color(role)});
+    in.meshes.push_back(md(&cube, role_color(role)));
     RenderOptions o;
     o.width = 64;
     o.height = 48;
@@ -137,20 +145,19 @@ TEST(RenderMeshes, TransparentMeshBlendsWithWhatIsBehind) {
   const TriMesh front = test::make_box({-3, -1, -3}, {3, 0, 3});
   const Rgb red = Rgb::from_hex(0xCC0000), blue = Rgb::from_hex(0x0000CC);
   RenderInput in;
-  in.meshes.push_back({&back, red});
-  MeshDraw glass{&front, blue, 0.5};
-  in.meshes.push_back(glass);
+  in.meshes.push_back(md(&back, red));
+  in.meshes.push_back(md(&front, blue, 0.5));
   RenderOptions o;
   o.width = 80;
   o.height = 80;
   const RenderResult r = render_meshes(in, front_ortho(20), o);
   const Rgb8 a = lit_facing(red), b = lit_facing(blue);
-  expect_near_rgb(r.image.at(40, 40), Rgb8{static_cast<std::uint8_t>((a.r + b.r + 1) / 2),
-                                           static_cast<std::uint8_t>((a.g + b.g + 1) / 2),
-                                           static_cast<std::uint8_t>((a.b + b.b + 1) / 2)},
-                  3);
+  // A closed glass box is two layers (its back and front faces, both facing the camera, both 50 %):
+  // red * 0.25 + blue * 0.75.
+  auto mix = [](int x, int y) { return static_cast<std::uint8_t>(std::lround(0.25 * x + 0.75 * y)); };
+  expect_near_rgb(r.image.at(40, 40), Rgb8{mix(a.r, b.r), mix(a.g, b.g), mix(a.b, b.b)}, 3);
   // Outside the glass the red box is seen unblended.
-  expect_near_rgb(r.image.at(40, 12), a, 2);
+  expect_near_rgb(r.image.at(40, 22), a, 2);  // z = 4.4 mm: behind no glass
 }
 
 TEST(RenderMeshes, LinesAndPlanesAreDrawn) {
@@ -161,7 +168,10 @@ TEST(RenderMeshes, LinesAndPlanesAreDrawn) {
   l.width_px = 3;
   in.lines.push_back(l);
   PlaneDraw p;
-  p.plane = Plane::from_normal({0, 0, 2}, {0, 1, 0}, {1, 0, 0});
+  p.plane.origin = {0, 0, 2};
+  p.plane.normal = {0, 1, 0};
+  p.plane.u = {1, 0, 0};
+  p.plane.v = {0, 0, -1};  // (u, v, normal) right-handed
   p.half_u = 2;
   p.half_v = 1;
   p.opacity = 1.0;
@@ -184,13 +194,15 @@ TEST(RenderMeshes, RepeatRendersAreByteIdentical) {
   const TriMesh sphere = test::make_icosphere({0, 0, 0}, 10.0, 3);
   const TriMesh box = test::make_box({-15, 2, -8}, {15, 12, -2});
   RenderInput in;
-  in.meshes.push_back({&sphere, role_color(Role::tongue)});
-  in.meshes.push_back({&box, role_color(Role::mandible), 0.4});
+  in.meshes.push_back(md(&sphere, role_color(Role::tongue)));
+  in.meshes.push_back(md(&box, role_color(Role::mandible), 0.4));
   LineDraw l;
   l.points = {{-12, -12, 0}, {0, -12, 12}, {12, -12, 0}};
   in.lines.push_back(l);
   PlaneDraw p;
-  p.plane = Plane::from_normal({0, 0, 0}, {0, 0, 1}, {1, 0, 0});
+  p.plane.u = {1, 0, 0};
+  p.plane.v = {0, 1, 0};
+  p.plane.normal = {0, 0, 1};
   in.planes.push_back(p);
   Camera c;
   c.eye = {30, -60, 25};
@@ -234,7 +246,7 @@ TEST(RenderMeshes, BadInputGivesClearErrors) {
   bad.target = bad.eye;
   EXPECT_THROW(render_meshes({}, bad, o), InputError);
   RenderInput in;
-  in.meshes.push_back({nullptr});
+  in.meshes.push_back(md(nullptr));
   EXPECT_THROW(render_meshes(in, front_ortho(1), o), InputError);
   TriMesh broken = test::make_box({0, 0, 0}, {1, 1, 1});
   broken.F(0, 0) = 99;

@@ -1,10 +1,11 @@
 #pragma once
 // CF, closing and filling (thesis ch. 8.1 A): GB preceded by two repairs of non-aligned boundaries.
-//  * Closing: wherever a vertex of one articulator's chain comes closer than `max_gap` to a different articulator
-//    (without touching or entering it), a thin bridging quad from one to the other is added as a solid, so a slit
-//    between tongue and pharynx wall no longer connects the air region to the outside. Vertices next to a crossing
-//    of the two boundaries are bridged only where the boundaries meet at a small angle (< 30 deg): that removes
-//    tail-like spikes without chamfering ordinary corners.
+//  * Closing: where vertices of one articulator's chain come closer than `max_gap` to a different articulator
+//    (without touching or entering it), a thin bridging quad is added as a solid at the narrowest point of each
+//    such run of vertices (the throat of the gap; every vertex of an exact plateau), from the vertex to its nearest
+//    point on the other articulator, so a slit between tongue and pharynx wall no longer connects the air region
+//    to the outside. Vertices next to a crossing of the two boundaries are bridged only where the boundaries meet
+//    at a small angle (< 30 deg): that removes tail-like spikes without chamfering ordinary corners.
 //  * Filling: where two closed sections cross each other more than once, every thin lens between consecutive
 //    crossings (both sides within `max_gap` of the other boundary) is filled, i.e. one boundary is aligned to the
 //    other between the crossings, so no sliver polygons form.

@@ -17,8 +17,8 @@ struct LoadOptions {
   double weld_tolerance = 0.0;
 };
 
-// Reads a triangle mesh. PLY is read by our own reader so that a face property "label" comes back as labels;
-// every other format goes through assimp (polygons triangulated, points and lines dropped, node transforms
+// Reads a triangle mesh. OBJ and PLY are read by our own readers (OBJ keeps the file's vertex order, PLY returns
+// a face property "label" as labels); every other format goes through assimp (polygons triangulated, points and lines dropped, node transforms
 // applied). Throws InputError naming the file when it is missing, unreadable, holds no triangles, or has
 // NaN/infinite coordinates.
 TriMesh load_mesh(const std::filesystem::path& file, const LoadOptions& options = {});

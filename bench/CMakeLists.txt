@@ -1,0 +1,15 @@
+# Google Benchmark suites: speed is measured here, never asserted in tests. Not run by ctest; run the executables
+# (Release build) and read their counters. vtrecon_add_bench(NAME SOURCES ... LIBS ...)
+function(vtrecon_add_bench name)
+  cmake_parse_arguments(B "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${B_SOURCES})
+  target_link_libraries(${name} PRIVATE ${B_LIBS} benchmark::benchmark)
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/common)
+  target_compile_definitions(${name} PRIVATE
+    VTRECON_SHARED_DIR="${VTRECON_SHARED_DIR}"
+    VTRECON_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  vtrecon_warnings(${name})
+endfunction()
+
+vtrecon_add_bench(bench_slicing SOURCES bench_slicing.cpp LIBS vtrecon_cavity)
+vtrecon_add_bench(bench_render SOURCES bench_render.cpp LIBS vtrecon_viewer_offscreen vtrecon_biomech vtrecon_mesh)

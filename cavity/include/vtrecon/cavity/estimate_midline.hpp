@@ -1,0 +1,55 @@
+#pragma once
+// Automatic midline of the vocal tract: start from the glottis and lip landmarks, cut planes normal to the current
+// midline, move every midline point to the centre of its section, smooth, re-slice, until no point moves more than a
+// tolerance. First guess: the landmarks' midline polyline when given; otherwise a march from the glottis towards
+// the lips, one spacing per step, re-centring each new point in its section (the straight glottis-lips chord runs
+// through the tongue in an L-shaped tract, and centroids seen from inside tissue mean nothing); the chord is the
+// fallback when the march does not reach the lips.
+//
+// The section centre is found without boundary detection: `rays` rays are cast in the plane from the current
+// midline point with EmbreeScene; when every ray hits, the centre is the area centroid of the star polygon of the
+// hit points, otherwise (the point lies outside the lumen, or the section opens) the mean of the hit points. Hits on
+// the back of a triangle (the ray leaves an articulator: the point is inside tissue, or behind an open sheet's
+// back) are skipped by re-casting past them, so a point that starts inside the tongue still sees the air beyond.
+// The displacement field is smoothed along the midline before it is applied: one bad section cannot kink the line,
+// and smoothing displacements rather than positions does not shrink the line's curvature.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include <vtrecon/geom/embree_scene.hpp>
+#include <vtrecon/mesh/scene.hpp>
+
+namespace vtrecon {
+
+struct MidlineEstimateOptions {
+  double spacing = 2.0;        // mm between midline points (= the slicing planes of each iteration)
+  int rays = 64;               // in-plane rays per plane
+  double max_radius = 40.0;    // mm: hits farther than this count as escaped (the section opens there)
+  int max_iterations = 40;
+  double tolerance = 0.05;     // mm: converged when no point moves more than this
+  double relaxation = 1.0;     // fraction of the way to the section centre moved per iteration, (0, 1]
+  int smoothing_passes = 2;    // (1/4, 1/2, 1/4) passes over the displacement field per iteration
+  bool skip_back_faces = true; // see the header comment
+  double bounds_margin = 5.0;  // mm: landmarks farther than this outside the scene's bounds are an input error
+};
+
+struct MidlineEstimate {
+  std::vector<Eigen::Vector3d> midline;  // glottis .. lips, equally spaced, mm
+  int iterations = 0;
+  std::vector<double> change;            // per iteration: the largest point displacement, mm
+  bool converged = false;
+  int unenclosed_points = 0;             // last iteration: interior points whose ray fan did not close
+  int rays_cast = 0;                     // over the march and all iterations
+  int tracking_steps = 0;                // steps of the first-guess march (0 when landmarks.midline was given)
+  double seconds = 0.0;
+  std::string message;                   // why it did not converge, when it did not
+};
+
+// Throws InputError for non-finite or coincident landmarks, landmarks outside the scene's bounds (by more than
+// bounds_margin; the message names the landmark and the bounds), an empty scene, or options out of range; RunError
+// when no interior plane sees any articulator (nothing to centre on).
+MidlineEstimate estimate_midline(const EmbreeScene& scene, const Landmarks& landmarks,
+                                 const MidlineEstimateOptions& options = {});
+
+}  // namespace vtrecon

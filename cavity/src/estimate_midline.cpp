@@ -1,0 +1,276 @@
+#include <vtrecon/cavity/estimate_midline.hpp>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <vtrecon/error.hpp>
+#include <vtrecon/geom/plane.hpp>
+
+namespace vtrecon {
+
+namespace {
+
+bool finite(const Eigen::Vector3d& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
+
+std::string str(const Eigen::Vector3d& v) {
+  std::ostringstream o;
+  o << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
+  return o.str();
+}
+
+// Equally spaced points along a polyline, ends kept; at least 3 points so there is an interior to move.
+std::vector<Eigen::Vector3d> resample(const std::vector<Eigen::Vector3d>& p, double spacing) {
+  std::vector<double> cum(p.size(), 0.0);
+  for (size_t i = 1; i < p.size(); ++i) cum[i] = cum[i - 1] + (p[i] - p[i - 1]).norm();
+  const double total = cum.back();
+  const int n = std::max(2, static_cast<int>(std::lround(total / spacing)));
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(n + 1);
+  size_t seg = 0;
+  for (int k = 0; k <= n; ++k) {
+    const double s = total * k / n;
+    while (seg + 2 < p.size() && cum[seg + 1] < s) ++seg;
+    const double len = cum[seg + 1] - cum[seg];
+    const double w = len > 0 ? std::clamp((s - cum[seg]) / len, 0.0, 1.0) : 0.0;
+    out.push_back(p[seg] + w * (p[seg + 1] - p[seg]));
+  }
+  out.front() = p.front();
+  out.back() = p.back();
+  return out;
+}
+
+// The centre of the section seen from `origin` in `plane` (see the header). Returns false when fewer than 3 rays
+// see a front face; `enclosed` tells whether every ray did.
+struct Fan {
+  const EmbreeScene& scene;
+  const MidlineEstimateOptions& opt;
+  std::vector<double> ct, st;
+  int rays_cast = 0;
+  std::vector<Ray> rays;
+  std::vector<RayHit> hits;
+
+  Fan(const EmbreeScene& s, const MidlineEstimateOptions& o) : scene(s), opt(o), ct(o.rays), st(o.rays) {
+    for (int k = 0; k < o.rays; ++k) {
+      ct[k] = std::cos(2.0 * M_PI * k / o.rays);
+      st[k] = std::sin(2.0 * M_PI * k / o.rays);
+    }
+  }
+
+  // Casts the fans of all `planes` (origin = view point) in one stream query.
+  void cast(const std::vector<Plane>& planes) {
+    const int K = opt.rays;
+    rays.assign(planes.size() * K, Ray{});
+    for (size_t i = 0; i < planes.size(); ++i)
+      for (int k = 0; k < K; ++k) {
+        Ray& r = rays[i * K + k];
+        r.origin = planes[i].origin;
+        r.direction = ct[k] * planes[i].u + st[k] * planes[i].v;
+        r.t_far = opt.max_radius;
+      }
+    hits.assign(rays.size(), RayHit{});
+    scene.intersect(rays, hits);
+    rays_cast += static_cast<int>(rays.size());
+    if (!opt.skip_back_faces) return;
+    // Re-cast past back-face hits, a few rounds (a ray may cross several tissue layers before the air).
+    for (int round = 0; round < 4; ++round) {
+      std::vector<size_t> idx;
+      std::vector<Ray> again;
+      for (size_t j = 0; j < hits.size(); ++j)
+        if (hits[j].hit() && hits[j].normal.dot(rays[j].direction) > 0.0) {
+          Ray r = rays[j];
+          r.t_near = hits[j].t + 1e-7 * (1.0 + hits[j].t);
+          idx.push_back(j);
+          again.push_back(r);
+        }
+      if (idx.empty()) break;
+      std::vector<RayHit> h2(again.size());
+      scene.intersect(again, h2);
+      rays_cast += static_cast<int>(again.size());
+      for (size_t q = 0; q < idx.size(); ++q) hits[idx[q]] = h2[q];
+    }
+  }
+
+  // Centre of fan i of the last cast(), plane coordinates relative to its view point.
+  bool centre(size_t i, Eigen::Vector2d& c, bool& enclosed) const {
+    const int K = opt.rays;
+    std::vector<Eigen::Vector2d> q;
+    q.reserve(K);
+    for (int k = 0; k < K; ++k) {
+      const RayHit& h = hits[i * K + k];
+      const bool front = !opt.skip_back_faces || h.normal.dot(rays[i * K + k].direction) <= 0;
+      if (h.hit() && front && h.t <= opt.max_radius) q.emplace_back(h.t * ct[k], h.t * st[k]);
+    }
+    enclosed = static_cast<int>(q.size()) == K;
+    c.setZero();
+    if (enclosed) {
+      // Closed fan: area centroid of the star polygon (a vertex mean is biased towards densely hit walls).
+      double a2 = 0.0;
+      Eigen::Vector2d m = Eigen::Vector2d::Zero();
+      for (int k = 0; k < K; ++k) {
+        const Eigen::Vector2d& p0 = q[k];
+        const Eigen::Vector2d& p1 = q[(k + 1) % K];
+        const double cr = p0.x() * p1.y() - p1.x() * p0.y();
+        a2 += cr;
+        m += cr * (p0 + p1);
+      }
+      if (std::abs(a2) > 1e-12) {
+        c = m / (3.0 * a2);
+        return true;
+      }
+    }
+    if (q.size() < 3) return false;
+    for (const auto& p : q) c += p;
+    c /= static_cast<double>(q.size());
+    return true;
+  }
+};
+
+// First guess when no midline is given: march from the glottis, one spacing at a time, re-centring every new point
+// in the plane normal to the current direction, the direction being the last step blended with a pull towards the
+// lips. Each step stays in the lumen because it is short against the tract's width, so the guess follows the bend
+// where the straight glottis-lips chord runs through tissue. Returns an empty polyline when the march does not
+// reach the lips (then the chord is used).
+std::vector<Eigen::Vector3d> track(Fan& fan, const Landmarks& lm, const MidlineEstimateOptions& opt, int& steps) {
+  const double h = opt.spacing;
+  const Eigen::Vector3d G = lm.glottis, L = lm.lips;
+  std::vector<Eigen::Vector3d> line = {G};
+  Eigen::Vector3d dir = (L - G).normalized();
+  Eigen::Vector3d u = dir.unitOrthogonal();
+  double best = (L - G).norm();
+  int since_best = 0;
+  const int max_steps = static_cast<int>(4.0 * (L - G).norm() / h) + 50;
+  for (steps = 0; steps < max_steps; ++steps) {
+    const Eigen::Vector3d& p = line.back();
+    const double dist = (L - p).norm();
+    if (dist <= 1.5 * h) {
+      line.push_back(L);
+      return line;
+    }
+    Plane pl = Plane::from_normal(p + h * dir, dir, u);
+    u = pl.u;
+    fan.cast({pl});
+    Eigen::Vector2d c;
+    bool enclosed;
+    Eigen::Vector3d next = pl.origin;
+    if (fan.centre(0, c, enclosed)) next += c.x() * pl.u + c.y() * pl.v;
+    const Eigen::Vector3d step = next - p;
+    if (step.norm() < 1e-9) return {};
+    line.push_back(next);
+    const Eigen::Vector3d to_lips = (L - next).normalized();
+    dir = (step.normalized() + 0.25 * to_lips).normalized();
+    const double d = (L - next).norm();
+    if (d < best - 1e-9) {
+      best = d;
+      since_best = 0;
+    } else if (++since_best > 30) {
+      return {};  // wandering away from the lips: give up on the march
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
+MidlineEstimate estimate_midline(const EmbreeScene& scene, const Landmarks& lm, const MidlineEstimateOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!(opt.spacing > 0.0) || !std::isfinite(opt.spacing)) throw InputError("estimate_midline: spacing must be > 0 mm");
+  if (opt.rays < 8) throw InputError("estimate_midline: rays must be >= 8, got " + std::to_string(opt.rays));
+  if (!(opt.max_radius > 0.0)) throw InputError("estimate_midline: max_radius must be > 0 mm");
+  if (!(opt.tolerance > 0.0)) throw InputError("estimate_midline: tolerance must be > 0 mm");
+  if (!(opt.relaxation > 0.0 && opt.relaxation <= 1.0)) throw InputError("estimate_midline: relaxation must be in (0, 1]");
+  if (opt.max_iterations < 1) throw InputError("estimate_midline: max_iterations must be >= 1");
+  if (!finite(lm.glottis) || !finite(lm.lips))
+    throw InputError("estimate_midline: landmarks.glottis and landmarks.lips must be finite");
+  if ((lm.lips - lm.glottis).norm() < 2.0 * opt.spacing)
+    throw InputError("estimate_midline: landmarks.glottis " + str(lm.glottis) + " and landmarks.lips " + str(lm.lips) +
+                     " are closer than two spacings");
+  const Eigen::AlignedBox3d box = scene.bounds();
+  if (box.isEmpty() || scene.num_triangles() == 0) throw InputError("estimate_midline: the scene has no triangles");
+  const Eigen::Vector3d margin = Eigen::Vector3d::Constant(opt.bounds_margin);
+  const Eigen::AlignedBox3d grown(box.min() - margin, box.max() + margin);
+  for (const auto& [name, p] : {std::pair<const char*, Eigen::Vector3d>{"landmarks.glottis", lm.glottis},
+                                {"landmarks.lips", lm.lips}})
+    if (!grown.contains(p))
+      throw InputError(std::string("estimate_midline: ") + name + " " + str(p) + " lies outside the scene's bounds " +
+                       str(box.min()) + " .. " + str(box.max()) + " (mm, margin " + std::to_string(opt.bounds_margin) +
+                       ")");
+
+  std::vector<Eigen::Vector3d> poly;
+  for (const Eigen::Vector3d& p : lm.midline)
+    if (finite(p)) poly.push_back(p);
+  if (poly.size() >= 2) {
+    if ((poly.front() - lm.glottis).norm() > 1e-6) poly.insert(poly.begin(), lm.glottis);
+    if ((poly.back() - lm.lips).norm() > 1e-6) poly.push_back(lm.lips);
+  } else {
+    poly = {lm.glottis, lm.lips};
+  }
+
+  MidlineEstimate out;
+  Fan fan(scene, opt);
+  if (poly.size() == 2) {
+    std::vector<Eigen::Vector3d> guess = track(fan, lm, opt, out.tracking_steps);
+    if (guess.size() >= 3) poly = std::move(guess);
+    else out.message = "the march from the glottis did not reach the lips; started from the straight line. ";
+  }
+  for (int it = 1; it <= opt.max_iterations; ++it) {
+    std::vector<Eigen::Vector3d> pts = resample(poly, opt.spacing);
+    const int N = static_cast<int>(pts.size());
+    std::vector<Plane> planes;
+    Eigen::Vector3d u = (pts[1] - pts[0]).unitOrthogonal();
+    for (int i = 1; i + 1 < N; ++i) {
+      planes.push_back(Plane::from_normal(pts[i], pts[i + 1] - pts[i - 1], u));
+      u = planes.back().u;
+    }
+    fan.cast(planes);
+    std::vector<Eigen::Vector3d> disp(N, Eigen::Vector3d::Zero());
+    int unenclosed = 0, seeing = 0;
+    for (int i = 1; i + 1 < N; ++i) {
+      Eigen::Vector2d c;
+      bool enclosed;
+      const Plane& pl = planes[i - 1];
+      if (fan.centre(static_cast<size_t>(i - 1), c, enclosed)) {
+        ++seeing;
+        disp[i] = c.x() * pl.u + c.y() * pl.v;
+      }
+      if (!enclosed) ++unenclosed;
+    }
+    if (seeing == 0 && it == 1)
+      throw RunError("estimate_midline: no plane along the line from landmarks.glottis " + str(lm.glottis) +
+                     " to landmarks.lips " + str(lm.lips) + " sees any articulator within max_radius " +
+                     std::to_string(opt.max_radius) + " mm");
+    for (int pass = 0; pass < opt.smoothing_passes; ++pass) {
+      std::vector<Eigen::Vector3d> sm = disp;
+      for (int i = 1; i + 1 < N; ++i) sm[i] = 0.25 * disp[i - 1] + 0.5 * disp[i] + 0.25 * disp[i + 1];
+      sm.front().setZero();
+      sm.back().setZero();
+      disp.swap(sm);
+    }
+    double change = 0.0;
+    for (int i = 1; i + 1 < N; ++i) {
+      pts[i] += opt.relaxation * disp[i];
+      change = std::max(change, opt.relaxation * disp[i].norm());
+    }
+    poly = pts;
+    out.iterations = it;
+    out.change.push_back(change);
+    out.unenclosed_points = unenclosed;
+    if (change < opt.tolerance) {
+      out.converged = true;
+      break;
+    }
+  }
+  out.midline = resample(poly, opt.spacing);
+  out.rays_cast = fan.rays_cast;
+  if (!out.converged) {
+    std::ostringstream m;
+    m << "not converged after " << out.iterations << " iterations: last change " << out.change.back()
+      << " mm > tolerance " << opt.tolerance << " mm";
+    out.message += m.str();
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace vtrecon

@@ -1,0 +1,224 @@
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstdio>
+#include <vtrecon/cavity/estimate_midline.hpp>
+#include <vtrecon/cavity/slicing_grid.hpp>
+#include <vtrecon/error.hpp>
+#include <vtrecon/geom/slice_mesh.hpp>
+
+#include "slicing_test_shapes.hpp"
+
+using namespace vtrecon;
+
+namespace {
+
+// An L-shaped tract centre line: up the "pharynx" (+z) from z = z0, a quarter arc of radius rho, then along +x
+// (the "oral cavity"), sampled every `step` mm.
+struct BentLine {
+  double z_bend = 40.0, rho = 25.0, x_end = 75.0;
+  std::vector<Eigen::Vector3d> sample(double z0, double step) const {
+    std::vector<Eigen::Vector3d> p;
+    for (double z = z0; z < z_bend; z += step) p.emplace_back(0, 0, z);
+    const int n = static_cast<int>(std::ceil(0.5 * M_PI * rho / step));
+    for (int k = 0; k <= n; ++k) {
+      const double a = 0.5 * M_PI * k / n;
+      p.emplace_back(rho - rho * std::cos(a), 0, z_bend + rho * std::sin(a));
+    }
+    for (double x = rho + step; x <= x_end + 1e-9; x += step) p.emplace_back(x, 0, z_bend + rho);
+    return p;
+  }
+};
+
+double distance_to_polyline(const Eigen::Vector3d& q, const std::vector<Eigen::Vector3d>& p) {
+  double best = 1e300;
+  for (size_t i = 0; i + 1 < p.size(); ++i) {
+    const Eigen::Vector3d d = p[i + 1] - p[i];
+    const double t = std::clamp((q - p[i]).dot(d) / d.squaredNorm(), 0.0, 1.0);
+    best = std::min(best, (p[i] + t * d - q).norm());
+  }
+  return best;
+}
+
+Landmarks l_landmarks() {
+  Landmarks lm;
+  lm.glottis = {0, 0, 0};
+  lm.lips = {70, 0, 65};
+  return lm;
+}
+
+}  // namespace
+
+TEST(SemiPolarGrid, PharynxFanAndOralPlanesFromLandmarks) {
+  SemiPolarGridOptions o;
+  o.pharynx_direction = {0, 0, 1};
+  o.oral_direction = {1, 0, 0};
+  o.bend_radius = 20.0;
+  o.spacing = 2.0;
+  const SlicingGrid g = semi_polar_grid(l_landmarks(), o);
+  ASSERT_GT(g.planes.size(), 50u);
+  // Corner at (0, 0, 65): the fan axis runs laterally through (20, 0, 45).
+  EXPECT_NEAR((g.fan_center - Eigen::Vector3d(20, 0, 45)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(std::abs(g.fan_axis.y()), 1.0, 1e-12);
+  EXPECT_DOUBLE_EQ(g.bend_radius, 20.0);
+  EXPECT_NEAR((g.planes.front().plane.origin - Eigen::Vector3d(0, 0, 0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((g.planes.back().plane.origin - Eigen::Vector3d(70, 0, 65)).norm(), 0.0, 1e-9);
+  int counts[3] = {0, 0, 0};
+  for (const GridPlane& p : g.planes) {
+    switch (p.part) {
+      case GridPart::pharynx: EXPECT_NEAR(p.plane.normal.z(), 1.0, 1e-12); ++counts[0]; break;
+      case GridPart::oral: EXPECT_NEAR(p.plane.normal.x(), 1.0, 1e-12); ++counts[2]; break;
+      case GridPart::fan:
+        // Every fan plane contains the fan axis, and its midline point is rho from it.
+        EXPECT_NEAR(p.plane.signed_distance(g.fan_center), 0.0, 1e-9);
+        EXPECT_NEAR(std::abs(p.plane.normal.dot(g.fan_axis)), 0.0, 1e-12);
+        EXPECT_NEAR((p.plane.origin - g.fan_center).norm(), 20.0, 1e-9);
+        ++counts[1];
+        break;
+      default: ADD_FAILURE() << "unexpected part";
+    }
+    EXPECT_NEAR(std::abs(p.plane.u.dot(g.fan_axis)), 1.0, 1e-12);  // u is lateral everywhere: no twist
+  }
+  EXPECT_EQ(counts[0], 23);  // 45 mm of pharynx at ~2 mm (45 / 2 rounds to 23 intervals)
+  EXPECT_EQ(counts[1], 16);  // 31.4 mm of arc at ~2 mm
+  EXPECT_EQ(counts[2], 26);  // 50 mm of oral cavity, both ends included
+  // Midline length: 45 + 10*pi + 50.
+  EXPECT_NEAR(g.length, 45.0 + 10.0 * M_PI + 50.0, 0.05);
+  for (size_t i = 1; i < g.planes.size(); ++i) {
+    const double ds = g.planes[i].s - g.planes[i - 1].s;
+    EXPECT_GT(ds, 1.5);
+    EXPECT_LT(ds, 2.5);
+  }
+  // The fan planes meet on the axis, 20 mm from the midline: fine for a cavity 15 mm deep, not for 25 mm.
+  const GridCheck ok = check_grid(g, 15.0);
+  EXPECT_TRUE(ok.ok);
+  EXPECT_NEAR(ok.min_distance, 20.0, 1e-6);
+  const GridCheck bad = check_grid(g, 25.0);
+  EXPECT_FALSE(bad.ok);
+  EXPECT_EQ(bad.crossings.size(), 16u);  // the fan pairs, and the pair (last fan, first oral)
+  EXPECT_TRUE(bad.backwards.empty());
+}
+
+TEST(SemiPolarGrid, DirectionsFromTheMidlineAndRadiusThatDoesNotFit) {
+  Landmarks lm = l_landmarks();
+  lm.midline = {{0, 0, 0}, {0, 0, 30}, {0, 0, 65}, {35, 0, 65}, {70, 0, 65}};
+  SemiPolarGridOptions o;
+  o.bend_radius = 200.0;  // larger than the 65 mm pharynx leg allows
+  const SlicingGrid g = semi_polar_grid(lm, o);
+  EXPECT_NEAR(g.bend_radius, 65.0, 1e-9);
+  EXPECT_FALSE(g.note.empty());
+  EXPECT_TRUE(check_grid(g, 30.0).ok);
+  lm.midline.clear();
+  EXPECT_THROW(semi_polar_grid(lm, {}), InputError);  // no directions from anywhere
+  o.pharynx_direction = {0, 0, 1};
+  o.oral_direction = {-1, 0, 0};  // lips behind the bend
+  EXPECT_THROW(semi_polar_grid(l_landmarks(), o), InputError);
+}
+
+TEST(MidlinePlanes, NormalToAnArcWithoutTwistAndCrossingAtItsCentre) {
+  std::vector<Eigen::Vector3d> arc;
+  for (int k = 0; k <= 90; ++k) {
+    const double a = M_PI * k / 180.0;  // quarter circle of radius 30 in the x-z plane
+    arc.emplace_back(30 * std::cos(a), 0, 30 * std::sin(a));
+  }
+  MidlinePlanesOptions o;
+  o.spacing = 3.0;
+  o.u_hint = {0, 1, 0};
+  const SlicingGrid g = planes_along_midline(arc, o);
+  EXPECT_EQ(g.planes.size(), 17u);  // 47.1 mm / 3 mm = 16 intervals
+  for (const GridPlane& p : g.planes) {
+    // Normal = tangent of the circle: orthogonal to the radius.
+    EXPECT_NEAR(p.plane.normal.dot(p.plane.origin.normalized()), 0.0, 2e-3);
+    EXPECT_NEAR(p.plane.u.y(), 1.0, 1e-9);  // transported frame keeps u lateral
+  }
+  // Consecutive planes meet on the circle's axis: 30 mm from the midline (up to the polyline's chords).
+  EXPECT_NEAR(check_grid(g, 10.0).min_distance, 30.0, 0.1);
+  EXPECT_FALSE(check_grid(g, 31.0).ok);
+  // A zigzag folds planes back on each other.
+  const std::vector<Eigen::Vector3d> zig = {{0, 0, 0}, {0, 0, 10}, {6, 0, 10}, {6, 0, 0}};
+  const SlicingGrid z = planes_along_midline(zig, {2.0, {0, 1, 0}});
+  const GridCheck c = check_grid(z, 5.0);
+  EXPECT_FALSE(c.ok);
+  EXPECT_FALSE(c.crossings.empty());
+  EXPECT_THROW(planes_along_midline({{1, 1, 1}, {1, 1, 1}}), InputError);
+}
+
+TEST(EstimateMidline, BentTubeConvergesToItsCentreLine) {
+  const BentLine line;
+  const std::vector<Eigen::Vector3d> centre = line.sample(-5.0, 0.5);
+  const test::Shape tube = test::tube(centre, 10.0, 96);
+  const std::vector<MeshView> views = {tube.view()};
+  const EmbreeScene scene(views);
+  // The straight first guess from glottis to lips runs up to 37 mm off the true centre line, far outside the
+  // 10 mm tube around the bend.
+  const Landmarks lm = l_landmarks();
+  MidlineEstimateOptions o;
+  o.spacing = 2.0;
+  const MidlineEstimate m = estimate_midline(scene, lm, o);
+  EXPECT_TRUE(m.converged) << m.message;
+  EXPECT_GT(m.iterations, 2);
+  ASSERT_EQ(m.change.size(), static_cast<size_t>(m.iterations));
+  EXPECT_LT(m.change.back(), o.tolerance);
+  EXPECT_GT(m.tracking_steps, 50);  // the first guess came from the march, not the chord
+  EXPECT_LT(m.change.back(), m.change.front());
+  const std::vector<Eigen::Vector3d> truth = line.sample(0.0, 0.05);
+  double worst = 0.0;
+  for (const auto& p : m.midline) worst = std::max(worst, distance_to_polyline(p, truth));
+  EXPECT_LT(worst, 0.3) << "iterations " << m.iterations;
+  std::printf("bent tube: march %d steps, %d iterations, changes %.3f .. %.4f mm, worst distance %.4f mm, %d rays\n",
+              m.tracking_steps, m.iterations, m.change.front(), m.change.back(), worst, m.rays_cast);
+  // From a rough hand-placed polyline (glottis, corner of the L, lips) it settles on the same line.
+  Landmarks rough = lm;
+  rough.midline = {{0, 0, 0}, {0, 0, 65}, {70, 0, 65}};
+  const MidlineEstimate m2 = estimate_midline(scene, rough, o);
+  EXPECT_TRUE(m2.converged) << m2.message;
+  EXPECT_EQ(m2.tracking_steps, 0);
+  EXPECT_GT(m2.change.front(), 5.0);  // the corner is 10 mm outside the tube: the first iteration moves a lot
+  double worst2 = 0.0;
+  for (const auto& p : m2.midline) worst2 = std::max(worst2, distance_to_polyline(p, truth));
+  EXPECT_LT(worst2, 0.3) << "iterations " << m2.iterations;
+  std::printf("rough polyline: %d iterations, changes %.3f .. %.4f mm, worst distance %.4f mm\n", m2.iterations,
+              m2.change.front(), m2.change.back(), worst2);
+  EXPECT_EQ(m.unenclosed_points, 0);
+  EXPECT_NEAR((m.midline.front() - lm.glottis).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((m.midline.back() - lm.lips).norm(), 0.0, 1e-12);
+  // Its normal planes do not cross within the tube.
+  const SlicingGrid g = planes_along_midline(m.midline, {2.0, {0, 1, 0}});
+  EXPECT_TRUE(check_grid(g, 10.0).ok);
+  // And the sections through them are circles of the tube's radius.
+  for (size_t i = 5; i + 5 < g.planes.size(); i += 7) {
+    const SliceResult r = slice_scene(scene, g.planes[i].plane);
+    ASSERT_EQ(r.slice.chains.size(), 1u);
+    double a = 0.0;
+    const auto& pts = r.slice.chains[0].points;
+    for (size_t k = 0; k < pts.size(); ++k) {
+      const auto& p = pts[k];
+      const auto& q = pts[(k + 1) % pts.size()];
+      a += 0.5 * (p.x() * q.y() - q.x() * p.y());
+    }
+    EXPECT_NEAR(std::abs(a), M_PI * 100.0, 0.01 * M_PI * 100.0) << "plane " << i;
+  }
+}
+
+TEST(EstimateMidline, BadLandmarksAndEmptySceneAreInputErrors) {
+  const test::Shape box = test::box({0, 0, 0}, {10, 10, 10});
+  const std::vector<MeshView> views = {box.view()};
+  const EmbreeScene scene(views);
+  Landmarks lm;
+  lm.glottis = {5, 5, 1};
+  lm.lips = {5, 5, 500};
+  try {
+    estimate_midline(scene, lm);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("landmarks.lips"), std::string::npos) << e.what();
+  }
+  lm.lips = lm.glottis;
+  EXPECT_THROW(estimate_midline(scene, lm), InputError);
+  const EmbreeScene empty(std::span<const MeshView>{});
+  lm.lips = {5, 5, 9};
+  EXPECT_THROW(estimate_midline(empty, lm), InputError);
+  // Inside the box, every ray hits its back faces and nothing lies beyond: no plane sees any air boundary.
+  EXPECT_THROW(estimate_midline(scene, lm), RunError);
+}
