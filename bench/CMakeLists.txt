@@ -12,4 +12,7 @@ function(vtrecon_add_bench name)
 endfunction()
 
 vtrecon_add_bench(bench_slicing SOURCES bench_slicing.cpp LIBS vtrecon_cavity)
+vtrecon_add_bench(bench_boundary SOURCES bench_boundary.cpp LIBS vtrecon_cavity)
+vtrecon_add_bench(bench_loft SOURCES bench_loft.cpp LIBS vtrecon_cavity vtrecon_biomech)
 vtrecon_add_bench(bench_render SOURCES bench_render.cpp LIBS vtrecon_viewer_offscreen vtrecon_biomech vtrecon_mesh)
+vtrecon_add_bench(bench_volume SOURCES bench_volume.cpp LIBS vtrecon_mesh)

@@ -7,7 +7,7 @@
 #include <vtrecon/cavity/loft_branching.hpp>
 #include <vtrecon/cavity/loft_tube.hpp>
 
-#include "../tests/common/phantom_sections.hpp"
+#include "phantom_sections.hpp"
 
 namespace {
 

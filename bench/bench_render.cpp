@@ -47,8 +47,9 @@ void BM_RenderPhantomFrame(benchmark::State& state) {
   state.counters["s_per_frame"] = benchmark::Counter(static_cast<double>(state.iterations()),
                                                      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
+// llvmpipe rasterises on worker threads: wall-clock time is the time per frame, not the main thread's CPU time.
 BENCHMARK(BM_RenderPhantomFrame)->Args({800, 600, 1})->Args({800, 600, 3})->Args({1600, 1200, 3})
-    ->Unit(benchmark::kMillisecond);
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The whole 30-frame sequence: render, time stamp, PNG write per frame.
 void BM_RenderPhantomSequence30(benchmark::State& state) {
@@ -64,7 +65,7 @@ void BM_RenderPhantomSequence30(benchmark::State& state) {
   state.counters["frames"] = static_cast<double>(frames.size());
   state.counters["s_per_frame"] = spf;
 }
-BENCHMARK(BM_RenderPhantomSequence30)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_RenderPhantomSequence30)->Unit(benchmark::kMillisecond)->Iterations(2)->UseRealTime();
 
 void BM_RenderBadin(benchmark::State& state) {
   const std::filesystem::path dir = std::filesystem::path(VTRECON_SHARED_DIR) / "meshes/artisynth-badin";
@@ -91,7 +92,7 @@ void BM_RenderBadin(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(r.render(in, c, o).image.rgb.data());
   state.counters["triangles"] = static_cast<double>(triangles(s));
 }
-BENCHMARK(BM_RenderBadin)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderBadin)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

@@ -3,7 +3,9 @@
 // Counters: tets, tets_per_s (CPU), min dihedral. Target: under 10 s for ~100k tetrahedra on the 2-core VM.
 #include <benchmark/benchmark.h>
 
-#include "../tests/mesh/volume_test_shapes.hpp"
+#include <algorithm>
+
+#include "../tests/mesh/volume_test_shapes.hpp"  // the same tube the tests mesh
 #include <vtrecon/mesh/mesh_volume.hpp>
 #include <vtrecon/mesh/tet_quality.hpp>
 

@@ -15,6 +15,10 @@ add_library(vtrecon_cavity
   src/detect_boundary_cf.cpp
   src/detect_boundary_gc.cpp
   src/detect_boundary_los.cpp
+  src/reconstruct_frame.cpp
+  src/reconstruct_options.cpp
+  src/section_json.cpp
+  src/compare_sections.cpp
 )
 target_include_directories(vtrecon_cavity PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vtrecon_cavity PUBLIC vtrecon_mesh PRIVATE CGAL::CGAL TBB::tbb)

@@ -8,6 +8,7 @@ add_executable(vtrecon
   cmd_volume.cpp
   cmd_phantom.cpp
   cmd_render.cpp
+  cmd_reconstruct.cpp
   progress.cpp
 )
 target_compile_definitions(vtrecon PRIVATE VTRECON_VERSION="${PROJECT_VERSION}")

@@ -196,7 +196,7 @@ void register_check(CLI::App& app, Action& action) {
       ->required();
   sub->add_flag("--json", args->json, "Print the report as JSON on stdout instead of a table");
   sub->add_option("-o,--output", args->output, "Also write the JSON report to this file (atomically)");
-  sub->add_flag("--require-closed", args->require_closed, "Exit 1 when any mesh is open (has boundary or non-manifold edges)");
+  sub->add_flag("--require-closed", args->require_closed, "Exit 1 when any mesh is open (has boundary edges)");
   sub->add_flag("--require-certified", args->require_certified,
                 "Exit 1 when any mesh is not certified (closed, manifold, oriented, outward, no self-intersections, "
                 "no degenerate faces)");

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,7 @@ struct RenderArgs {
   bool ortho = false;
   double opacity = 1.0;
   std::vector<std::string> transparent;
+  std::vector<std::string> roles;
   double transparent_opacity = 0.35;
   bool cavity_only = false;
   int supersample = 3;
@@ -74,9 +76,27 @@ Units parse_units(const std::string& u) {
   return Units::mm;
 }
 
+// --role NAME=ROLE pairs, e.g. lips=face (ArtiSynth's lips.obj is the whole face).
+std::vector<std::pair<std::string, Role>> parse_roles(const std::vector<std::string>& args) {
+  std::vector<std::pair<std::string, Role>> out;
+  for (const std::string& a : args) {
+    const auto eq = a.find('=');
+    const auto role = eq == std::string::npos ? std::nullopt : role_from_name(a.substr(eq + 1));
+    if (!role)
+      throw InputError("--role '" + a + "': expected NAME=ROLE with ROLE one of tongue, mandible, maxilla, "
+                       "hard_palate, velum, pharynx, larynx, epiglottis, lips, face, cheeks, teeth, hyoid, other");
+    out.emplace_back(a.substr(0, eq), *role);
+  }
+  return out;
+}
+
 // A scene from a .json scene file, or from mesh files (role from the file name: tongue.obj is a tongue).
-Scene load_input(const std::vector<std::string>& inputs, Units units) {
-  if (inputs.size() == 1 && lower_ext(inputs[0]) == ".json") return load_scene(inputs[0]);
+Scene load_input(const std::vector<std::string>& inputs, Units units,
+                 const std::vector<std::pair<std::string, Role>>& roles) {
+  if (inputs.size() == 1 && lower_ext(inputs[0]) == ".json") {
+    if (!roles.empty()) throw InputError("--role applies to mesh files; a scene file names its roles itself");
+    return load_scene(inputs[0]);
+  }
   Scene s;
   for (const std::string& f : inputs) {
     if (lower_ext(f) == ".json")
@@ -85,6 +105,8 @@ Scene load_input(const std::vector<std::string>& inputs, Units units) {
     a.file = f;
     a.name = fs::path(f).stem().string();
     a.role = role_from_name(a.name).value_or(Role::other);
+    for (const auto& [name, role] : roles)
+      if (name == a.name) a.role = role;
     a.units = units;
     LoadOptions lo;
     lo.units = units;
@@ -232,7 +254,7 @@ int run_render(const RenderArgs& a) {
     const fs::path dir = fs::path(a.out).has_parent_path() ? fs::path(a.out).parent_path() : fs::path(".");
     if (!fs::is_directory(dir)) throw InputError("render --out " + a.out + ": folder " + dir.string() + " does not exist");
   }
-  Scene scene = load_input(a.inputs, units);
+  Scene scene = load_input(a.inputs, units, parse_roles(a.roles));
   std::unique_ptr<TriMesh> cavity;
   if (!a.cavity.empty()) cavity = std::make_unique<TriMesh>(load_cavity(a.cavity, units));
   for (const std::string& t : a.transparent) {
@@ -285,6 +307,7 @@ void register_render(CLI::App& app, Action& action) {
   c->add_option("--transparent", a->transparent, "Articulators (name or role) drawn see-through (repeatable)");
   c->add_option("--transparent-opacity", a->transparent_opacity, "Opacity used by --transparent (default 0.35)")
       ->check(CLI::Range(0.0, 1.0));
+  c->add_option("--role", a->roles, "Mesh files: NAME=ROLE overrides the role from the file name (repeatable)");
   c->add_flag("--cavity-only", a->cavity_only, "Draw the cavity without the articulators");
   c->add_option("--supersample", a->supersample, "Antialiasing: render at k times the size (1..8, default 3)")
       ->check(CLI::Range(1, 8));

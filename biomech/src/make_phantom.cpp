@@ -608,7 +608,8 @@ PhantomResult make_phantom(const PhantomOptions& opt, const std::function<void(d
           pni, pnj,
           [&](int i, int j) {
             const double s = ps.s0 + (ps.s1 - ps.s0) * i / pni;
-            return tr.at(s, pocket_point(tr, ps, s, kTwoPi * j / pnj));
+            // Half a column off the symmetry planes, where the other meshes have vertices (generic position).
+            return tr.at(s, pocket_point(tr, ps, s, kTwoPi * (j + 0.5) / pnj));
           },
           [&](int i) {
             const double s = ps.s0 + (ps.s1 - ps.s0) * i / pni;

@@ -2,6 +2,7 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
+#include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
 #include <CGAL/Surface_mesh.h>
 
 #include <Eigen/Geometry>
@@ -57,6 +58,11 @@ TriMesh mesh_boolean(const TriMesh& a, const TriMesh& b, BooleanOp op, const cha
     else ok = PMP::corefine_and_compute_intersection(sa, sb, out);
   } catch (const std::exception& e) {
     throw RunError(std::string("phantom: boolean operation failed for ") + what + ": " + e.what());
+  }
+  // Intersection points are rounded to doubles: a few near-collinear triangles can become exactly degenerate.
+  if (ok) {
+    PMP::remove_degenerate_faces(out);
+    out.collect_garbage();
   }
   if (!ok || !CGAL::is_closed(out)) {
     throw RunError(std::string("phantom: boolean operation gave no closed result for ") + what);

@@ -64,7 +64,8 @@ FreeComponent free_component(const std::vector<Solid>& solids, const Ring2& wind
       curves.emplace_back(SegTraits::Curve_2(K::Point_2(a.x(), a.y()), K::Point_2(b.x(), b.y())), id);
     }
   };
-  for (int s = 0; s < W; ++s) add_ring(solids[s].ring, s);
+  for (int s = 0; s < W; ++s)
+    for (const Ring2& r : solids[s].rings) add_ring(r, s);
   add_ring(window, W);
 
   Arr arr;

@@ -8,11 +8,12 @@
 
 namespace vtrecon::detail {
 
-// A solid polygon (even-odd inside), labelled with the articulator it belongs to, or kBridgeEdge for polygons a
-// method added to close a gap, or kFillLabel for fills whose edges all lie on articulator edges.
+// A solid: one or more rings with even-odd inside over all of them (an articulator's section is all its closed
+// chains: material CCW, its holes CW), labelled with the articulator, or kBridgeEdge for polygons a method added
+// to close a gap, or kFillLabel for fills whose edges all lie on articulator edges.
 inline constexpr int kFillLabel = -3;
 struct Solid {
-  Ring2 ring;
+  std::vector<Ring2> rings;
   int label = -1;
 };
 

@@ -202,11 +202,22 @@ Ring2 window_ring(const BoundaryWindow& w, int segments) {
   return r;
 }
 
-int closed_chain_containing(const PlaneSlice& slice, const Point2& p) {
-  for (int c = 0; c < static_cast<int>(slice.chains.size()); ++c) {
-    const SlicePolyline& ch = slice.chains[c];
-    if (ch.closed && ch.points.size() >= 3 && contains(ch.points, p)) return c;
+bool inside_articulator(const PlaneSlice& slice, int articulator, const Point2& p) {
+  bool in = false;
+  for (const SlicePolyline& ch : slice.chains)
+    if (ch.articulator == articulator && ch.closed && ch.points.size() >= 3 && contains(ch.points, p)) in = !in;
+  return in;
+}
+
+int articulator_containing(const PlaneSlice& slice, const Point2& p) {
+  std::vector<char> parity;
+  for (const SlicePolyline& ch : slice.chains) {
+    if (!ch.closed || ch.points.size() < 3 || !contains(ch.points, p)) continue;
+    if (ch.articulator >= static_cast<int>(parity.size())) parity.resize(ch.articulator + 1, 0);
+    parity[ch.articulator] ^= 1;
   }
+  for (size_t a = 0; a < parity.size(); ++a)
+    if (parity[a]) return static_cast<int>(a);
   return -1;
 }
 

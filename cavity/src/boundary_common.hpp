@@ -72,8 +72,9 @@ double window_clearance(const BoundaryWindow& w, const Point2& p);
 // contains the disk).
 Ring2 window_ring(const BoundaryWindow& w, int segments);
 
-// Index of the first closed chain containing p (even-odd), or -1.
-int closed_chain_containing(const PlaneSlice& slice, const Point2& p);
+// The articulator whose section contains p (even-odd over all closed chains of that articulator), or -1.
+int articulator_containing(const PlaneSlice& slice, const Point2& p);
+bool inside_articulator(const PlaneSlice& slice, int articulator, const Point2& p);
 
 // Groups CCW outer rings and CW holes into polygons with holes (each hole to the smallest outer containing it).
 std::vector<SectionPolygon> assemble_polygons(std::vector<Ring2> rings, std::vector<std::vector<int>> labels);

@@ -12,6 +12,9 @@ namespace vtrecon::detail {
 
 std::string point_text(const Point2& p);
 
+// The closed chains grouped per articulator (even-odd over each articulator's chains).
+std::vector<Solid> articulator_solids(const PlaneSlice& slice);
+
 Section run_booleans(const PlaneSlice& slice, const Point2& seed, const BoundaryWindow& window, int window_segments,
                      const std::vector<Solid>& solids, const std::string& method, std::string notes);
 

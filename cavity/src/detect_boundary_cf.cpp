@@ -94,17 +94,14 @@ Section detect_boundary_cf(const PlaneSlice& slice, const Point2& seed, const Cf
 
   const SegmentGrid grid(detail::slice_segments(slice));
   const std::vector<Segment2>& segs = grid.segments();
-  std::vector<Solid> solids;
+  std::vector<Solid> solids = detail::articulator_solids(slice);
   int open = 0;
-  for (const SlicePolyline& ch : slice.chains) {
-    if (ch.closed && ch.points.size() >= 3) solids.push_back({ch.points, ch.articulator});
-    if (!ch.closed) ++open;
-  }
+  for (const SlicePolyline& ch : slice.chains) open += ch.closed ? 0 : 1;
   // Open sheets become thin strips, one rectangle per segment (overlapping at the joints).
   for (const Segment2& s : segs) {
     if (slice.chains[s.chain].closed) continue;
     const double h = opt.sheet_half_thickness;
-    solids.push_back({bridge_quad(s.a, s.b, h, h), s.articulator});
+    solids.push_back({{bridge_quad(s.a, s.b, h, h)}, s.articulator});
   }
 
   // Crossings between different articulators.
@@ -135,8 +132,7 @@ Section detect_boundary_cf(const PlaneSlice& slice, const Point2& seed, const Cf
       const auto nn = grid.nearest(p, opt.max_gap, [&](const Segment2& s) { return s.articulator != ch.articulator; });
       if (nn.segment < 0 || nn.distance <= 1e-9) continue;
       const Segment2& sb = segs[nn.segment];
-      const SlicePolyline& other = slice.chains[sb.chain];
-      if (other.closed && contains(other.points, p)) continue;  // an overlap, not a gap
+      if (detail::inside_articulator(slice, sb.articulator, p)) continue;  // an overlap, not a gap
       // Near a crossing of the two boundaries, bridge only a narrow wedge (a tail), not an ordinary corner.
       bool corner = false;
       for (const Crossing& x : crossings) {
@@ -173,7 +169,7 @@ Section detect_boundary_cf(const PlaneSlice& slice, const Point2& seed, const Cf
       if (c.d > dmin * (1.0 + 1e-9) + 1e-12) continue;
       const Ring2 quad = bridge_quad(c.p, c.q, opt.bridge_half_width, overshoot);
       if (contains(quad, seed)) continue;
-      solids.push_back({quad, kBridgeEdge});
+      solids.push_back({{quad}, kBridgeEdge});
       if (!reported) found.push_back({c.p, c.q, c.a, c.b, c.d});
       reported = true;
     }
@@ -225,7 +221,7 @@ Section detect_boundary_cf(const PlaneSlice& slice, const Point2& seed, const Cf
         lens.push_back(x2.first.p);
         for (int i : pb) lens.push_back(B[i]);
         if (std::abs(signed_area(lens)) < 1e-12 || contains(lens, seed)) continue;
-        solids.push_back({lens, detail::kFillLabel});
+        solids.push_back({{lens}, detail::kFillLabel});
         ++fills;
       }
     }

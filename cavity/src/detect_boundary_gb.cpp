@@ -19,6 +19,22 @@ std::string point_text(const Point2& p) {
   return s.str();
 }
 
+std::vector<Solid> articulator_solids(const PlaneSlice& slice) {
+  std::vector<Solid> solids;
+  std::vector<int> index_of;  // articulator -> solid
+  for (const SlicePolyline& ch : slice.chains) {
+    if (!ch.closed || ch.points.size() < 3) continue;
+    if (ch.articulator >= static_cast<int>(index_of.size())) index_of.resize(ch.articulator + 1, -1);
+    int& k = index_of[ch.articulator];
+    if (k < 0) {
+      k = static_cast<int>(solids.size());
+      solids.push_back({{}, ch.articulator});
+    }
+    solids[k].rings.push_back(ch.points);
+  }
+  return solids;
+}
+
 Section run_booleans(const PlaneSlice& slice, const Point2& seed, const BoundaryWindow& window, int window_segments,
                      const std::vector<Solid>& solids, const std::string& method, std::string notes) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -63,15 +79,9 @@ Section detect_boundary_gb(const PlaneSlice& slice, const Point2& seed, const Gb
   detail::validate_slice(slice, "GB");
   detail::validate_point(seed, "seed", "GB");
   detail::validate_window(options.window, "GB");
-  std::vector<detail::Solid> solids;
+  std::vector<detail::Solid> solids = detail::articulator_solids(slice);
   int open = 0;
-  for (const SlicePolyline& ch : slice.chains) {
-    if (!ch.closed) {
-      ++open;
-      continue;
-    }
-    if (ch.points.size() >= 3) solids.push_back({ch.points, ch.articulator});
-  }
+  for (const SlicePolyline& ch : slice.chains) open += ch.closed ? 0 : 1;
   std::string notes;
   if (open) notes = std::to_string(open) + " open chain(s) ignored: GB closes regions with closed sections only";
   Section sec = detail::run_booleans(slice, seed, options.window, options.window_segments, solids, "GB", notes);

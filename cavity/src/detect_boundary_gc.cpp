@@ -21,6 +21,7 @@ struct Disk {
   Point2 c;
   double r;
   int region;
+  int parent;  // the disk whose border spawned it, -1 for a seed
 };
 
 // Uniform grid of disk ids over the window's bounding box, for "is this point inside some disk" queries.
@@ -169,9 +170,8 @@ Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const Gc
   if (!detail::window_contains(win, seed))
     throw InputError("GC: the seed " + detail::point_text(seed) + " lies outside the window (centre " +
                      detail::point_text(win.center) + ", radius " + std::to_string(win.radius) + " mm)");
-  if (const int c = detail::closed_chain_containing(slice, seed); c >= 0)
-    throw RunError("GC: the seed " + detail::point_text(seed) + " lies inside articulator " +
-                   std::to_string(slice.chains[c].articulator) +
+  if (const int a = detail::articulator_containing(slice, seed); a >= 0)
+    throw RunError("GC: the seed " + detail::point_text(seed) + " lies inside articulator " + std::to_string(a) +
                    ", not in the air region; seed the plane from the previous section's centroid or the midline");
 
   Section sec;
@@ -190,16 +190,24 @@ Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const Gc
   auto grow = [&](const Point2& p0, double r0, int region) {
     Growth g;
     std::deque<int> queue;
+    int parent = -1;
     auto add = [&](const Point2& c, double r) {
       if (static_cast<int>(disks.size()) >= opt.max_disks)
         throw RunError("GC: more than max_disks = " + std::to_string(opt.max_disks) +
                        " disks in one plane; r_min = " + std::to_string(rmin) + " mm is too small for the window");
       if (detail::window_clearance(win, c) <= r) {
+        // Where it leaked: the narrowest disk on the chain of parents from the seed, i.e. the passage it escaped by.
         g.leaked = true;
         g.leak_point = c;
+        double narrowest = r;
+        for (int k = parent; k >= 0; k = disks[k].parent)
+          if (disks[k].r < narrowest) {
+            narrowest = disks[k].r;
+            g.leak_point = disks[k].c;
+          }
         return false;
       }
-      disks.push_back({c, r, region});
+      disks.push_back({c, r, region, parent});
       index.add(static_cast<int>(disks.size()) - 1, disks.back());
       queue.push_back(static_cast<int>(disks.size()) - 1);
       return true;
@@ -209,6 +217,7 @@ Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const Gc
       const Disk d = disks[queue.front()];
       const int id = queue.front();
       queue.pop_front();
+      parent = id;
       const double phase = (id % 2) ? 0.5 : 0.0;  // staggered samples between neighbouring disks
       for (int k = 0; k < K; ++k) {
         const double a = 2.0 * std::numbers::pi * (k + phase) / K;
@@ -245,9 +254,9 @@ Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const Gc
     sec.diagnostics.leak_point = main.leak_point;
     sec.diagnostics.message =
         segs.empty() ? "GC: the plane cuts no articulator: the seed's disk reaches the window border"
-                     : "GC: the region grown from the seed reaches the window border near " +
-                           detail::point_text(main.leak_point) + " (a passage wider than 2*r_min = " +
-                           std::to_string(2 * rmin) + " mm leads out of the window)";
+                     : "GC: the region grown from the seed reaches the window border through a passage wider "
+                       "than 2*r_min = " + std::to_string(2 * rmin) + " mm; its narrowest point is near " +
+                           detail::point_text(main.leak_point);
     sec.diagnostics.disks = static_cast<int>(disks.size());
     sec.diagnostics.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return sec;
@@ -262,15 +271,16 @@ Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const Gc
     }
     box = box.intersection(wbox);
     const double step = std::max(2.0 * rmin, box.sizes().maxCoeff() / 128.0);
-    const int nchains = static_cast<int>(slice.chains.size());
-    std::vector<char> parity(nchains, 0);
+    int narts = 0;
+    for (const SlicePolyline& ch : slice.chains) narts = std::max(narts, ch.articulator + 1);
+    std::vector<char> parity(narts, 0);  // per articulator: even-odd over its chains
     for (double y = box.min().y() + 0.5 * step; y < box.max().y(); y += step) {
       std::vector<std::pair<double, int>> xs;
       grid.for_each_in_box(Eigen::AlignedBox2d(Point2(box.min().x() - 1, y), Point2(box.max().x() + 1, y)), [&](int s) {
         const Segment2& sg = segs[s];
         if (!slice.chains[sg.chain].closed) return;
         if ((sg.a.y() > y) == (sg.b.y() > y)) return;
-        xs.push_back({sg.a.x() + (y - sg.a.y()) / (sg.b.y() - sg.a.y()) * (sg.b.x() - sg.a.x()), sg.chain});
+        xs.push_back({sg.a.x() + (y - sg.a.y()) / (sg.b.y() - sg.a.y()) * (sg.b.x() - sg.a.x()), sg.articulator});
       });
       std::sort(xs.begin(), xs.end());
       std::fill(parity.begin(), parity.end(), 0);

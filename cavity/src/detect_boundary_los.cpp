@@ -21,8 +21,8 @@ Section detect_boundary_los(const EmbreeScene& scene, const Plane& plane, const 
   if (opt.rays < 8) throw InputError("LoS: rays must be at least 8, got " + std::to_string(opt.rays));
   if (!(opt.max_distance > 0.0) || !std::isfinite(opt.max_distance))
     throw InputError("LoS: max_distance must be a positive number of mm, got " + std::to_string(opt.max_distance));
-  if (!(opt.jump_abs > 0.0) || !(opt.jump_rel >= 0.0) || !(opt.max_bridge_angle_deg > 0.0))
-    throw InputError("LoS: jump_abs and max_bridge_angle_deg must be positive, jump_rel >= 0");
+  if (!(opt.jump_abs > 0.0) || !(opt.jump_rel >= 0.0) || !(opt.max_bridge_angle_deg > 0.0) || !(opt.max_gap >= 0.0))
+    throw InputError("LoS: jump_abs and max_bridge_angle_deg must be positive, jump_rel and max_gap >= 0");
 
   const int n = opt.rays;
   Section sec;
@@ -166,6 +166,49 @@ Section detect_boundary_los(const EmbreeScene& scene, const Plane& plane, const 
     }
     sec.diagnostics.rays_bridged += len;
     k += len - 1;
+  }
+
+  // Narrow slits entered at grazing angles: the rays' distances grow smoothly into the slit, so no jump marks
+  // them. Between two boundary points closer than max_gap, a much longer path lying behind their chord is a slit.
+  if (opt.max_gap > 0.0) {
+    std::vector<double> L(2 * n + 1, 0.0);  // path length prefix over two turns
+    for (int k = 0; k < 2 * n; ++k) L[k + 1] = L[k] + (pts[(k + 1) % n] - pts[k % n]).norm();
+    const int M = std::max(4, n / 16);
+    auto chord_hit = [&](int r, const Point2& A, const Point2& B, double& s) {
+      const Point2 d = dir2[r], e = B - A, w = A - view;
+      const double den = d.x() * e.y() - d.y() * e.x();
+      if (std::abs(den) <= 1e-15) return false;
+      s = (w.x() * e.y() - w.y() * e.x()) / den;
+      return s > 0;
+    };
+    for (int i = 0; i < n;) {
+      int best = -1;
+      for (int m = 2; m <= M; ++m) {
+        const int j = (i + m) % n;
+        const double chord = (pts[j] - pts[i]).norm();
+        if (chord > opt.max_gap || L[i + m] - L[i] <= 2.0 * chord + opt.max_gap) continue;
+        bool behind = true;
+        for (int k = 1; k < m && behind; ++k) {
+          const int r = (i + k) % n;
+          double s = 0;
+          behind = chord_hit(r, pts[i], pts[j], s) && (pts[r] - view).norm() >= s - 1e-9;
+        }
+        if (behind) best = m;
+      }
+      if (best < 0) {
+        ++i;
+        continue;
+      }
+      const int j = (i + best) % n;
+      for (int k = 1; k < best; ++k) {
+        const int r = (i + k) % n;
+        double s = 0;
+        if (chord_hit(r, pts[i], pts[j], s)) pts[r] = view + s * dir2[r];
+        if (!bridged[r]) ++sec.diagnostics.rays_bridged;
+        bridged[r] = 1;
+      }
+      i += best;
+    }
   }
 
   SectionPolygon poly;

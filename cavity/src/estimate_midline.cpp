@@ -95,22 +95,26 @@ struct Fan {
   // Centre of fan i of the last cast(), plane coordinates relative to its view point.
   bool centre(size_t i, Eigen::Vector2d& c, bool& enclosed) const {
     const int K = opt.rays;
-    std::vector<Eigen::Vector2d> q;
-    q.reserve(K);
+    std::vector<double> t(K, -1.0);  // hit distance per ray, -1 when escaped
+    int n = 0;
     for (int k = 0; k < K; ++k) {
       const RayHit& h = hits[i * K + k];
       const bool front = !opt.skip_back_faces || h.normal.dot(rays[i * K + k].direction) <= 0;
-      if (h.hit() && front && h.t <= opt.max_radius) q.emplace_back(h.t * ct[k], h.t * st[k]);
+      if (h.hit() && front && h.t <= opt.max_radius) {
+        t[k] = h.t;
+        ++n;
+      }
     }
-    enclosed = static_cast<int>(q.size()) == K;
+    enclosed = n == K;
     c.setZero();
     if (enclosed) {
-      // Closed fan: area centroid of the star polygon (a vertex mean is biased towards densely hit walls).
+      // Closed fan: area centroid of the star polygon of the hits.
       double a2 = 0.0;
       Eigen::Vector2d m = Eigen::Vector2d::Zero();
       for (int k = 0; k < K; ++k) {
-        const Eigen::Vector2d& p0 = q[k];
-        const Eigen::Vector2d& p1 = q[(k + 1) % K];
+        const Eigen::Vector2d p0(t[k] * ct[k], t[k] * st[k]);
+        const int k1 = (k + 1) % K;
+        const Eigen::Vector2d p1(t[k1] * ct[k1], t[k1] * st[k1]);
         const double cr = p0.x() * p1.y() - p1.x() * p0.y();
         a2 += cr;
         m += cr * (p0 + p1);
@@ -120,9 +124,12 @@ struct Fan {
         return true;
       }
     }
-    if (q.size() < 3) return false;
-    for (const auto& p : q) c += p;
-    c /= static_cast<double>(q.size());
+    // Open fan (the view point is outside the lumen, or the section opens): the mean of the hits pulls the point
+    // towards the walls it sees, which brings a point outside a tube back into it.
+    if (n < 3) return false;
+    for (int k = 0; k < K; ++k)
+      if (t[k] >= 0) c += Eigen::Vector2d(t[k] * ct[k], t[k] * st[k]);
+    c /= static_cast<double>(n);
     return true;
   }
 };
@@ -144,7 +151,9 @@ std::vector<Eigen::Vector3d> track(Fan& fan, const Landmarks& lm, const MidlineE
   for (steps = 0; steps < max_steps; ++steps) {
     const Eigen::Vector3d& p = line.back();
     const double dist = (L - p).norm();
-    if (dist <= 1.5 * h) {
+    // Arrived: the lips are within reach, or about to be passed (a landmark a little off the section centres, e.g.
+    // on the lips' slit rather than the centre of the opening, is never hit exactly).
+    if (dist <= 1.5 * h || (dist <= 5.0 * h && (L - p).dot(dir) <= h)) {
       line.push_back(L);
       return line;
     }
@@ -164,7 +173,7 @@ std::vector<Eigen::Vector3d> track(Fan& fan, const Landmarks& lm, const MidlineE
     if (d < best - 1e-9) {
       best = d;
       since_best = 0;
-    } else if (++since_best > 30) {
+    } else if (++since_best > max_steps / 2) {
       return {};  // wandering away from the lips: give up on the march
     }
   }
@@ -180,6 +189,7 @@ MidlineEstimate estimate_midline(const EmbreeScene& scene, const Landmarks& lm, 
   if (!(opt.max_radius > 0.0)) throw InputError("estimate_midline: max_radius must be > 0 mm");
   if (!(opt.tolerance > 0.0)) throw InputError("estimate_midline: tolerance must be > 0 mm");
   if (!(opt.relaxation > 0.0 && opt.relaxation <= 1.0)) throw InputError("estimate_midline: relaxation must be in (0, 1]");
+  if (!(opt.max_move > 0.0)) throw InputError("estimate_midline: max_move must be > 0 mm");
   if (opt.max_iterations < 1) throw InputError("estimate_midline: max_iterations must be >= 1");
   if (!finite(lm.glottis) || !finite(lm.lips))
     throw InputError("estimate_midline: landmarks.glottis and landmarks.lips must be finite");
@@ -249,8 +259,12 @@ MidlineEstimate estimate_midline(const EmbreeScene& scene, const Landmarks& lm, 
     }
     double change = 0.0;
     for (int i = 1; i + 1 < N; ++i) {
-      pts[i] += opt.relaxation * disp[i];
-      change = std::max(change, opt.relaxation * disp[i].norm());
+      Eigen::Vector3d d = opt.relaxation * disp[i];
+      // Large jumps (a section centre far off, e.g. a plane through the bend that sees the whole oral cavity) are
+      // taken in steps: moving a point by more than about a spacing at once lets neighbours overtake each other.
+      if (d.norm() > opt.max_move) d *= opt.max_move / d.norm();
+      pts[i] += d;
+      change = std::max(change, d.norm());
     }
     poly = pts;
     out.iterations = it;

@@ -92,6 +92,22 @@ Eigen::AlignedBox2d box_of(const Ring2& r) {
   return b;
 }
 
+bool inside(const PolygonWithHoles2& p, const Point2& q) {
+  if (!contains(p.outer, q)) return false;
+  for (const Ring2& h : p.holes)
+    if (contains(h, q)) return false;
+  return true;
+}
+
+// Overlap of two polygons for correspondence. Consecutive sections of one tube overlap almost entirely; when each
+// centroid lies inside the other polygon the smaller area stands in for the overlap (it only ranks links), which
+// spares the exact boolean for most pairs. Partial overlaps (branch openings) are computed exactly.
+double overlap_estimate(const PolygonWithHoles2& a, double area_a, const PolygonWithHoles2& b) {
+  const double area_b = area(b);
+  if (inside(b, vtrecon::centroid(a)) && inside(a, vtrecon::centroid(b))) return std::min(area_a, area_b);
+  return detail::overlap_area(a, b);
+}
+
 // Convex polygon `cell` clipped by the half-plane n.x <= c.
 Ring2 clip_halfplane(const Ring2& cell, const Point2& n, double c) {
   Ring2 out;
@@ -134,6 +150,69 @@ double seg_distance(const Point2& p, const Point2& a, const Point2& b, double* p
   return (a + f * d - p).norm();
 }
 
+// Cells separating the partners along the middle of the gap between them: for every pair, the half-plane
+// bounded by the perpendicular bisector of their closest points. Unlike centroid bisectors this follows the
+// tissue between a wide tract and a narrow side channel. Pairs that touch fall back to the power bisector.
+std::vector<Ring2> gap_cells(const std::vector<PolygonWithHoles2>& partners, const Eigen::AlignedBox2d& box) {
+  const size_t k = partners.size();
+  std::vector<Point2> c(k);
+  std::vector<double> w(k);
+  for (size_t j = 0; j < k; ++j) c[j] = vtrecon::centroid(partners[j]), w[j] = area(partners[j]) / std::numbers::pi;
+  const Point2 lo = box.min(), hi = box.max();
+  const Ring2 frame{lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}};
+  std::vector<Ring2> cells(k, frame);
+  for (size_t j = 0; j < k; ++j)
+    for (size_t q = j + 1; q < k; ++q) {
+      const Ring2& A = partners[j].outer;
+      const Ring2& B = partners[q].outer;
+      double best = std::numeric_limits<double>::infinity();
+      Point2 pa = c[j], pb = c[q];
+      auto scan = [&](const Ring2& P, const Ring2& Q, bool swap) {
+        for (const Point2& p : P)
+          for (size_t e = 0; e < Q.size(); ++e) {
+            double f;
+            const double d = seg_distance(p, Q[e], Q[(e + 1) % Q.size()], &f);
+            if (d < best) {
+              best = d;
+              const Point2 x = Q[e] + f * (Q[(e + 1) % Q.size()] - Q[e]);
+              if (swap) pa = x, pb = p;
+              else pa = p, pb = x;
+            }
+          }
+      };
+      scan(A, B, false);
+      scan(B, A, true);
+      Point2 n;
+      double rhs;
+      if (best > 1e-6 && !inside(partners[q], pa) && !inside(partners[j], pb)) {
+        n = pb - pa;
+        rhs = n.dot(0.5 * (pa + pb));
+      } else {
+        n = 2.0 * (c[q] - c[j]);
+        rhs = c[q].squaredNorm() - c[j].squaredNorm() - w[q] + w[j];
+      }
+      cells[j] = clip_halfplane(cells[j], n, rhs);
+      cells[q] = clip_halfplane(cells[q], -n, -rhs);
+    }
+  return cells;
+}
+
+// Cells partitioning `ring` among the partners: gap cells when they cover the ring (always for two partners;
+// pairwise gap bisectors of three or more can leave a cyclic region uncovered), power cells otherwise.
+std::vector<Ring2> partition_cells(const std::vector<PolygonWithHoles2>& partners, const Eigen::AlignedBox2d& box,
+                                   const Ring2& ring) {
+  std::vector<Ring2> cells = gap_cells(partners, box);
+  if (partners.size() <= 2) return cells;
+  double covered = 0.0;
+  for (const Ring2& c : cells)
+    for (const Ring2& part : detail::clip_ring_to_convex(ring, c)) covered += std::abs(signed_area(part));
+  if (std::abs(covered - std::abs(signed_area(ring))) <= 1e-9 * std::abs(signed_area(ring))) return cells;
+  std::vector<Point2> c;
+  std::vector<double> w;
+  for (const PolygonWithHoles2& p : partners) c.push_back(vtrecon::centroid(p)), w.push_back(area(p) / std::numbers::pi);
+  return power_cells(c, w, box);
+}
+
 // Minimal-area band of triangles between two closed contours on consecutive planes (dynamic programme over
 // the m x n grid of vertex pairings, start pair by centroid-relative proximity).
 void tile_rings(const IdRing& A, const IdRing& B, const MatrixX3d& V, int dir, std::vector<std::array<int, 3>>& F,
@@ -151,30 +230,57 @@ void tile_rings(const IdRing& A, const IdRing& B, const MatrixX3d& V, int dir, s
     const double d = (V.row(B.ids[k]).transpose() - cb - a0).squaredNorm();
     if (d < best) best = d, b0 = k;
   }
-  auto pa = [&](int i) -> Eigen::Vector3d { return V.row(A.ids[i % m]).transpose(); };
-  auto pb = [&](int j) -> Eigen::Vector3d { return V.row(B.ids[(j + b0) % n]).transpose(); };
+  std::vector<Eigen::Vector3d> PA(m + 1), PB(n + 1);
+  for (int i = 0; i <= m; ++i) PA[i] = V.row(A.ids[i % m]).transpose();
+  for (int j = 0; j <= n; ++j) PB[j] = V.row(B.ids[(j + b0) % n]).transpose();
+  // Normalised arc length along each contour from the start pair: the optimal band stays near the diagonal
+  // tA = tB, so the programme first searches a band around it and falls back to the full grid if the band
+  // cannot reach the end (a contour with very uneven edge lengths).
+  auto arc = [](const std::vector<Eigen::Vector3d>& P) {
+    std::vector<double> t(P.size(), 0.0);
+    for (size_t k = 1; k < P.size(); ++k) t[k] = t[k - 1] + (P[k] - P[k - 1]).norm();
+    for (double& x : t) x /= std::max(t.back(), 1e-300);
+    return t;
+  };
+  const std::vector<double> ta = arc(PA), tb = arc(PB);
   auto tri_area = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
-    return 0.5 * (b - a).cross(c - a).norm();
+    return (b - a).cross(c - a).norm();  // twice the area: the factor does not change the optimum
   };
   const int W = n + 1;
-  std::vector<double> cost(static_cast<size_t>(m + 1) * W, std::numeric_limits<double>::infinity());
+  std::vector<double> cost(static_cast<size_t>(m + 1) * W);
   std::vector<char> from(static_cast<size_t>(m + 1) * W, 0);  // 1: came by advancing A, 2: by advancing B
-  cost[0] = 0.0;
-  for (int i = 0; i <= m; ++i) {
-    for (int j = 0; j <= n; ++j) {
-      const double c = cost[static_cast<size_t>(i) * W + j];
-      if (!std::isfinite(c)) continue;
-      if (i < m) {
-        const double v = c + tri_area(pa(i), pa(i + 1), pb(j));
-        double& t = cost[static_cast<size_t>(i + 1) * W + j];
-        if (v < t) t = v, from[static_cast<size_t>(i + 1) * W + j] = 1;
-      }
-      if (j < n) {
-        const double v = c + tri_area(pa(i), pb(j + 1), pb(j));
-        double& t = cost[static_cast<size_t>(i) * W + j + 1];
-        if (v < t) t = v, from[static_cast<size_t>(i) * W + j + 1] = 2;
+  for (double band : {0.3, 2.0}) {
+    std::fill(cost.begin(), cost.end(), std::numeric_limits<double>::infinity());
+    cost[0] = 0.0;
+    size_t jlo = 0;
+    for (int i = 0; i <= m; ++i) {
+      while (jlo < static_cast<size_t>(n) && tb[jlo] < ta[i] - band) ++jlo;
+      for (int j = static_cast<int>(jlo); j <= n && tb[j] <= ta[i] + band; ++j) {
+        const double c = cost[static_cast<size_t>(i) * W + j];
+        if (!std::isfinite(c)) continue;
+        if (i < m) {
+          const double v = c + tri_area(PA[i], PA[i + 1], PB[j]);
+          double& t = cost[static_cast<size_t>(i + 1) * W + j];
+          if (v < t) t = v, from[static_cast<size_t>(i + 1) * W + j] = 1;
+        }
+        if (j < n) {
+          const double v = c + tri_area(PA[i], PB[j + 1], PB[j]);
+          double& t = cost[static_cast<size_t>(i) * W + j + 1];
+          if (v < t) t = v, from[static_cast<size_t>(i) * W + j + 1] = 2;
+        }
       }
     }
+    if (!std::isfinite(cost[static_cast<size_t>(m) * W + n])) continue;
+    if (band > 1.0) break;
+    // The band's optimum is the global one unless the path runs along the band's edge.
+    bool touches = false;
+    for (int i = m, j = n; (i > 0 || j > 0) && !touches;) {
+      if (std::abs(tb[j] - ta[i]) > 0.9 * band) touches = true;
+      if (from[static_cast<size_t>(i) * W + j] == 1) --i;
+      else --j;
+    }
+    if (!touches) break;
+    std::fill(from.begin(), from.end(), 0);
   }
   int i = m, j = n;
   while (i > 0 || j > 0) {
@@ -272,7 +378,7 @@ BranchingLoftResult loft_branching(std::span<const Section> sections, const Bran
     for (int a = 0; a < na; ++a) {
       for (int b = 0; b < nb; ++b) {
         if (!PA.polys[a].box.intersects(box_of(b_in_a[b].outer))) continue;
-        const double ov = detail::overlap_area(PA.polys[a].shape, b_in_a[b]);
+        const double ov = overlap_estimate(PA.polys[a].shape, PA.polys[a].area, b_in_a[b]);
         if (ov > options.min_overlap_fraction * std::min(PA.polys[a].area, area(b_in_a[b])) && ov > 0)
           links.push_back({a, b, ov});
       }
@@ -327,7 +433,7 @@ BranchingLoftResult loft_branching(std::span<const Section> sections, const Bran
           for (size_t hb = 0; hb < pb.holes.size(); ++hb) {
             PolygonWithHoles2 qb;
             qb.outer = b_in_a[b].holes[hb];
-            const double ov = detail::overlap_area(qa, qb);
+            const double ov = overlap_estimate(qa, aa, qb);
             if (ov > 0 && ov > frac * std::min(aa, std::abs(signed_area(qb.outer))))
               hl.push_back({static_cast<int>(ha), static_cast<int>(hb), ov});
           }
@@ -344,17 +450,15 @@ BranchingLoftResult loft_branching(std::span<const Section> sections, const Bran
       if (adj_a[a].size() >= 2) {
         // a splits: partition a into one part per partner of the next section.
         const std::vector<int>& partners = adj_a[a];
-        std::vector<Point2> c;
-        std::vector<double> w;
+        std::vector<PolygonWithHoles2> shapes;
         Eigen::AlignedBox2d box = pa.box;
         for (int b : partners) {
-          c.push_back(vtrecon::centroid(b_in_a[b]));
-          w.push_back(area(b_in_a[b]) / std::numbers::pi);
+          shapes.push_back(b_in_a[b]);
           box.extend(box_of(b_in_a[b].outer));
         }
         const Point2 pad = Point2::Constant(1.0 + 0.1 * box.diagonal().norm());
         box = Eigen::AlignedBox2d(box.min() - pad, box.max() + pad);
-        const std::vector<Ring2> cells = power_cells(c, w, box);
+        const std::vector<Ring2> cells = partition_cells(shapes, box, pa.outer.pts);
         pa.side[1] = {SideUse::pieces, {}, {}, -1};
         for (size_t k = 0; k < partners.size(); ++k) {
           std::vector<Ring2> parts = detail::clip_ring_to_convex(pa.outer.pts, cells[k]);
@@ -388,17 +492,15 @@ BranchingLoftResult loft_branching(std::span<const Section> sections, const Bran
       // b merges several polygons of the previous section: partition b into one part per partner.
       Poly& pb = PB.polys[b];
       const std::vector<int>& partners = adj_b[b];
-      std::vector<Point2> c;
-      std::vector<double> w;
+      std::vector<PolygonWithHoles2> shapes;
       Eigen::AlignedBox2d box = pb.box;
       for (int a : partners) {
-        c.push_back(vtrecon::centroid(a_in_b[a]));
-        w.push_back(area(a_in_b[a]) / std::numbers::pi);
+        shapes.push_back(a_in_b[a]);
         box.extend(box_of(a_in_b[a].outer));
       }
       const Point2 pad = Point2::Constant(1.0 + 0.1 * box.diagonal().norm());
       box = Eigen::AlignedBox2d(box.min() - pad, box.max() + pad);
-      const std::vector<Ring2> cells = power_cells(c, w, box);
+      const std::vector<Ring2> cells = partition_cells(shapes, box, pb.outer.pts);
       pb.side[0] = {SideUse::pieces, {}, {}, -1};
       for (size_t k = 0; k < partners.size(); ++k) {
         std::vector<Ring2> parts = detail::clip_ring_to_convex(pb.outer.pts, cells[k]);

@@ -1,5 +1,6 @@
 #include <vtrecon/geom/plane.hpp>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <vtrecon/error.hpp>
 

@@ -274,6 +274,7 @@ TriMesh load_fem_surface(const fs::path& node_file, const LoadOptions& options) 
   elem.replace_extension(".elem");
   ele.replace_extension(".ele");
   std::error_code ec;
+  if (!fs::exists(node_file, ec)) throw InputError(node_file.string() + ": no such file");
   const bool has_elem = fs::exists(elem, ec), has_ele = fs::exists(ele, ec);
   if (!has_elem && !has_ele)
     throw InputError(node_file.string() + ": no element file beside it; expected " + elem.string() + " (ANSYS) or " +

@@ -5,6 +5,7 @@
 #include <CGAL/Mesh_triangulation_3.h>
 #include <CGAL/Polyhedral_mesh_domain_with_features_3.h>
 #include <CGAL/Random.h>
+#include <CGAL/exceptions.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/make_mesh_3.h>
 #include <CGAL/property_map.h>
@@ -68,6 +69,8 @@ void validate(const VolumeMeshOptions& o) {
   require(std::isfinite(o.cell_radius_edge_ratio) && o.cell_radius_edge_ratio >= 2, "cell_radius_edge_ratio",
           ">= 2", o.cell_radius_edge_ratio);
   require(pos(o.cell_size_mm), "cell_size_mm", "> 0", o.cell_size_mm);
+  require(std::isfinite(o.label_border_angle_deg) && o.label_border_angle_deg >= 0 && o.label_border_angle_deg < 180,
+          "label_border_angle_deg", "in [0, 180)", o.label_border_angle_deg);
   require(std::isfinite(o.feature_angle_deg) && o.feature_angle_deg >= 0 && o.feature_angle_deg < 180,
           "feature_angle_deg", "in [0, 180)", o.feature_angle_deg);
   require(o.odt_max_iterations >= 1 && o.odt_max_iterations <= 1000, "odt_max_iterations", "in [1, 1000]",
@@ -102,7 +105,8 @@ struct EdgeFaces {
 // Feature curves: chains of input edges between faces of different labels (plus sharp edges on request), split
 // where the chain branches or the pair of incident patches changes, so polylines meet only at their endpoints.
 std::vector<FeatureCurve> feature_curves(const TriMesh& s, const std::vector<int>& patch,
-                                         double feature_angle_deg, int& feature_edges) {
+                                         double label_border_angle_deg, double feature_angle_deg,
+                                         int& feature_edges) {
   std::map<std::pair<int, int>, EdgeFaces> edges;
   for (int f = 0; f < s.num_faces(); ++f)
     for (int k = 0; k < 3; ++k) {
@@ -115,6 +119,7 @@ std::vector<FeatureCurve> feature_curves(const TriMesh& s, const std::vector<int
     return (b - a).cross(c - a).normalized().eval();
   };
   const double cos_limit = std::cos(feature_angle_deg * M_PI / 180.0);
+  const double cos_border = std::cos(label_border_angle_deg * M_PI / 180.0);
   struct FE {
     int a, b;
     std::pair<int, int> patches;
@@ -123,8 +128,9 @@ std::vector<FeatureCurve> feature_curves(const TriMesh& s, const std::vector<int
   for (const auto& [key, e] : edges) {
     if (e.f1 < 0) continue;
     int p0 = patch[e.f0], p1 = patch[e.f1];
-    bool feature = p0 != p1;
-    if (!feature && feature_angle_deg > 0) feature = normal(e.f0).dot(normal(e.f1)) < cos_limit;
+    const double cos_bend = normal(e.f0).dot(normal(e.f1));
+    bool feature = p0 != p1 && (label_border_angle_deg <= 0 || cos_bend < cos_border);
+    if (!feature && feature_angle_deg > 0) feature = cos_bend < cos_limit;
     if (feature) fe.push_back({key.first, key.second, {std::min(p0, p1), std::max(p0, p1)}});
   }
   feature_edges = static_cast<int>(fe.size());
@@ -170,11 +176,14 @@ std::vector<FeatureCurve> feature_curves(const TriMesh& s, const std::vector<int
   return curves;
 }
 
+void mesh_with_cgal(const SurfaceMesh& sm, std::vector<FeatureCurve>& curves, const VolumeMeshOptions& options,
+                    VolumeMeshDiagnostics& diag, const std::function<void(double)>& report, C3t3& c3t3);
+void extract(const C3t3& c3t3, const VolumeMeshDiagnostics& diag, const std::string& name, TetMesh& out);
+
 }  // namespace
 
 VolumeMeshResult mesh_volume(const TriMesh& surface, const VolumeMeshOptions& options,
                              const std::function<void(double)>& progress) {
-  using clock = std::chrono::steady_clock;
   validate(options);
   auto report = [&](double f) {
     if (progress) progress(f);
@@ -234,10 +243,30 @@ VolumeMeshResult mesh_volume(const TriMesh& surface, const VolumeMeshOptions& op
                        " cannot be added to a 2-manifold halfedge mesh, expected a closed 2-manifold surface");
     put(pid, fh, face_patch[f]);
   }
-  auto curves = feature_curves(surface, face_patch, options.feature_angle_deg, diag.feature_edges);
+  auto curves = feature_curves(surface, face_patch, options.label_border_angle_deg, options.feature_angle_deg,
+                               diag.feature_edges);
   diag.feature_curves = static_cast<int>(curves.size());
   report(0.05);
 
+  C3t3 c3t3;
+  try {
+    mesh_with_cgal(sm, curves, options, diag, report, c3t3);
+  } catch (const CGAL::Failure_exception& e) {
+    throw RunError("mesh_volume: CGAL Mesh_3 failed on surface '" + name + "' (" + e.message() +
+                   "); try a larger edge_size_mm / facet_size_mm, a larger label_border_angle_deg, or remesh the "
+                   "surface (very short input edges on protected label borders are the usual cause)");
+  }
+  extract(c3t3, diag, name, result.mesh);
+  result.mesh.name = surface.name;
+  report(1.0);
+  return result;
+}
+
+namespace {
+
+void mesh_with_cgal(const SurfaceMesh& sm, std::vector<FeatureCurve>& curves, const VolumeMeshOptions& options,
+                    VolumeMeshDiagnostics& diag, const std::function<void(double)>& report, C3t3& c3t3) {
+  using clock = std::chrono::steady_clock;
   // Every random choice (initial points, perturbation directions) is drawn from generators seeded here.
   CGAL::get_default_random() = CGAL::Random(options.seed);
   CGAL::Random domain_rng(options.seed);
@@ -251,7 +280,7 @@ VolumeMeshResult mesh_volume(const TriMesh& surface, const VolumeMeshOptions& op
                     p::facet_size = options.facet_size_mm, p::facet_distance = options.facet_distance_mm,
                     p::cell_radius_edge_ratio = options.cell_radius_edge_ratio, p::cell_size = options.cell_size_mm);
   auto t0 = clock::now();
-  C3t3 c3t3 = CGAL::make_mesh_3<C3t3>(domain, criteria, p::features(domain), p::no_perturb(), p::no_exude(),
+  c3t3 = CGAL::make_mesh_3<C3t3>(domain, criteria, p::features(domain), p::no_perturb(), p::no_exude(),
                                       p::no_odt(), p::no_lloyd(), p::manifold());
   auto t1 = clock::now();
   diag.seconds_refine = std::chrono::duration<double>(t1 - t0).count();
@@ -274,10 +303,10 @@ VolumeMeshResult mesh_volume(const TriMesh& surface, const VolumeMeshOptions& op
     diag.exude_result =
         code_name(CGAL::exude_mesh_3(c3t3, p::time_limit = 0, p::sliver_bound = options.sliver_bound_deg));
   diag.seconds_optimise = std::chrono::duration<double>(clock::now() - t1).count();
+}
 
+void extract(const C3t3& c3t3, const VolumeMeshDiagnostics& diag, const std::string& name, TetMesh& out) {
   // Only vertices of tetrahedra inside the domain are kept, renumbered in cell order (deterministic).
-  TetMesh& out = result.mesh;
-  out.name = surface.name;
   std::unordered_map<Tr::Vertex_handle, int> index;
   std::vector<Eigen::Vector3d> nodes;
   auto node = [&](Tr::Vertex_handle v) {
@@ -334,9 +363,9 @@ VolumeMeshResult mesh_volume(const TriMesh& surface, const VolumeMeshOptions& op
     for (int k = 0; k < 3; ++k) out.B(static_cast<Eigen::Index>(t), k) = tris[t][k];
     out.boundary_labels[static_cast<Eigen::Index>(t)] = tri_label[t];
   }
-  report(1.0);
-  return result;
 }
+
+}  // namespace
 
 nlohmann::json to_json(const VolumeMeshOptions& o) {
   return {{"facet_angle_deg", o.facet_angle_deg},
@@ -345,6 +374,7 @@ nlohmann::json to_json(const VolumeMeshOptions& o) {
           {"edge_size_mm", o.edge_size_mm},
           {"cell_radius_edge_ratio", o.cell_radius_edge_ratio},
           {"cell_size_mm", o.cell_size_mm},
+          {"label_border_angle_deg", o.label_border_angle_deg},
           {"feature_angle_deg", o.feature_angle_deg},
           {"odt", o.odt},
           {"odt_max_iterations", o.odt_max_iterations},

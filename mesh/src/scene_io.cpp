@@ -10,6 +10,7 @@
 
 #include "atomic_write.hpp"
 #include <vtrecon/error.hpp>
+#include <vtrecon/mesh/fem_io.hpp>
 #include <vtrecon/mesh/io.hpp>
 
 namespace vtrecon {
@@ -183,7 +184,8 @@ Scene parse_scene(const fs::path& json_file, bool load_meshes) {
       lo.transform = art.transform;
       lo.weld_tolerance = weld;
       try {
-        art.mesh = load_mesh(art.file, lo);
+        // FEM models (ArtiSynth tongues, TetGen palates) enter a scene as their outer surface.
+        art.mesh = art.file.extension() == ".node" ? load_fem_surface(art.file, lo) : load_mesh(art.file, lo);
       } catch (const InputError& e) {
         throw InputError(json_file.string() + ": " + p + "/file (articulator \"" + art.name + "\"): " + e.what());
       }

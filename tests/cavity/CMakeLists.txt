@@ -1,7 +1,8 @@
 vtrecon_add_test(test_cavity
   SOURCES
     test_loft.cpp
-  LIBS vtrecon_cavity)
+    test_loft_phantom.cpp
+  LIBS vtrecon_cavity vtrecon_biomech)
 
 vtrecon_add_test(test_boundary
   SOURCES
@@ -16,3 +17,9 @@ vtrecon_add_test(test_slicing
   SOURCES
     test_slicing.cpp
   LIBS vtrecon_cavity)
+
+# Separate executable: needs the phantom generator (biomech), so a change there cannot block test_boundary.
+vtrecon_add_test(test_boundary_phantom
+  SOURCES
+    test_boundary_phantom.cpp
+  LIBS vtrecon_biomech vtrecon_cavity)

@@ -126,6 +126,20 @@ TEST(BoundaryGC, LargerRminClosesTheWideChannelToo) {
   EXPECT_NEAR(sec.area, 400.0, 0.005 * 400.0);
 }
 
+TEST(BoundaryGC, LeakReportsTheNarrowestPassage) {
+  // The gap situation with r_min small enough to pass the 0.5 mm slits: the leak is reported at a slit.
+  const Situation s = gap();
+  GcOptions o = gc_options();
+  o.r_min = 0.2;
+  const Section sec = detect_boundary_gc(s.slice(), s.seed, o);
+  ASSERT_TRUE(sec.diagnostics.leaked);
+  EXPECT_TRUE(sec.polygons.empty());
+  const Point2 p = sec.diagnostics.leak_point;
+  const double to_slit = std::min((p - Point2(0, 19.75)).norm(), (p - Point2(20, 19.75)).norm());
+  EXPECT_LT(to_slit, 0.5) << p.transpose();
+  EXPECT_NE(sec.diagnostics.message.find("narrowest point"), std::string::npos);
+}
+
 TEST(BoundaryGC, BadInput) {
   const Situation s = gap();
   EXPECT_THROW(detect_boundary_gc(s.slice(), {-1, 5}, gc_options()), RunError);      // inside the wall

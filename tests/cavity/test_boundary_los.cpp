@@ -27,7 +27,7 @@ TEST(BoundaryLoS, RecoversStarShapedThesisSituations) {
   for (const Case& c : {Case{"aligned", aligned(), false}, Case{"gap", gap(), true}, Case{"overlap", overlap(), false},
                         Case{"gap_and_overlap", gap_and_overlap(), false},
                         Case{"tails_and_slivers", tails_and_slivers(), false},
-                        Case{"concave", concave_three_circles(), false}}) {
+                        Case{"concave", concave_three_circles(), true}}) {  // its 0.3 mm slit is entered at a grazing angle: closed by max_gap
     SCOPED_TRACE(c.name);
     const Section sec = run(c.s);
     ASSERT_FALSE(sec.diagnostics.leaked) << sec.diagnostics.message;

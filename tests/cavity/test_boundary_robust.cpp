@@ -118,3 +118,27 @@ TEST(BoundaryRobust, SlicerOutputFeedsEveryMethod) {
   const double a_los = detect_boundary_los(scene, Plane{}, s.seed, {}).area;
   for (double a : {a_cf, a_gc, a_los}) EXPECT_NEAR(a, 400.0, 0.005 * 400.0);
 }
+
+TEST(BoundaryRobust, RingShapedArticulator) {
+  // One articulator cut as a ring (outer chain CCW around the material, inner chain CW: the slicer's convention),
+  // e.g. the lips around the mouth opening: the air inside the ring is not inside the articulator.
+  PlaneSlice s;
+  s.chains.push_back({rect(-2, -2, 22, 22), true, 0});
+  Ring2 inner = rect(0, 0, 20, 20);
+  std::reverse(inner.begin(), inner.end());
+  s.chains.push_back({inner, true, 0});
+  GbOptions gb;
+  gb.window.center = {10, 10};
+  gb.window.radius = 30;
+  CfOptions cf;
+  cf.window = gb.window;
+  GcOptions gc;
+  gc.window = gb.window;
+  gc.find_enclosed = true;
+  EXPECT_NEAR(detect_boundary_gb(s, {10, 10}, gb).area, 400.0, 1e-9);
+  EXPECT_NEAR(detect_boundary_cf(s, {10, 10}, cf).area, 400.0, 1e-9);
+  const Section g = detect_boundary_gc(s, {10, 10}, gc);
+  ASSERT_EQ(g.polygons.size(), 1u);
+  EXPECT_NEAR(g.area, 400.0, 0.005 * 400);
+  EXPECT_THROW(detect_boundary_gc(s, {-1, 10}, gc), RunError);  // in the ring's material
+}

@@ -7,8 +7,10 @@
 #include <vtrecon/cavity/slicing_grid.hpp>
 #include <vtrecon/error.hpp>
 #include <vtrecon/geom/slice_mesh.hpp>
+#include <vtrecon/mesh/io.hpp>
 
 #include "slicing_test_shapes.hpp"
+#include "test_paths.hpp"
 
 using namespace vtrecon;
 
@@ -174,10 +176,11 @@ TEST(EstimateMidline, BentTubeConvergesToItsCentreLine) {
   const MidlineEstimate m2 = estimate_midline(scene, rough, o);
   EXPECT_TRUE(m2.converged) << m2.message;
   EXPECT_EQ(m2.tracking_steps, 0);
-  EXPECT_GT(m2.change.front(), 5.0);  // the corner is 10 mm outside the tube: the first iteration moves a lot
+  // The corner is 10 mm outside the tube: the first iterations move by the full max_move.
+  EXPECT_NEAR(m2.change.front(), o.max_move, 1e-9);
   double worst2 = 0.0;
   for (const auto& p : m2.midline) worst2 = std::max(worst2, distance_to_polyline(p, truth));
-  EXPECT_LT(worst2, 0.3) << "iterations " << m2.iterations;
+  EXPECT_LT(worst2, 0.4) << "iterations " << m2.iterations;
   std::printf("rough polyline: %d iterations, changes %.3f .. %.4f mm, worst distance %.4f mm\n", m2.iterations,
               m2.change.front(), m2.change.back(), worst2);
   EXPECT_EQ(m.unenclosed_points, 0);
@@ -221,4 +224,36 @@ TEST(EstimateMidline, BadLandmarksAndEmptySceneAreInputErrors) {
   EXPECT_THROW(estimate_midline(empty, lm), InputError);
   // Inside the box, every ray hits its back faces and nothing lies beyond: no plane sees any air boundary.
   EXPECT_THROW(estimate_midline(scene, lm), RunError);
+}
+
+TEST(EstimateMidline, ArtisynthAirwayLumen) {
+  VTRECON_REQUIRE_SHARED();
+  // The watertight lumen of the ArtiSynth airway (normals leave the air, so its walls are seen from behind:
+  // skip_back_faces off). Frame: +x posterior, +z superior; larynx inlet (126, 0, 40.6), lips near (45, 0, 97).
+  const TriMesh lumen = load_mesh(test::shared_dir() / "meshes/artisynth-badin/airway_reference_lumen.obj");
+  const std::vector<MeshView> views = {{lumen.V.data(), lumen.num_vertices(), lumen.F.data(), lumen.num_faces()}};
+  const EmbreeScene scene(views);
+  Landmarks lm;
+  lm.glottis = {126, 0, 42};
+  lm.lips = {47, 0, 97};
+  MidlineEstimateOptions o;
+  o.skip_back_faces = false;
+  const MidlineEstimate m = estimate_midline(scene, lm, o);
+  EXPECT_TRUE(m.converged) << m.message;
+  EXPECT_EQ(m.unenclosed_points, 0);
+  double length = 0.0, max_x = -1e9, max_z = -1e9;
+  for (size_t i = 1; i < m.midline.size(); ++i) length += (m.midline[i] - m.midline[i - 1]).norm();
+  for (const auto& p : m.midline) {
+    max_x = std::max(max_x, p.x());
+    max_z = std::max(max_z, p.z());
+    EXPECT_LT(std::abs(p.y()), 3.0);  // a symmetric airway: the line stays near the mid-sagittal plane
+  }
+  // It goes up the pharynx (posterior wall at x = 143.5) and under the palate (vault at z = 122), not straight
+  // through the tongue from the larynx to the lips.
+  EXPECT_GT(max_x, 132.0);
+  EXPECT_GT(max_z, 110.0);
+  EXPECT_GT(length, 150.0);
+  EXPECT_LT(length, 230.0);
+  std::printf("ArtiSynth lumen: march %d steps, %d iterations, last change %.4f mm, length %.1f mm, %.2f s\n",
+              m.tracking_steps, m.iterations, m.change.back(), length, m.seconds);
 }

@@ -192,3 +192,23 @@ TEST(Scene, BadinScene) {
   EXPECT_EQ(lc.inconsistent_edges, 10);
   EXPECT_EQ(s.landmarks.glottis, Eigen::Vector3d(121, 0, 28.5));
 }
+
+TEST(Scene, BadinSelfIntersectionsMatchCgalPmp) {
+  VTRECON_REQUIRE_SHARED();
+  // Reference counts from CGAL::Polygon_mesh_processing::self_intersections on a Surface_mesh of each file.
+  const fs::path d = vtrecon::test::shared_dir() / "meshes" / "artisynth-badin";
+  EXPECT_EQ(check_mesh(load_mesh(d / "lips.obj")).self_intersections, 15);
+  EXPECT_EQ(check_mesh(load_mesh(d / "velum.obj")).self_intersections, 0);
+  EXPECT_EQ(check_mesh(load_mesh(d / "maxilla.obj")).self_intersections, 0);
+}
+
+TEST(Scene, FemModelEntersAsItsOuterSurface) {
+  const fs::path d = scratch_dir("scene_fem");
+  write_text(d / "t.node", "4 3 0 0\n0 0 0 0\n1 1 0 0\n2 0 1 0\n3 0 0 1\n");
+  write_text(d / "t.ele", "1 4 0\n0 0 1 2 3\n");
+  write_text(d / "s.json", R"({"articulators": [{"name": "t", "role": "tongue", "file": "t.node", "units": "cm"}],
+                               "landmarks": {"glottis": [0, 0, 0], "lips": [1, 0, 0]}})");
+  const Scene s = load_scene(d / "s.json");
+  ASSERT_EQ(s.articulators[0].mesh.num_faces(), 4);
+  EXPECT_NEAR(check_mesh(s.articulators[0].mesh).volume, 1000.0 / 6.0, 1e-9);
+}

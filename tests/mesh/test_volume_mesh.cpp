@@ -116,6 +116,28 @@ TEST(MeshVolume, UnlabelledSurfaceGivesUnknownBoundary) {
   EXPECT_EQ(r.diagnostics.feature_curves, 0);
 }
 
+TEST(MeshVolume, SmoothLabelBorderCarriedButNotProtected) {
+  // Wall split in two articulators at mid-length: a smooth border (no bend), unlike the 90-degree cap rims.
+  TriMesh s = labelled_cylinder(5, 20, 64, 10);
+  for (int f = 0; f < s.num_faces(); ++f) {
+    if (s.labels[f] != surface_label::wall(0)) continue;
+    const double z = (s.V(s.F(f, 0), 2) + s.V(s.F(f, 1), 2) + s.V(s.F(f, 2), 2)) / 3;
+    if (z > 10.0) s.labels[f] = surface_label::wall(1);
+  }
+  VolumeMeshOptions o;
+  o.facet_size_mm = o.cell_size_mm = 2.0;
+  const VolumeMeshResult r = mesh_volume(s, o);
+  EXPECT_EQ(r.diagnostics.feature_curves, 2);  // the rims only
+  const TetQuality q = tet_quality(r.mesh);
+  ASSERT_EQ(q.boundary_faces_per_label.size(), 4u);
+  const double half_wall = M_PI * 5 * 20;
+  EXPECT_NEAR(q.boundary_area_per_label.at(surface_label::wall(0)), half_wall, 0.05 * half_wall);
+  EXPECT_NEAR(q.boundary_area_per_label.at(surface_label::wall(1)), half_wall, 0.05 * half_wall);
+  // Asking for every label border protects the seam too: a third, closed curve.
+  o.label_border_angle_deg = 0;
+  EXPECT_EQ(mesh_volume(s, o).diagnostics.feature_curves, 3);
+}
+
 TEST(MeshVolume, OpenSurfaceIsRefusedWithTheCheckReport) {
   TriMesh s = labelled_cylinder(5, 20, 32, 4);
   // Drop the outlet cap: the tube is open at one end.

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <map>
 #include <sstream>
 
 #include "test_paths.hpp"
@@ -17,7 +18,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Run {
+struct ToolRun {
   int code = -1;
   std::string out, err;
 };
@@ -29,11 +30,11 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
-Run run(const fs::path& dir, const std::string& args) {
+ToolRun run(const fs::path& dir, const std::string& args) {
   const std::string cmd = "cd '" + dir.string() + "' && '" + tool_path().string() + "' " + args +
                           " > tool.stdout 2> tool.stderr";
   const int status = std::system(cmd.c_str());
-  Run r;
+  ToolRun r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = slurp(dir / "tool.stdout");
   r.err = slurp(dir / "tool.stderr");
@@ -81,7 +82,7 @@ fs::path setup(const std::string& name) {
 
 TEST(ToolCheck, ClosedMeshJsonReport) {
   const fs::path d = setup("tool_json");
-  const Run r = run(d, "check cube.obj --json");
+  const ToolRun r = run(d, "check cube.obj --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const json j = json::parse(r.out);
   ASSERT_EQ(j["meshes"].size(), 1u);
@@ -92,7 +93,7 @@ TEST(ToolCheck, ClosedMeshJsonReport) {
 
 TEST(ToolCheck, TableAndOpenMeshes) {
   const fs::path d = setup("tool_table");
-  Run r = run(d, "check cube.obj open.obj");
+  ToolRun r = run(d, "check cube.obj open.obj");
   ASSERT_EQ(r.code, 0) << r.err;  // open meshes are reported, not failed
   EXPECT_NE(r.out.find("cube: certified"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("open: open (4 boundary edges in 1 loops)"), std::string::npos) << r.out;
@@ -104,7 +105,7 @@ TEST(ToolCheck, TableAndOpenMeshes) {
 
 TEST(ToolCheck, SceneReportsEveryArticulatorAndWritesReport) {
   const fs::path d = setup("tool_scene");
-  const Run r = run(d, "check scene.json --json -o report.json");
+  const ToolRun r = run(d, "check scene.json --json -o report.json");
   ASSERT_EQ(r.code, 0) << r.err;
   const json j = json::parse(slurp(d / "report.json"));
   ASSERT_EQ(j["meshes"].size(), 2u);
@@ -116,7 +117,7 @@ TEST(ToolCheck, SceneReportsEveryArticulatorAndWritesReport) {
 
 TEST(ToolCheck, HelpAndVersion) {
   const fs::path d = scratch_dir("tool_help");
-  Run r = run(d, "check --help");
+  ToolRun r = run(d, "check --help");
   EXPECT_EQ(r.code, 0);
   for (const char* opt : {"--json", "--require-closed", "--require-certified", "--weld-tolerance", "--units",
                           "--no-self-intersections", "--output"})
@@ -160,7 +161,7 @@ TEST(ToolCheck, BadInputExit2OneLineNoOutput) {
       {"missing.node", "missing.node: no such file"},
   };
   for (const auto& [file, needle] : cases) {
-    const Run r = run(d, "check cube.obj " + file + " --json -o report.json");
+    const ToolRun r = run(d, "check cube.obj " + file + " --json -o report.json");
     EXPECT_EQ(r.code, 2) << file << ": " << r.err;
     EXPECT_EQ(lines(r.err), 1) << file << ": " << r.err;
     EXPECT_NE(r.err.find(needle), std::string::npos) << file << ": " << r.err;
@@ -174,7 +175,7 @@ TEST(ToolCheck, BadinSceneReportsOpenPharynxAndMaxilla) {
   VTRECON_REQUIRE_SHARED();
   const fs::path d = scratch_dir("tool_badin");
   const fs::path scene = vtrecon::test::source_dir() / "meshes" / "artisynth_badin" / "scene.json";
-  const Run r = run(d, "check '" + scene.string() + "' --json --no-self-intersections");
+  const ToolRun r = run(d, "check '" + scene.string() + "' --json --no-self-intersections");
   ASSERT_EQ(r.code, 0) << r.err;
   const json j = json::parse(r.out);
   ASSERT_EQ(j["meshes"].size(), 8u);

@@ -80,6 +80,7 @@ TEST(PlotSection, LegendAndBadInput) {
   p.names = {"tongue", "palate"};
   const Image img = plot_section(p, {});
   EXPECT_EQ(img.width, 900);
+  write_png(img, test::scratch_dir("section_plot") / "section.png");
   // The legend column on the right shows role swatches.
   EXPECT_TRUE(has_colour(img, role_color(Role::tongue).to8(), 3, 650, 0, 900, 900));
   SectionPlot none;
@@ -96,6 +97,7 @@ TEST(PlotSection, ContactSheetUsesOneScale) {
   for (const Section& s : sections) plots.push_back(plot_of(s));
   const Image sheet = plot_contact_sheet(plots, 3, 200, 150);
   EXPECT_EQ(sheet.width, 600);
+  write_png(sheet, test::scratch_dir("contact_sheet") / "sheet.png");
   EXPECT_GT(sheet.height, 300);  // two rows plus the legend strip
   // One scale: the smallest section's tongue cut is shorter in pixels than the largest's.
   auto span_of = [&](int tile) {

@@ -1,9 +1,11 @@
-// Sequences: a 30-frame phantom sequence renders to 30 sorted PNGs with one camera, a time stamp, an optional mp4.
+// Sequences: a 30-frame phantom sequence renders to 30 sorted PNGs with one camera, a time stamp, an optional mp4;
+// the standard picture set of a reconstruction.
 #include <gtest/gtest.h>
 
 #include <vtrecon/biomech/make_phantom.hpp>
 #include <vtrecon/error.hpp>
 #include <vtrecon/viewer_offscreen/render_sequence.hpp>
+#include <vtrecon/viewer_offscreen/write_standard_pictures.hpp>
 
 #include "render_test_shapes.hpp"
 #include "test_paths.hpp"
@@ -83,4 +85,61 @@ TEST(RenderSequence, FixedCameraAndBadInput) {
   SequenceOptions no_dir = o;
   no_dir.out_dir.clear();
   EXPECT_THROW(render_sequence(frames, {}, no_dir), InputError);
+}
+
+TEST(StandardPictures, PhantomWithCavityAndSections) {
+  const PhantomResult ph = make_phantom({});
+  // Sections from the phantom's exact stations (superellipse walls), every 20 mm.
+  std::vector<Section> sections;
+  for (std::size_t i = 0; i < ph.stations.size(); i += 20) {
+    const PhantomStation& st = ph.stations[i];
+    Section s;
+    s.index = static_cast<int>(sections.size());
+    s.s = st.s_mm;
+    s.plane.origin = st.origin;
+    s.plane.normal = st.normal;
+    s.plane.u = st.u;
+    s.plane.v = st.v;
+    SectionPolygon p;
+    for (int k = 0; k < 64; ++k) {
+      const double t = 2 * M_PI * k / 64, c = std::cos(t), sn = std::sin(t);
+      const double e = 2.0 / st.exponent;
+      p.shape.outer.push_back({st.semi_u_mm * std::copysign(std::pow(std::abs(c), e), c),
+                               st.semi_v_mm * std::copysign(std::pow(std::abs(sn), e), sn)});
+    }
+    s.polygons.push_back(p);
+    update_measures(s);
+    sections.push_back(s);
+  }
+  std::vector<SectionPlot> plots(sections.size());
+  for (std::size_t i = 0; i < sections.size(); ++i) plots[i].section = &sections[i];
+  AreaCurve truth;
+  truth.label = "ground truth";
+  for (const PhantomStation& st : ph.stations) {
+    truth.s_mm.push_back(st.s_mm);
+    truth.area_mm2.push_back(st.area_mm2);
+  }
+  StandardPicturesOptions o;
+  o.render.width = 320;
+  o.render.height = 240;
+  o.render.supersample = 2;
+  o.reference = &truth;
+  o.tile_width = o.tile_height = 120;
+  const auto dir = test::scratch_dir("standard_pictures");
+  const auto files = write_standard_pictures(ph.scene, &ph.cavity, plots, dir, o);
+  ASSERT_EQ(files.size(), 6u);
+  for (const char* n : {"lateral.png", "frontal.png", "cavity_lateral.png", "cavity_oblique.png", "sections.png",
+                        "area_function.png"})
+    EXPECT_TRUE(std::filesystem::exists(dir / n)) << n;
+  // The cavity alone: blue-dominated pixels, nothing in the role colours.
+  const Image cav = read_png(dir / "cavity_lateral.png");
+  int blue = 0;
+  for (int y = 0; y < cav.height; ++y)
+    for (int x = 0; x < cav.width; ++x) {
+      const Rgb8 p = cav.at(x, y);
+      blue += p.b > p.r + 40 && p.b > p.g;
+    }
+  EXPECT_GT(blue, 500);
+  // Polygon areas match the stations' exact areas to a few percent (64-gon of a superellipse).
+  EXPECT_NEAR(sections[2].area / ph.stations[40].area_mm2, 1.0, 0.05);
 }

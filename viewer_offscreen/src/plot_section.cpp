@@ -205,9 +205,9 @@ void draw_section(cairo_t* cr, const SectionPlot& p, const Frame2& f, double fon
     set_rgb(cr, palette::outline);
     cairo_set_font_size(cr, font_px);
     cairo_move_to(cr, f.x0 + 0.5 * font_px, f.y0 + 1.2 * font_px);
-    const std::string t = "#" + std::to_string(s.index) + "  s=" + fmt("%.1f", s.s) + "  A=" + fmt("%.1f", s.area) +
-                          (s.diagnostics.leaked ? "  LEAK" : "");
-    cairo_show_text(cr, t.c_str());
+    char t[128];
+    std::snprintf(t, sizeof t, "#%d  s=%.1f  A=%.1f%s", s.index, s.s, s.area, s.diagnostics.leaked ? "  LEAK" : "");
+    cairo_show_text(cr, t);
   }
   cairo_restore(cr);
 }

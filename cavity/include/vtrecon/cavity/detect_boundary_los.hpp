@@ -5,7 +5,8 @@
 // a hit farther than max_distance, or a run of rays whose distances jump up and back down by more than
 // max(jump_abs, jump_rel * distance) against both neighbours: the far side seen through a gap) and replaced by
 // the point where it crosses the straight chord between the last good rays on either side (label kBridgeEdge,
-// counted in diagnostics.rays_bridged, listed in diagnostics.bridges). Hit points come from the scene's
+// counted in diagnostics.rays_bridged, listed in diagnostics.bridges); slits narrower than max_gap entered at
+// grazing angles are closed the same way. Hit points come from the scene's
 // double-precision refinement. Only star-shaped regions are captured: what hides behind a bulge is missed, so no
 // side branches (use GC for those). Slivers and tails cannot form.
 #include <vtrecon/cavity/section.hpp>
@@ -20,6 +21,11 @@ struct LosOptions {
   double jump_abs = 2.0;               // mm
   double jump_rel = 0.25;              // of the nearer of two neighbouring distances
   double max_bridge_angle_deg = 90.0;  // a run of escaped rays wider than this is a leak, not a gap
+  // Slits narrower than this that rays enter at grazing angles (their distances grow smoothly, no jump, e.g. a
+  // radial gap between two articulators) are closed: a stretch of the boundary whose ends are closer than
+  // max_gap but whose path between them is longer than 2 * chord + max_gap, all behind the chord, is replaced by
+  // the chord (bridge). 0 disables.
+  double max_gap = 1.0;  // mm
 };
 
 // `view` is in plane coordinates. Throws InputError for non-finite input or options out of range, RunError when the

@@ -8,7 +8,7 @@
 //
 // The section centre is found without boundary detection: `rays` rays are cast in the plane from the current
 // midline point with EmbreeScene; when every ray hits, the centre is the area centroid of the star polygon of the
-// hit points, otherwise (the point lies outside the lumen, or the section opens) the mean of the hit points. Hits on
+// hit points; otherwise (the point lies outside the lumen, or the section opens) the mean of the hit points. Hits on
 // the back of a triangle (the ray leaves an articulator: the point is inside tissue, or behind an open sheet's
 // back) are skipped by re-casting past them, so a point that starts inside the tongue still sees the air beyond.
 // The displacement field is smoothed along the midline before it is applied: one bad section cannot kink the line,
@@ -26,10 +26,11 @@ struct MidlineEstimateOptions {
   double spacing = 2.0;        // mm between midline points (= the slicing planes of each iteration)
   int rays = 64;               // in-plane rays per plane
   double max_radius = 40.0;    // mm: hits farther than this count as escaped (the section opens there)
-  int max_iterations = 40;
-  double tolerance = 0.05;     // mm: converged when no point moves more than this
-  double relaxation = 1.0;     // fraction of the way to the section centre moved per iteration, (0, 1]
-  int smoothing_passes = 2;    // (1/4, 1/2, 1/4) passes over the displacement field per iteration
+  int max_iterations = 100;
+  double tolerance = 0.01;     // mm: converged when no point moves more than this in an iteration
+  double relaxation = 0.5;     // fraction of the way to the section centre moved per iteration, (0, 1]
+  int smoothing_passes = 4;    // (1/4, 1/2, 1/4) passes over the displacement field per iteration
+  double max_move = 1.0;       // mm: the largest move of one point per iteration
   bool skip_back_faces = true; // see the header comment
   double bounds_margin = 5.0;  // mm: landmarks farther than this outside the scene's bounds are an input error
 };

@@ -4,8 +4,9 @@
 //  * Correspondence: polygons of consecutive sections correspond when they overlap after projection into the
 //    neighbour's plane (by more than a fraction of the smaller one).
 //  * Partition: a polygon connecting to several polygons of a neighbour is partitioned into one part per
-//    partner (power diagram of the partners' centroids weighted by their areas); a part, hole or polygon with no
-//    partner belongs to its own section and is capped in the plane (triangulated by constrained Delaunay).
+//    partner, cut along the middle of the gap between the partners (perpendicular bisectors of their closest
+//    points; power diagram of their centroids where those do not cover the polygon); a part, hole or polygon
+//    with no partner belongs to its own section and is capped in the plane (constrained Delaunay, no new vertex).
 //  * Tiling: each corresponding pair of contours is joined by the minimal-area band of triangles between them.
 // The result is closed, 2-manifold and outward; certify_surface checks it before it is returned.
 #include <nlohmann/json.hpp>

@@ -59,12 +59,14 @@ class EmbreeScene {
   // Moves the vertices of geometry `g` (same vertex count, same faces) and refits the BVH.
   void refit(int g, const double* vertices, int num_vertices);
   // Commits pending refits to Embree. Call it once after a batch of refit() calls; queries do not commit implicitly
-  // (they are const and may run concurrently). Until then ray queries see the old positions; triangles_near_plane,
-  // vertices() and triangle() see the new ones at once.
+  // (they are const and may run concurrently). triangles_near_plane, vertices() and triangle() see the new positions
+  // at once; ray queries between refit() and commit() are not meaningful (Embree still holds the old ones).
   void commit();
 
   // Closest hit. Embree finds the triangle in float; t, point and normal are then recomputed in double precision
   // against that triangle's plane, so hit points are accurate to about 1e-9 of the scene size, not float's 1e-7.
+  // Embree 3's robust mode still has float-sized cracks at vertices: a miss is re-cast with the direction tilted by
+  // 1e-5 four ways before it is reported (so escaping rays cost five casts).
   RayHit intersect(const Ray& ray) const;
   // Stream query: hits[i] for rays[i]; uses Embree's packet/stream path. Thread-safe (const).
   void intersect(std::span<const Ray> rays, std::span<RayHit> hits) const;

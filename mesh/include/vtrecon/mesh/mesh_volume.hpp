@@ -21,8 +21,12 @@ struct VolumeMeshOptions {
   double edge_size_mm = 2.0;            // upper bound on segment length along protected feature curves
   double cell_radius_edge_ratio = 2.0;  // upper bound on circumradius / shortest edge of a tetrahedron
   double cell_size_mm = 2.5;            // upper bound on tetrahedron circumradius
-  // Also protect edges whose dihedral angle deviates from flat by more than this (degrees); 0 protects only the
-  // borders between different labels.
+  // Borders between different labels are protected as feature curves where the surface bends there by more than
+  // this (degrees): the cap rims (~90 degrees) stay sharp. Smooth borders (wall_0 | wall_1 along a seam) are not
+  // protected — protecting a zigzag border of input edges forces tiny elements — yet their faces keep their labels.
+  // 0 protects every label border.
+  double label_border_angle_deg = 20.0;
+  // Also protect edges (whatever their labels) bending by more than this (degrees); 0: none.
   double feature_angle_deg = 0.0;
   // Optimisers run with iteration limits only, never time limits, so results do not depend on the machine.
   bool odt = false;
@@ -31,7 +35,9 @@ struct VolumeMeshOptions {
   int lloyd_max_iterations = 20;
   bool perturb = true;                  // sliver perturbation (stops when no sliver can be improved)
   bool exude = true;                    // sliver exudation (stops when no sliver can be improved)
-  double sliver_bound_deg = 12.0;       // perturbation/exudation target for the smallest dihedral angle
+  // Perturbation/exudation target for the smallest dihedral angle. 11 rather than higher: pushing perturbation
+  // further trades slivers for radius-edge ratios above 3 on the phantom (12 degrees: 3.10; 11: 2.73).
+  double sliver_bound_deg = 11.0;
   unsigned seed = 0;                    // fixed seed of every random choice: same input, same mesh
   bool check_input = true;              // refuse surfaces that check_mesh does not certify
 };
@@ -52,7 +58,8 @@ struct VolumeMeshResult {
 };
 
 // Throws InputError when an option is out of range, the surface is empty, or (check_input) the surface is not
-// certified — the message carries the check report; throws RunError when Mesh_3 produces no tetrahedra.
+// certified — the message carries the check report; throws RunError when Mesh_3 fails (a CGAL assertion) or
+// produces no tetrahedra.
 // progress (optional) receives fractions in [0, 1].
 VolumeMeshResult mesh_volume(const TriMesh& surface, const VolumeMeshOptions& options = {},
                              const std::function<void(double)>& progress = {});

@@ -1,0 +1,103 @@
+#pragma once
+// One frame of the pipeline (DESIGN.md section 2): slicing grid -> per plane the boundary of the air region
+// (GB | CF | LoS | GC) -> sections -> surface (tube or branching loft) -> certification. A pure function of the
+// scene and the options: frame k needs nothing of frames 0..k-1, so sequences and sweeps run frames independently.
+//
+// Seeding: each plane's region is seeded from its neighbour (the centroid of the previous section's main polygon,
+// projected into the plane) when that point is free, else from the grid's midline point on the plane, so a wrong
+// seed cannot silently pick another cavity; the seed used is kept in every Section.
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <vtrecon/cavity/certify_surface.hpp>
+#include <vtrecon/cavity/detect_boundary_cf.hpp>
+#include <vtrecon/cavity/detect_boundary_gb.hpp>
+#include <vtrecon/cavity/detect_boundary_gc.hpp>
+#include <vtrecon/cavity/detect_boundary_los.hpp>
+#include <vtrecon/cavity/estimate_midline.hpp>
+#include <vtrecon/cavity/loft_branching.hpp>
+#include <vtrecon/cavity/loft_tube.hpp>
+#include <vtrecon/cavity/section.hpp>
+#include <vtrecon/cavity/slicing_grid.hpp>
+#include <vtrecon/geom/embree_scene.hpp>
+#include <vtrecon/mesh/scene.hpp>
+
+namespace vtrecon {
+
+enum class GridKind { midline, semi_polar, auto_midline };
+enum class BoundaryMethod { gb, cf, los, gc };
+enum class LoftMethod { none, tube, branching };
+
+struct ReconstructOptions {
+  // Grid. `midline`: planes normal to landmarks.midline (required); `auto_midline`: the midline is estimated first
+  // (estimate_midline.hpp); `semi_polar`: the thesis' grid from the landmarks.
+  GridKind grid = GridKind::midline;
+  double spacing = 2.0;      // mm between planes
+  // The first and last planes are moved this far inwards from the glottis and lip landmarks: a plane exactly at the
+  // end of a model usually lies on its end faces, where the cut is degenerate.
+  double end_inset = 0.05;   // mm
+  SemiPolarGridOptions semi_polar;
+  MidlineEstimateOptions midline_estimate;
+
+  BoundaryMethod method = BoundaryMethod::gc;
+  double window_radius = 40.0;  // mm: the region of interest around the seed; a region reaching it has leaked
+  GbOptions gb;
+  CfOptions cf;
+  LosOptions los;
+  GcOptions gc = [] {
+    GcOptions g;
+    g.find_enclosed = true;  // side cavities that are separate in a plane (piriform fossae) are part of the tract
+    return g;
+  }();
+
+  LoftMethod loft = LoftMethod::branching;
+  TubeLoftOptions tube;
+  BranchingLoftOptions branching;
+
+  // Optional: a ground-truth description (JSON written by `vtrecon phantom`), path relative to the scene file.
+  // reconstruct_frame ignores it; the tool compares the result with it.
+  std::string ground_truth;
+};
+
+// Reads the scene's "reconstruction" object (docs/reconstruct.md lists every field). `where` names the source
+// (file) in error messages; unknown fields are errors (a typo must not silently fall back to a default).
+ReconstructOptions reconstruct_options_from_json(const nlohmann::json& j, const std::string& where);
+nlohmann::json to_json(const ReconstructOptions& options);
+std::string boundary_method_name(BoundaryMethod m);  // "GB", "CF", "LoS", "GC"
+std::string loft_method_name(LoftMethod m);          // "none", "tube", "branching"
+std::string grid_kind_name(GridKind g);              // "midline", "semi_polar", "auto_midline"
+
+struct StageTimes {
+  double bvh = 0, grid = 0, slicing = 0, boundary = 0, loft = 0, certify = 0, total = 0;  // seconds
+};
+
+struct FrameResult {
+  SlicingGrid grid;
+  GridCheck grid_check;
+  std::vector<PlaneSlice> slices;   // per plane (empty chains for LoS, which casts rays instead)
+  std::vector<Section> sections;    // per plane, in grid order; a leaked plane has no polygons
+  std::vector<int> leaked_planes;
+  std::optional<MidlineEstimate> midline;  // when the grid was auto_midline
+  TriMesh surface;                  // empty when loft == none or when too few planes reconstructed
+  std::optional<Certification> certification;
+  nlohmann::json loft_diagnostics = nlohmann::json::object();
+  std::vector<std::string> warnings;
+  StageTimes times;
+};
+
+// Builds the grid, detects the boundary on every plane, lofts and certifies. Throws InputError for bad options or
+// landmarks; RunError when no plane could be reconstructed. Leaking planes do not throw: they are listed in
+// `leaked_planes` with the reason in their Section's diagnostics, and the loft uses the longest run of consecutive
+// reconstructed planes (a warning says which planes were left out). `scene_bvh` must have been built from
+// `scene.articulators` in order. A surface that fails certification is returned with its report (check
+// `certification->certified()`): callers must not write it as if it were good.
+FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& scene_bvh, const ReconstructOptions& options,
+                              const std::function<void(double)>& progress = {});
+
+// Builds the EmbreeScene of a scene's articulators (geometry id == articulator index).
+EmbreeScene build_scene_bvh(const Scene& scene);
+
+}  // namespace vtrecon

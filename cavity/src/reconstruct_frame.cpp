@@ -1,0 +1,243 @@
+#include <vtrecon/cavity/reconstruct_frame.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <set>
+#include <vtrecon/error.hpp>
+#include <vtrecon/geom/slice_mesh.hpp>
+
+namespace vtrecon {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Cuts `a` mm off the start and `b` mm off the end of a polyline (by arc length).
+std::vector<Eigen::Vector3d> trim_polyline(const std::vector<Eigen::Vector3d>& pts, double a, double b) {
+  std::vector<double> s(pts.size(), 0.0);
+  for (size_t i = 1; i < pts.size(); ++i) s[i] = s[i - 1] + (pts[i] - pts[i - 1]).norm();
+  const double total = s.back();
+  if (a + b >= total) return pts;
+  auto at = [&](double t) {
+    const size_t k = std::min<size_t>(std::upper_bound(s.begin(), s.end(), t) - s.begin(), pts.size() - 1);
+    const size_t i = k == 0 ? 0 : k - 1;
+    const double len = s[i + 1] - s[i];
+    const double w = len > 0 ? (t - s[i]) / len : 0.0;
+    return Eigen::Vector3d(pts[i] + w * (pts[i + 1] - pts[i]));
+  };
+  std::vector<Eigen::Vector3d> out{at(a)};
+  for (size_t i = 0; i < pts.size(); ++i)
+    if (s[i] > a && s[i] < total - b) out.push_back(pts[i]);
+  out.push_back(at(total - b));
+  return out;
+}
+
+// True when p lies inside the material of some articulator: odd parity over that articulator's closed chains.
+bool inside_material(const PlaneSlice& slice, const Point2& p) {
+  std::vector<std::pair<int, int>> parity;  // (articulator, count)
+  for (const SlicePolyline& c : slice.chains) {
+    if (!c.closed || c.points.size() < 3) continue;
+    if (!contains(c.points, p)) continue;
+    auto it = std::find_if(parity.begin(), parity.end(), [&](auto& q) { return q.first == c.articulator; });
+    if (it == parity.end()) parity.push_back({c.articulator, 1});
+    else ++it->second;
+  }
+  return std::any_of(parity.begin(), parity.end(), [](auto& q) { return q.second % 2 == 1; });
+}
+
+// The polygon of a section the tract continues through: the one holding the seed, else the largest.
+const SectionPolygon* main_polygon(const Section& s) {
+  const SectionPolygon* best = nullptr;
+  for (const SectionPolygon& p : s.polygons) {
+    if (contains(p.shape.outer, s.seed)) return &p;
+    if (!best || p.area > best->area) best = &p;
+  }
+  return best;
+}
+
+Section detect(const ReconstructOptions& o, const EmbreeScene& bvh, const PlaneSlice& slice, const Point2& seed) {
+  const BoundaryWindow window{seed, o.window_radius, false};
+  switch (o.method) {
+    case BoundaryMethod::gb: {
+      GbOptions g = o.gb;
+      g.window = window;
+      return detect_boundary_gb(slice, seed, g);
+    }
+    case BoundaryMethod::cf: {
+      CfOptions c = o.cf;
+      c.window = window;
+      return detect_boundary_cf(slice, seed, c);
+    }
+    case BoundaryMethod::los: {
+      LosOptions l = o.los;
+      l.max_distance = std::min(l.max_distance, o.window_radius);
+      return detect_boundary_los(bvh, slice.plane, seed, l);
+    }
+    case BoundaryMethod::gc:
+    default: {
+      GcOptions g = o.gc;
+      g.window = window;
+      return detect_boundary_gc(slice, seed, g);
+    }
+  }
+}
+
+SlicingGrid build_grid(const Scene& scene, const EmbreeScene& bvh, const ReconstructOptions& o, FrameResult& r) {
+  const Landmarks& lm = scene.landmarks;
+  switch (o.grid) {
+    case GridKind::semi_polar: {
+      SemiPolarGridOptions so = o.semi_polar;
+      so.spacing = o.spacing;
+      SlicingGrid g = semi_polar_grid(lm, so);
+      if (g.planes.size() >= 2) {
+        g.planes.front().plane.origin += o.end_inset * g.planes.front().plane.normal;
+        g.planes.back().plane.origin -= o.end_inset * g.planes.back().plane.normal;
+      }
+      return g;
+    }
+    case GridKind::auto_midline: {
+      MidlineEstimateOptions mo = o.midline_estimate;
+      mo.spacing = o.spacing;
+      r.midline = estimate_midline(bvh, lm, mo);
+      if (!r.midline->converged) r.warnings.push_back("midline estimate did not converge: " + r.midline->message);
+      MidlinePlanesOptions po;
+      po.spacing = o.spacing;
+      return planes_along_midline(trim_polyline(r.midline->midline, o.end_inset, o.end_inset), po);
+    }
+    case GridKind::midline:
+    default: {
+      if (lm.midline.size() < 2)
+        throw InputError(scene.source.string() +
+                         ": /reconstruction/grid is \"midline\" but /landmarks/midline is missing (expected a "
+                         "polyline of at least 2 points from the glottis to the lips; or use grid \"auto_midline\")");
+      MidlinePlanesOptions po;
+      po.spacing = o.spacing;
+      return planes_along_midline(trim_polyline(lm.midline, o.end_inset, o.end_inset), po);
+    }
+  }
+}
+
+}  // namespace
+
+EmbreeScene build_scene_bvh(const Scene& scene) {
+  std::vector<MeshView> views;
+  views.reserve(scene.articulators.size());
+  for (const Articulator& a : scene.articulators)
+    views.push_back({a.mesh.V.data(), a.mesh.num_vertices(), a.mesh.F.data(), a.mesh.num_faces()});
+  return EmbreeScene(views);
+}
+
+FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const ReconstructOptions& o,
+                              const std::function<void(double)>& progress) {
+  if (!(o.spacing > 0) || !std::isfinite(o.spacing))
+    throw InputError("reconstruction: spacing_mm must be a positive number, got " + std::to_string(o.spacing));
+  if (!(o.window_radius > 0) || !std::isfinite(o.window_radius))
+    throw InputError("reconstruction: window_radius_mm must be a positive number");
+  if (scene.articulators.empty()) throw InputError(scene.source.string() + ": the scene has no articulators");
+  const auto t_total = Clock::now();
+  FrameResult r;
+
+  auto t0 = Clock::now();
+  r.grid = build_grid(scene, bvh, o, r);
+  // Midline grids start end_inset past the glottis: s is reported from the glottis.
+  if (o.grid != GridKind::semi_polar)
+    for (GridPlane& gp : r.grid.planes) gp.s += o.end_inset;
+  r.times.grid = since(t0);
+  if (r.grid.planes.size() < 2) throw InputError("reconstruction: the slicing grid has fewer than 2 planes");
+  r.grid_check = check_grid(r.grid, o.window_radius);
+  if (!r.grid_check.ok)
+    r.warnings.push_back("slicing planes cross inside the window: " + std::to_string(r.grid_check.crossings.size()) +
+                         " pairs (closest " + std::to_string(r.grid_check.min_distance) + " mm)");
+
+  const size_t n = r.grid.planes.size();
+  r.slices.resize(n);
+  r.sections.resize(n);
+  std::optional<Eigen::Vector3d> previous_centroid;
+  for (size_t i = 0; i < n; ++i) {
+    const GridPlane& gp = r.grid.planes[i];
+    t0 = Clock::now();
+    r.slices[i] = slice_scene(bvh, gp.plane).slice;
+    r.times.slicing += since(t0);
+
+    // Seed from the neighbour when it is free here, else from the midline point.
+    std::vector<Point2> candidates;
+    if (previous_centroid) candidates.push_back(gp.plane.to_2d(*previous_centroid));
+    candidates.push_back(Point2::Zero());
+    Point2 seed = candidates.back();
+    for (const Point2& c : candidates)
+      if (!inside_material(r.slices[i], c)) {
+        seed = c;
+        break;
+      }
+
+    t0 = Clock::now();
+    Section s;
+    try {
+      s = detect(o, bvh, r.slices[i], seed);
+    } catch (const RunError& e) {
+      s = Section{};
+      s.diagnostics.method = boundary_method_name(o.method);
+      s.diagnostics.message = e.what();
+    }
+    r.times.boundary += since(t0);
+    s.index = static_cast<int>(i);
+    s.plane = gp.plane;
+    s.s = gp.s;
+    s.seed = seed;
+    if (s.polygons.empty()) {
+      r.leaked_planes.push_back(static_cast<int>(i));
+    } else if (const SectionPolygon* mp = main_polygon(s)) {
+      previous_centroid = gp.plane.to_3d(mp->centroid);
+    }
+    r.sections[i] = std::move(s);
+    if (progress) progress(0.9 * double(i + 1) / double(n));
+  }
+
+  // The loft takes the longest run of consecutive reconstructed planes.
+  size_t best_begin = 0, best_len = 0;
+  for (size_t i = 0; i < n;) {
+    if (r.sections[i].polygons.empty()) {
+      ++i;
+      continue;
+    }
+    size_t j = i;
+    while (j < n && !r.sections[j].polygons.empty()) ++j;
+    if (j - i > best_len) best_begin = i, best_len = j - i;
+    i = j;
+  }
+  if (best_len == 0)
+    throw RunError("reconstruction: no plane could be reconstructed (" + std::to_string(n) +
+                   " planes; first reason: " + r.sections.front().diagnostics.message + ")");
+  if (best_len < n)
+    r.warnings.push_back("loft uses planes " + std::to_string(best_begin) + ".." +
+                         std::to_string(best_begin + best_len - 1) + " of 0.." + std::to_string(n - 1) + " (" +
+                         std::to_string(r.leaked_planes.size()) + " planes leaked or failed)");
+
+  if (o.loft != LoftMethod::none && best_len >= 2) {
+    const std::span<const Section> run(r.sections.data() + best_begin, best_len);
+    t0 = Clock::now();
+    if (o.loft == LoftMethod::tube) {
+      TubeLoftOptions to = o.tube;
+      to.certify = false;
+      TubeLoftResult lr = loft_tube(run, to);
+      r.surface = std::move(lr.mesh);
+      r.loft_diagnostics = to_json(lr.diagnostics);
+    } else {
+      BranchingLoftOptions bo = o.branching;
+      bo.certify = false;
+      BranchingLoftResult lr = loft_branching(run, bo);
+      r.surface = std::move(lr.mesh);
+      r.loft_diagnostics = to_json(lr.diagnostics);
+    }
+    r.times.loft = since(t0);
+    t0 = Clock::now();
+    r.certification = check_surface(r.surface);
+    r.times.certify = since(t0);
+  }
+  if (progress) progress(1.0);
+  r.times.total = since(t_total);
+  return r;
+}
+
+}  // namespace vtrecon

@@ -1,0 +1,236 @@
+// The "reconstruction" object of a scene file <-> ReconstructOptions. Every field is optional; present fields are
+// type-checked and unknown fields rejected, each error naming the file and the JSON path.
+#include <cmath>
+#include <set>
+#include <vtrecon/cavity/reconstruct_frame.hpp>
+#include <vtrecon/error.hpp>
+
+namespace vtrecon {
+namespace {
+
+class Fields {
+ public:
+  Fields(const nlohmann::json& j, std::string where, std::string path)
+      : j_(j), where_(std::move(where)), path_(std::move(path)) {
+    if (!j_.is_object()) fail("", "an object", j_);
+  }
+  ~Fields() noexcept(false) {
+    if (std::uncaught_exceptions()) return;
+    for (auto it = j_.begin(); it != j_.end(); ++it)
+      if (!seen_.count(it.key()))
+        throw InputError(where_ + ": " + path_ + "/" + it.key() + ": unknown field (expected one of: " + known() + ")");
+  }
+  void number(const char* key, double& v, bool positive = false) {
+    if (const auto* x = get(key)) {
+      if (!x->is_number() || !std::isfinite(x->get<double>())) fail(key, "a finite number", *x);
+      if (positive && !(x->get<double>() > 0)) fail(key, "a positive number", *x);
+      v = x->get<double>();
+    }
+  }
+  void integer(const char* key, int& v, int min_value) {
+    if (const auto* x = get(key)) {
+      if (!x->is_number_integer() || x->get<long long>() < min_value)
+        fail(key, "an integer >= " + std::to_string(min_value), *x);
+      v = x->get<int>();
+    }
+  }
+  void boolean(const char* key, bool& v) {
+    if (const auto* x = get(key)) {
+      if (!x->is_boolean()) fail(key, "true or false", *x);
+      v = x->get<bool>();
+    }
+  }
+  void vec3(const char* key, Eigen::Vector3d& v) {
+    if (const auto* x = get(key)) {
+      if (!x->is_array() || x->size() != 3 || !(*x)[0].is_number() || !(*x)[1].is_number() || !(*x)[2].is_number())
+        fail(key, "an array of 3 numbers", *x);
+      v = {(*x)[0].get<double>(), (*x)[1].get<double>(), (*x)[2].get<double>()};
+    }
+  }
+  template <class E>
+  void choice(const char* key, E& v, const std::vector<std::pair<std::string, E>>& names) {
+    if (const auto* x = get(key)) {
+      std::string list;
+      for (auto& [n, e] : names) list += (list.empty() ? "" : ", ") + ("\"" + n + "\"");
+      if (!x->is_string()) fail(key, "one of " + list, *x);
+      for (auto& [n, e] : names)
+        if (n == x->get<std::string>()) {
+          v = e;
+          return;
+        }
+      fail(key, "one of " + list, *x);
+    }
+  }
+  // A nested object, or nullptr when absent.
+  const nlohmann::json* object(const char* key) { return get(key); }
+  std::string path(const char* key) const { return path_ + "/" + key; }
+  const std::string& where() const { return where_; }
+
+ private:
+  const nlohmann::json* get(const char* key) {
+    seen_.insert(key);
+    auto it = j_.find(key);
+    return it == j_.end() ? nullptr : &*it;
+  }
+  [[noreturn]] void fail(const std::string& key, const std::string& expected, const nlohmann::json& found) const {
+    throw InputError(where_ + ": " + path_ + (key.empty() ? "" : "/" + key) + ": expected " + expected +
+                     ", found " + found.dump());
+  }
+  std::string known() const {
+    std::string s;
+    for (const auto& k : seen_) s += (s.empty() ? "" : ", ") + k;
+    return s;
+  }
+  const nlohmann::json& j_;
+  std::string where_, path_;
+  std::set<std::string> seen_;
+};
+
+}  // namespace
+
+std::string boundary_method_name(BoundaryMethod m) {
+  switch (m) {
+    case BoundaryMethod::gb: return "GB";
+    case BoundaryMethod::cf: return "CF";
+    case BoundaryMethod::los: return "LoS";
+    case BoundaryMethod::gc: return "GC";
+  }
+  return "?";
+}
+std::string loft_method_name(LoftMethod m) {
+  switch (m) {
+    case LoftMethod::none: return "none";
+    case LoftMethod::tube: return "tube";
+    case LoftMethod::branching: return "branching";
+  }
+  return "?";
+}
+std::string grid_kind_name(GridKind g) {
+  switch (g) {
+    case GridKind::midline: return "midline";
+    case GridKind::semi_polar: return "semi_polar";
+    case GridKind::auto_midline: return "auto_midline";
+  }
+  return "?";
+}
+
+ReconstructOptions reconstruct_options_from_json(const nlohmann::json& j, const std::string& where) {
+  ReconstructOptions o;
+  Fields f(j, where, "/reconstruction");
+  f.choice<GridKind>("grid", o.grid,
+                     {{"midline", GridKind::midline}, {"semi_polar", GridKind::semi_polar},
+                      {"auto_midline", GridKind::auto_midline}});
+  f.number("spacing_mm", o.spacing, true);
+  f.number("end_inset_mm", o.end_inset);
+  f.choice<BoundaryMethod>("method", o.method,
+                           {{"GC", BoundaryMethod::gc}, {"LoS", BoundaryMethod::los}, {"CF", BoundaryMethod::cf},
+                            {"GB", BoundaryMethod::gb}});
+  f.number("window_radius_mm", o.window_radius, true);
+  f.choice<LoftMethod>("loft", o.loft,
+                       {{"tube", LoftMethod::tube}, {"branching", LoftMethod::branching}, {"none", LoftMethod::none}});
+  if (const auto* x = f.object("ground_truth")) {
+    if (!x->is_string()) throw InputError(where + ": /reconstruction/ground_truth: expected a file name, found " + x->dump());
+    o.ground_truth = x->get<std::string>();
+  }
+  if (const auto* x = f.object("gc")) {
+    Fields g(*x, where, f.path("gc"));
+    g.number("r_min_mm", o.gc.r_min, true);
+    g.integer("samples_per_disk", o.gc.samples_per_disk, 4);
+    g.integer("max_disks", o.gc.max_disks, 1);
+    g.number("grid_step_mm", o.gc.grid_step);
+    g.number("snap_factor", o.gc.snap_factor, true);
+    g.boolean("find_enclosed", o.gc.find_enclosed);
+  }
+  if (const auto* x = f.object("los")) {
+    Fields g(*x, where, f.path("los"));
+    g.integer("rays", o.los.rays, 8);
+    g.number("max_distance_mm", o.los.max_distance, true);
+    g.number("jump_abs_mm", o.los.jump_abs, true);
+    g.number("jump_rel", o.los.jump_rel, true);
+    g.number("max_bridge_angle_deg", o.los.max_bridge_angle_deg, true);
+  }
+  if (const auto* x = f.object("cf")) {
+    Fields g(*x, where, f.path("cf"));
+    g.number("max_gap_mm", o.cf.max_gap, true);
+    g.number("bridge_half_width_mm", o.cf.bridge_half_width, true);
+    g.number("sheet_half_thickness_mm", o.cf.sheet_half_thickness, true);
+    g.boolean("fill", o.cf.fill);
+    g.integer("window_segments", o.cf.window_segments, 8);
+  }
+  if (const auto* x = f.object("gb")) {
+    Fields g(*x, where, f.path("gb"));
+    g.integer("window_segments", o.gb.window_segments, 8);
+  }
+  if (const auto* x = f.object("tube")) {
+    Fields g(*x, where, f.path("tube"));
+    g.integer("samples", o.tube.samples, 8);
+  }
+  if (const auto* x = f.object("branching")) {
+    Fields g(*x, where, f.path("branching"));
+    g.number("min_overlap_fraction", o.branching.min_overlap_fraction, true);
+  }
+  if (const auto* x = f.object("semi_polar")) {
+    Fields g(*x, where, f.path("semi_polar"));
+    g.number("bend_radius_mm", o.semi_polar.bend_radius, true);
+    g.vec3("pharynx_direction", o.semi_polar.pharynx_direction);
+    g.vec3("oral_direction", o.semi_polar.oral_direction);
+    g.number("direction_length_mm", o.semi_polar.direction_length, true);
+    g.vec3("lateral_hint", o.semi_polar.lateral_hint);
+  }
+  if (const auto* x = f.object("midline_estimate")) {
+    Fields g(*x, where, f.path("midline_estimate"));
+    g.integer("rays", o.midline_estimate.rays, 8);
+    g.number("max_radius_mm", o.midline_estimate.max_radius, true);
+    g.integer("max_iterations", o.midline_estimate.max_iterations, 1);
+    g.number("tolerance_mm", o.midline_estimate.tolerance, true);
+  }
+  return o;
+}
+
+nlohmann::json to_json(const ReconstructOptions& o) {
+  auto v3 = [](const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };
+  return {
+      {"grid", grid_kind_name(o.grid)},
+      {"spacing_mm", o.spacing},
+      {"end_inset_mm", o.end_inset},
+      {"method", boundary_method_name(o.method)},
+      {"window_radius_mm", o.window_radius},
+      {"loft", loft_method_name(o.loft)},
+      {"ground_truth", o.ground_truth},
+      {"gc",
+       {{"r_min_mm", o.gc.r_min},
+        {"samples_per_disk", o.gc.samples_per_disk},
+        {"max_disks", o.gc.max_disks},
+        {"grid_step_mm", o.gc.grid_step},
+        {"snap_factor", o.gc.snap_factor},
+        {"find_enclosed", o.gc.find_enclosed}}},
+      {"los",
+       {{"rays", o.los.rays},
+        {"max_distance_mm", o.los.max_distance},
+        {"jump_abs_mm", o.los.jump_abs},
+        {"jump_rel", o.los.jump_rel},
+        {"max_bridge_angle_deg", o.los.max_bridge_angle_deg}}},
+      {"cf",
+       {{"max_gap_mm", o.cf.max_gap},
+        {"bridge_half_width_mm", o.cf.bridge_half_width},
+        {"sheet_half_thickness_mm", o.cf.sheet_half_thickness},
+        {"fill", o.cf.fill},
+        {"window_segments", o.cf.window_segments}}},
+      {"gb", {{"window_segments", o.gb.window_segments}}},
+      {"tube", {{"samples", o.tube.samples}}},
+      {"branching", {{"min_overlap_fraction", o.branching.min_overlap_fraction}}},
+      {"semi_polar",
+       {{"bend_radius_mm", o.semi_polar.bend_radius},
+        {"pharynx_direction", v3(o.semi_polar.pharynx_direction)},
+        {"oral_direction", v3(o.semi_polar.oral_direction)},
+        {"direction_length_mm", o.semi_polar.direction_length},
+        {"lateral_hint", v3(o.semi_polar.lateral_hint)}}},
+      {"midline_estimate",
+       {{"rays", o.midline_estimate.rays},
+        {"max_radius_mm", o.midline_estimate.max_radius},
+        {"max_iterations", o.midline_estimate.max_iterations},
+        {"tolerance_mm", o.midline_estimate.tolerance}}},
+  };
+}
+
+}  // namespace vtrecon

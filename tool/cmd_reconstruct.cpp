@@ -1,0 +1,198 @@
+// vtrecon reconstruct SCENE --out DIR: the whole pipeline for one frame.
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+#include "commands.hpp"
+#include "progress.hpp"
+#include <vtrecon/cavity/compare_sections.hpp>
+#include <vtrecon/cavity/compare_surfaces.hpp>
+#include <fstream>
+#include <vtrecon/cavity/reconstruct_frame.hpp>
+#include <vtrecon/cavity/section_json.hpp>
+#include <vtrecon/error.hpp>
+#include <vtrecon/mesh/io.hpp>
+#include <vtrecon/mesh/scene_io.hpp>
+#include <vtrecon/mesh/write_file_atomic.hpp>
+
+namespace vtrecon::tool {
+namespace {
+
+struct Options {
+  std::string scene, out, method, loft, grid, truth;
+  double spacing = 0;
+  bool json = false;
+};
+
+// s along the midline, total area and the main polygon's area per section; leaked planes keep a row with 0.
+std::string area_function_csv(const FrameResult& r) {
+  std::ostringstream o;
+  o << std::setprecision(10);
+  o << "s_mm,area_mm2,main_area_mm2,polygons,perimeter_mm,leaked\n";
+  for (const Section& s : r.sections) {
+    double main_area = 0, perim = 0;
+    for (const SectionPolygon& p : s.polygons) {
+      main_area = std::max(main_area, p.area);
+      perim += p.perimeter;
+    }
+    o << s.s << ',' << s.area << ',' << main_area << ',' << s.polygons.size() << ',' << perim << ','
+      << (s.polygons.empty() ? 1 : 0) << '\n';
+  }
+  return o.str();
+}
+
+int run(const Options& opt) {
+  namespace fs = std::filesystem;
+  Scene scene = load_scene(opt.scene);
+  ReconstructOptions ro = reconstruct_options_from_json(scene.reconstruction, opt.scene);
+  auto set_choice = [&](const std::string& key, const std::string& value) {
+    if (value.empty()) return;
+    nlohmann::json j = to_json(ro);
+    j[key] = value;
+    ro = reconstruct_options_from_json(j, "command line --" + key);
+  };
+  set_choice("method", opt.method);
+  set_choice("loft", opt.loft);
+  set_choice("grid", opt.grid);
+  if (opt.spacing > 0) ro.spacing = opt.spacing;
+
+  std::error_code ec;
+  fs::create_directories(opt.out, ec);
+  if (ec) throw InputError(opt.out + ": cannot create the output folder: " + ec.message());
+
+  spdlog::info("{}: {} articulators, grid {}, {} mm spacing, method {}, loft {}", opt.scene,
+               scene.articulators.size(), grid_kind_name(ro.grid), ro.spacing, boundary_method_name(ro.method),
+               loft_method_name(ro.loft));
+  const auto t0 = std::chrono::steady_clock::now();
+  EmbreeScene bvh = build_scene_bvh(scene);
+  const double bvh_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ProgressBar bar("reconstruct");
+  FrameResult r = reconstruct_frame(scene, bvh, ro, [&](double f) { bar.update(f); });
+  bar.finish();
+  r.times.bvh = bvh_seconds;
+
+  std::vector<std::string> names;
+  for (const Articulator& a : scene.articulators) names.push_back(a.name);
+
+  nlohmann::json sections = nlohmann::json::array();
+  for (const Section& s : r.sections) sections.push_back(to_json(s, names));
+  const fs::path out(opt.out);
+  write_file_atomic(out / "sections.json", [&](std::ostream& o) {
+    o << nlohmann::json{{"units", {{"length", "mm"}, {"area", "mm^2"}}}, {"articulators", names},
+                        {"sections", sections}}
+             .dump(1)
+      << '\n';
+  });
+  write_file_atomic(out / "area_function.csv", [&](std::ostream& o) { o << area_function_csv(r); });
+
+  nlohmann::json report = {
+      {"scene", opt.scene},
+      {"units", {{"length", "mm"}, {"area", "mm^2"}, {"volume", "mm^3"}, {"time", "s"}}},
+      {"options", to_json(ro)},
+      {"planes", r.sections.size()},
+      {"leaked_planes", r.leaked_planes},
+      {"grid", {{"length_mm", r.grid.length}, {"note", r.grid.note}, {"planes_cross", !r.grid_check.ok},
+                {"min_crossing_distance_mm", r.grid_check.min_distance}}},
+      {"warnings", r.warnings},
+      {"loft", r.loft_diagnostics},
+      {"times_s", {{"bvh", r.times.bvh}, {"grid", r.times.grid}, {"slicing", r.times.slicing},
+                   {"boundary", r.times.boundary}, {"loft", r.times.loft}, {"certify", r.times.certify},
+                   {"total", r.times.total + r.times.bvh}}},
+  };
+  if (r.midline)
+    report["midline_estimate"] = {{"iterations", r.midline->iterations}, {"converged", r.midline->converged},
+                                  {"change_mm", r.midline->change}, {"message", r.midline->message}};
+  nlohmann::json leaks = nlohmann::json::array();
+  for (int i : r.leaked_planes) {
+    const Section& s = r.sections[i];
+    leaks.push_back({{"plane", i}, {"s_mm", s.s}, {"message", s.diagnostics.message},
+                     {"leak_point_3d_mm", {s.plane.to_3d(s.diagnostics.leak_point).x(),
+                                           s.plane.to_3d(s.diagnostics.leak_point).y(),
+                                           s.plane.to_3d(s.diagnostics.leak_point).z()}}});
+  }
+  report["leaks"] = leaks;
+
+  // Ground truth: --truth MESH, or the scene's reconstruction.ground_truth (a phantom's ground_truth.json).
+  std::optional<TriMesh> truth;
+  if (!opt.truth.empty()) {
+    truth = load_mesh(opt.truth);
+  } else if (!ro.ground_truth.empty()) {
+    const fs::path gt = fs::path(opt.scene).parent_path() / ro.ground_truth;
+    std::ifstream in(gt);
+    if (!in) throw InputError(opt.scene + ": /reconstruction/ground_truth: cannot read " + gt.string());
+    nlohmann::json g;
+    try {
+      in >> g;
+      LoadOptions lo;
+      const std::string units = g.at("files").value("mesh_units", "mm");
+      lo.units = units == "m" ? Units::m : units == "cm" ? Units::cm : Units::mm;
+      truth = load_mesh(gt.parent_path() / g.at("files").at("cavity").get<std::string>(), lo);
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(gt.string() + ": expected /files/cavity (the ground-truth cavity mesh): " + e.what());
+    }
+  }
+  if (truth) {
+    CompareSectionsOptions co;
+    co.window_radius = ro.window_radius;
+    const SectionsComparison sc = compare_sections(r.sections, *truth, co);
+    report["sections_vs_truth"] = to_json(sc);
+    spdlog::info("sections vs truth: {} compared, |area error| median {:.3f}%, p95 {:.3f}%, max {:.3f}%; polygon "
+                 "counts equal in {:.1f}%",
+                 sc.compared, 100 * sc.median_abs_error, 100 * sc.p95_abs_error, 100 * sc.max_abs_error,
+                 100 * sc.polygon_count_agreement);
+  }
+
+  int exit_code = 0;
+  if (r.certification) {
+    report["surface"] = to_json(*r.certification);
+    if (r.certification->certified()) {
+      save_mesh(r.surface, out / "cavity.ply");
+      save_mesh(r.surface, out / "cavity.stl");
+      if (truth) {
+        const SurfaceComparison cmp = compare_surfaces(r.surface, *truth);
+        report["surface_vs_truth"] = to_json(cmp);
+      }
+    } else {
+      exit_code = 1;
+      std::string problems;
+      for (const std::string& p : r.certification->problems) problems += (problems.empty() ? "" : "; ") + p;
+      spdlog::error("the surface failed certification ({}); cavity.ply/stl not written, see report.json", problems);
+    }
+  }
+  write_file_atomic(out / "report.json", [&](std::ostream& o) { o << report.dump(1) << '\n'; });
+  for (const std::string& w : r.warnings) spdlog::warn("{}", w);
+  if (opt.json) std::cout << report.dump(1) << '\n';
+  spdlog::info("{} planes, {} leaked, {:.3f} s; results in {}", r.sections.size(), r.leaked_planes.size(),
+               r.times.total + r.times.bvh, fs::absolute(out).string());
+  return exit_code;
+}
+
+}  // namespace
+
+void register_reconstruct(CLI::App& app, Action& action) {
+  auto* cmd = app.add_subcommand(
+      "reconstruct",
+      "Reconstruct the vocal tract of a scene: slicing planes, the boundary of the air on each plane, a lofted "
+      "watertight labelled surface, checked. Writes sections.json, area_function.csv, cavity.ply, cavity.stl and "
+      "report.json into --out.");
+  auto opt = std::make_shared<Options>();
+  cmd->add_option("scene", opt->scene, "Scene file (JSON, see docs/scene.md)")->required();
+  cmd->add_option("-o,--out", opt->out, "Output folder (created)")->required();
+  cmd->add_option("--method", opt->method, "Boundary detection: GC, LoS, CF, GB (default: the scene's, else GC)")
+      ->check(CLI::IsMember({"GC", "LoS", "CF", "GB"}));
+  cmd->add_option("--loft", opt->loft, "Surface: branching, tube, none (default: the scene's, else branching)")
+      ->check(CLI::IsMember({"tube", "branching", "none"}));
+  cmd->add_option("--grid", opt->grid, "Slicing grid: midline (needs landmarks.midline), auto_midline, semi_polar")
+      ->check(CLI::IsMember({"midline", "auto_midline", "semi_polar"}));
+  cmd->add_option("--spacing", opt->spacing, "Distance between slicing planes, mm")->check(CLI::PositiveNumber);
+  cmd->add_option("--truth", opt->truth, "Ground-truth cavity mesh: adds the surface comparison to report.json");
+  cmd->add_flag("--json", opt->json, "Also print report.json to stdout");
+  cmd->callback([opt, &action] { action = [opt] { return run(*opt); }; });
+}
+
+}  // namespace vtrecon::tool
