@@ -9,6 +9,7 @@ add_executable(vtrecon
   cmd_phantom.cpp
   cmd_render.cpp
   cmd_reconstruct.cpp
+  cmd_bench.cpp
   progress.cpp
 )
 target_compile_definitions(vtrecon PRIVATE VTRECON_VERSION="${PROJECT_VERSION}")

@@ -68,6 +68,9 @@ int run_acoustics(const AcousticsArgs& a) {
   const AreaFunction af = load_area_function(a.input);
   spdlog::info("{}: {} segments, {:.2f} cm, {:.2f} cm^3", af.source, af.size(), af.total_length() * 100,
                af.volume() * 1e6);
+  if (af.dropped_sections > 0)
+    spdlog::warn("{}: {} leaked plane(s) skipped; their neighbours' cells span them", af.source,
+                 af.dropped_sections);
   const AcousticsResult r = analyse_tract(af, o);
   write_acoustics_outputs(r, o, a.out);
   if (a.json) {

@@ -19,6 +19,8 @@
 #include <vtrecon/mesh/io.hpp>
 #include <vtrecon/mesh/scene_io.hpp>
 #include <vtrecon/mesh/write_file_atomic.hpp>
+#include <vtrecon/viewer_offscreen/write_standard_pictures.hpp>
+#include <vtrecon/acoustics/analyse_tract.hpp>
 
 namespace vtrecon::tool {
 namespace {
@@ -26,22 +28,27 @@ namespace {
 struct Options {
   std::string scene, out, method, loft, grid, truth;
   double spacing = 0;
-  bool json = false;
+  bool json = false, render = false, acoustics = false;
 };
 
-// s along the midline, total area and the main polygon's area per section; leaked planes keep a row with 0.
+// One row per plane. area_mm2 is the tract's own section (the polygon holding the seed, else the largest): the 1D
+// area function acoustics reads. Separate side cavities in the plane (piriform fossae, ...) are side branches, not
+// tract area; total_area_mm2 adds them. A leaked plane keeps its row with areas 0 and leaked = 1.
 std::string area_function_csv(const FrameResult& r) {
   std::ostringstream o;
   o << std::setprecision(10);
-  o << "s_mm,area_mm2,main_area_mm2,polygons,perimeter_mm,leaked\n";
+  o << "s_mm,area_mm2,total_area_mm2,polygons,perimeter_mm,leaked\n";
   for (const Section& s : r.sections) {
-    double main_area = 0, perim = 0;
+    const SectionPolygon* main = nullptr;
     for (const SectionPolygon& p : s.polygons) {
-      main_area = std::max(main_area, p.area);
-      perim += p.perimeter;
+      if (contains(p.shape.outer, s.seed)) {
+        main = &p;
+        break;
+      }
+      if (!main || p.area > main->area) main = &p;
     }
-    o << s.s << ',' << s.area << ',' << main_area << ',' << s.polygons.size() << ',' << perim << ','
-      << (s.polygons.empty() ? 1 : 0) << '\n';
+    o << s.s << ',' << (main ? main->area : 0.0) << ',' << s.area << ',' << s.polygons.size() << ','
+      << (main ? main->perimeter : 0.0) << ',' << (s.polygons.empty() ? 1 : 0) << '\n';
   }
   return o.str();
 }
@@ -119,6 +126,7 @@ int run(const Options& opt) {
 
   // Ground truth: --truth MESH, or the scene's reconstruction.ground_truth (a phantom's ground_truth.json).
   std::optional<TriMesh> truth;
+  std::optional<SectionsComparison> truth_sections;
   if (!opt.truth.empty()) {
     truth = load_mesh(opt.truth);
   } else if (!ro.ground_truth.empty()) {
@@ -139,7 +147,8 @@ int run(const Options& opt) {
   if (truth) {
     CompareSectionsOptions co;
     co.window_radius = ro.window_radius;
-    const SectionsComparison sc = compare_sections(r.sections, *truth, co);
+    truth_sections = compare_sections(r.sections, *truth, co);
+    const SectionsComparison& sc = *truth_sections;
     report["sections_vs_truth"] = to_json(sc);
     spdlog::info("sections vs truth: {} compared, |area error| median {:.3f}%, p95 {:.3f}%, max {:.3f}%; polygon "
                  "counts equal in {:.1f}%",
@@ -148,6 +157,12 @@ int run(const Options& opt) {
   }
 
   int exit_code = 0;
+  report["shifted_planes"] = r.shifted_planes;
+  if (!r.loft_error.empty()) {
+    report["loft_error"] = r.loft_error;
+    spdlog::error("{}; no surface written, see report.json", r.loft_error);
+    exit_code = 1;
+  }
   if (r.certification) {
     report["surface"] = to_json(*r.certification);
     if (r.certification->certified()) {
@@ -163,6 +178,40 @@ int run(const Options& opt) {
       for (const std::string& p : r.certification->problems) problems += (problems.empty() ? "" : "; ") + p;
       spdlog::error("the surface failed certification ({}); cavity.ply/stl not written, see report.json", problems);
     }
+  }
+  if (opt.render) {
+    // Cross-section plots show each articulator's cut with the detected region.
+    std::vector<SectionPlot> plots(r.sections.size());
+    for (size_t i = 0; i < r.sections.size(); ++i) {
+      plots[i].section = &r.sections[i];
+      for (const SlicePolyline& c : r.slices[i].chains) plots[i].cuts.push_back({c.points, c.closed, c.articulator});
+      for (const Articulator& a : scene.articulators) {
+        plots[i].roles.push_back(a.role);
+        plots[i].names.push_back(a.name);
+      }
+    }
+    StandardPicturesOptions po;
+    AreaCurve reference;
+    if (truth_sections) {
+      reference.label = "ground truth (same planes)";
+      for (const SectionTruth& t : truth_sections->sections) {
+        reference.s_mm.push_back(t.s);
+        reference.area_mm2.push_back(t.truth_area);
+      }
+      po.reference = &reference;
+    }
+    const bool good = r.certification && r.certification->certified();
+    const auto files = write_standard_pictures(scene, good ? &r.surface : nullptr, plots, out, po);
+    report["pictures"] = nlohmann::json::array();
+    for (const auto& f : files) report["pictures"].push_back(f.filename().string());
+  }
+  if (opt.acoustics) {
+    // The 1D client reads the area function just written, exactly as `vtrecon acoustics DIR` would.
+    const acoustics::AcousticsOptions ao;
+    const acoustics::AreaFunction af = acoustics::load_area_function(out);
+    const acoustics::AcousticsResult ar = acoustics::analyse_tract(af, ao);
+    acoustics::write_acoustics_outputs(ar, ao, out);
+    report["acoustics"] = acoustics::formants_to_json(ar, ao);
   }
   write_file_atomic(out / "report.json", [&](std::ostream& o) { o << report.dump(1) << '\n'; });
   for (const std::string& w : r.warnings) spdlog::warn("{}", w);
@@ -192,6 +241,12 @@ void register_reconstruct(CLI::App& app, Action& action) {
   cmd->add_option("--spacing", opt->spacing, "Distance between slicing planes, mm")->check(CLI::PositiveNumber);
   cmd->add_option("--truth", opt->truth, "Ground-truth cavity mesh: adds the surface comparison to report.json");
   cmd->add_flag("--json", opt->json, "Also print report.json to stdout");
+  cmd->add_flag("--acoustics", opt->acoustics,
+                "Also run the 1D acoustic model on the area function: transfer_function.csv, formants.json, "
+                "vowel.wav, spectrum.png");
+  cmd->add_flag("--render", opt->render,
+                "Also write pictures: lateral.png, frontal.png, cavity_lateral.png, cavity_oblique.png, sections.png "
+                "(contact sheet), area_function.png");
   cmd->callback([opt, &action] { action = [opt] { return run(*opt); }; });
 }
 

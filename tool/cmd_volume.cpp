@@ -65,7 +65,7 @@ int run_volume(const VolumeArgs& a) {
     std::printf("%d nodes, %d tetrahedra, %d boundary triangles, volume %.3f mm^3 (surface %.3f mm^3)\n", q.nodes,
                 q.tets, q.boundary_faces, q.volume_mm3,
                 r.diagnostics.input_check.value("volume_mm3", r.diagnostics.input_check.value("volume", 0.0)));
-    std::printf("min dihedral %.2f deg, max radius-edge %.3f, slivers (< 10 deg) %d, inverted %d, %.2f s\n",
+    std::printf("min dihedral %.2f deg, max radius-edge %.3f, slivers (< 10 deg) %d, inverted %d, meshed in %.2f s\n",
                 q.min_dihedral_min_deg, q.radius_edge_max, q.slivers, q.inverted,
                 r.diagnostics.seconds_refine + r.diagnostics.seconds_optimise);
   }
@@ -94,8 +94,13 @@ void register_volume(CLI::App& app, Action& action) {
   sub->add_option("--edge-size", o.edge_size_mm, "Upper bound on edge length along label borders, mm")->capture_default_str();
   sub->add_option("--radius-edge", o.cell_radius_edge_ratio, "Upper bound on tetrahedron radius-edge ratio (>= 2)")->capture_default_str();
   sub->add_option("--cell-size", o.cell_size_mm, "Upper bound on tetrahedron circumradius, mm")->capture_default_str();
+  sub->add_option("--label-border-angle", o.label_border_angle_deg,
+                  "Protect borders between labels where the surface bends by more than this many degrees (the cap "
+                  "rims); 0 protects every label border")
+      ->capture_default_str();
   sub->add_option("--feature-angle", o.feature_angle_deg,
-                  "Also keep edges sharper than this many degrees (0: only borders between labels)")->capture_default_str();
+                  "Also protect any edge bending by more than this many degrees (0: none)")
+      ->capture_default_str();
   sub->add_flag("--odt", o.odt, "Run ODT smoothing (iteration limited)");
   sub->add_option("--odt-iterations", o.odt_max_iterations, "ODT iteration limit")->capture_default_str();
   sub->add_flag("--lloyd", o.lloyd, "Run Lloyd smoothing (iteration limited)");

@@ -17,5 +17,6 @@ void register_quality(CLI::App& app, Action& action);
 void register_volume(CLI::App& app, Action& action);
 void register_render(CLI::App& app, Action& action);
 void register_reconstruct(CLI::App& app, Action& action);
+void register_bench(CLI::App& app, Action& action);
 
 }  // namespace vtrecon::tool

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   vtrecon::tool::Action action;
   vtrecon::tool::register_check(app, action);
   vtrecon::tool::register_reconstruct(app, action);
+  vtrecon::tool::register_bench(app, action);
   vtrecon::tool::register_phantom(app, action);
   vtrecon::tool::register_compare(app, action);
   vtrecon::tool::register_acoustics(app, action);

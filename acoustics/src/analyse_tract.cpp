@@ -148,6 +148,7 @@ nlohmann::json formants_to_json(const AcousticsResult& r, const AcousticsOptions
   for (double a : af.area) amin = std::min(amin, a), amax = std::max(amax, a);
   j["area_function"] = {{"source", af.source},
                         {"segments", af.size()},
+                        {"leaked_sections_skipped", af.dropped_sections},
                         {"length_cm", af.total_length() * 100.0},
                         {"volume_cm3", af.volume() * 1e6},
                         {"min_area_cm2", amin * 1e4},

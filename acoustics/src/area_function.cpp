@@ -100,21 +100,29 @@ AreaFunction read_area_function_csv(const std::filesystem::path& file) {
     header[0] = header[0].substr(3);  // UTF-8 byte-order mark
 
   enum class Kind { reference, sections } kind;
-  bool with_perimeter = false;
+  // Column indices; the sections format is matched by column name (reconstructions add columns of their own).
+  auto column = [&](const std::string& name) {
+    for (size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return static_cast<int>(i);
+    return -1;
+  };
+  int cx = 0, ca = 1, cp = -1, cl = -1;
   if (header.size() == 2 && header[0] == "x_cm_from_glottis" && header[1] == "area_cm2") {
     kind = Kind::reference;
-  } else if ((header.size() == 2 || header.size() == 3) && header[0] == "s_mm" && header[1] == "area_mm2" &&
-             (header.size() == 2 || header[2] == "perimeter_mm")) {
+  } else if (column("s_mm") >= 0 && column("area_mm2") >= 0) {
     kind = Kind::sections;
-    with_perimeter = header.size() == 3;
+    cx = column("s_mm");
+    ca = column("area_mm2");
+    cp = column("perimeter_mm");
+    cl = column("leaked");
   } else {
     throw InputError(file.string() + ": unknown header '" + line +
-                     "'; expected 'x_cm_from_glottis,area_cm2' or 's_mm,area_mm2[,perimeter_mm]'");
+                     "'; expected 'x_cm_from_glottis,area_cm2' or columns s_mm, area_mm2 [, perimeter_mm, leaked]");
   }
   const size_t ncol = header.size();
 
   std::vector<double> x, a, p;
-  int row = 1;
+  int row = 1, dropped = 0;
   while (std::getline(in, line)) {
     ++row;
     if (trim(line).empty()) continue;
@@ -122,33 +130,43 @@ AreaFunction read_area_function_csv(const std::filesystem::path& file) {
     if (cells.size() != ncol)
       throw InputError(file.string() + ": row " + std::to_string(row) + " has " + std::to_string(cells.size()) +
                        " columns; expected " + std::to_string(ncol));
-    const double xv = parse_number(cells[0], file, row, header[0]);
-    const double av = parse_number(cells[1], file, row, header[1]);
+    // A plane where the reconstruction leaked has no area; its neighbours' cells take over its length.
+    if (cl >= 0 && parse_number(cells[cl], file, row, "leaked") != 0.0) {
+      ++dropped;
+      continue;
+    }
+    const double xv = parse_number(cells[cx], file, row, header[cx]);
+    const double av = parse_number(cells[ca], file, row, header[ca]);
     if (!std::isfinite(xv))
-      throw InputError(file.string() + ": row " + std::to_string(row) + ", " + header[0] + " = " + cells[0] +
+      throw InputError(file.string() + ": row " + std::to_string(row) + ", " + header[cx] + " = " + cells[cx] +
                        "; expected a finite position");
     if (!std::isfinite(av) || av <= 0.0)
-      throw InputError(file.string() + ": row " + std::to_string(row) + ", " + header[1] + " = " + cells[1] +
+      throw InputError(file.string() + ": row " + std::to_string(row) + ", " + header[ca] + " = " + cells[ca] +
                        "; expected a finite area > 0");
     if (!x.empty() && !(xv > x.back()))
-      throw InputError(file.string() + ": row " + std::to_string(row) + ", " + header[0] + " = " + cells[0] +
+      throw InputError(file.string() + ": row " + std::to_string(row) + ", " + header[cx] + " = " + cells[cx] +
                        " does not increase (previous row: " + std::to_string(x.back()) +
                        "); positions must increase strictly from the glottis to the lips");
     x.push_back(xv);
     a.push_back(av);
-    if (with_perimeter) {
-      const double pv = parse_number(cells[2], file, row, header[2]);
+    if (cp >= 0) {
+      const double pv = parse_number(cells[cp], file, row, header[cp]);
       if (!std::isfinite(pv) || pv <= 0.0)
-        throw InputError(file.string() + ": row " + std::to_string(row) + ", perimeter_mm = " + cells[2] +
+        throw InputError(file.string() + ": row " + std::to_string(row) + ", perimeter_mm = " + cells[cp] +
                          "; expected a finite perimeter > 0");
       p.push_back(pv);
     }
   }
   if (x.size() < 2)
-    throw InputError(file.string() + ": " + std::to_string(x.size()) +
-                     " data row(s); an area function needs at least two sections");
+    throw InputError(file.string() + ": " + std::to_string(x.size()) + " usable data row(s)" +
+                     (dropped ? " (" + std::to_string(dropped) + " leaked planes skipped)" : std::string()) +
+                     "; an area function needs at least two sections");
 
-  if (kind == Kind::sections) return sections_to_area_function(x, a, p, file.string());
+  if (kind == Kind::sections) {
+    AreaFunction af = sections_to_area_function(x, a, p, file.string());
+    af.dropped_sections = dropped;
+    return af;
+  }
 
   AreaFunction af;
   af.source = file.string();
@@ -221,6 +239,7 @@ AreaFunction resample_area_function(const AreaFunction& af, int n) {
   const double dl = total / n;
   AreaFunction out;
   out.source = af.source;
+  out.dropped_sections = af.dropped_sections;
   std::vector<double> edges(af.size() + 1, 0.0);
   for (int k = 0; k < af.size(); ++k) edges[k + 1] = edges[k] + af.length[k];
   int k = 0;

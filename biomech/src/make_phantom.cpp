@@ -513,7 +513,14 @@ PhantomResult make_phantom(const PhantomOptions& opt, const std::function<void(d
       res.counts.stations.push_back(std::max(2, static_cast<int>(std::ceil((a.s_hi - a.s_lo) * rs / a.h_s))));
       res.counts.columns.push_back(std::max(4, static_cast<int>(std::ceil(a.cols * rs))));
     }
-    res.counts.cavity_stations = std::max(16, static_cast<int>(std::ceil(L * rs / 0.9)));
+    // Rings sit on every section centre of the area function (its kinks), with uniform rings between.
+    std::vector<double> knots = {0.0};
+    knots.insert(knots.end(), tr.af.s_mm.begin(), tr.af.s_mm.end());
+    knots.push_back(L);
+    for (size_t k = 1; k < knots.size(); ++k)
+      res.counts.cavity_intervals.push_back(std::max(1, static_cast<int>(std::ceil((knots[k] - knots[k - 1]) * rs / 0.9))));
+    res.counts.cavity_stations = 0;
+    for (int m : res.counts.cavity_intervals) res.counts.cavity_stations += m;
     res.counts.cavity_columns = std::max(16, static_cast<int>(std::ceil(112 * rs)));
   }
   report(0.05);
@@ -585,12 +592,25 @@ PhantomResult make_phantom(const PhantomOptions& opt, const std::function<void(d
 
   // ---- ground-truth tube
   const int gni = res.counts.cavity_stations, gnj = res.counts.cavity_columns;
+  std::vector<double> ring_s;
+  {
+    std::vector<double> knots = {0.0};
+    knots.insert(knots.end(), tr.af.s_mm.begin(), tr.af.s_mm.end());
+    knots.push_back(L);
+    if (res.counts.cavity_intervals.size() != knots.size() - 1)
+      throw InputError("phantom: the given counts do not match the number of area-function sections");
+    for (size_t k = 1; k < knots.size(); ++k) {
+      const int m = res.counts.cavity_intervals[k - 1];
+      for (int q = 0; q < m; ++q) ring_s.push_back(knots[k - 1] + (knots[k] - knots[k - 1]) * q / m);
+    }
+    ring_s.push_back(L);
+  }
   auto gt_wall = [&](int i, int j) {
-    const double s = L * i / gni;
+    const double s = ring_s[i];
     const Shape W = tr.wall(s);
     return tr.at(s, W.at(W.psi_of_t(kTwoPi * j / gnj)));
   };
-  TriMesh tube = tube_surface(gni, gnj, gt_wall, [&](int i) { return tr.ml.point(L * i / gni); });
+  TriMesh tube = tube_surface(gni, gnj, gt_wall, [&](int i) { return tr.ml.point(ring_s[i]); });
   orient_outward(tube);
   TriMesh cavity = tube;
   res.tube_volume_exact_mm3 = tr.af.integral_mm3();
@@ -619,11 +639,12 @@ PhantomResult make_phantom(const PhantomOptions& opt, const std::function<void(d
       pm.name = ps.name;
       // What the pocket adds = pocket minus its part inside the tube; the tube piece over the pocket's range uses
       // the ground-truth rings, so the intersection is exactly the one in the full union.
-      const int i0 = std::max(0, static_cast<int>(std::floor(ps.s0 / (L / gni))) - 1);
-      const int i1 = std::min(gni, static_cast<int>(std::ceil(ps.s1 / (L / gni))) + 1);
+      int i0 = 0, i1 = gni;
+      while (i0 + 1 < gni && ring_s[i0 + 1] < ps.s0 - 1.0) ++i0;
+      while (i1 - 1 > i0 && ring_s[i1 - 1] > ps.s1 + 1.0) --i1;
       TriMesh local = tube_surface(
           i1 - i0, gnj, [&](int i, int j) { return gt_wall(i0 + i, j); },
-          [&](int i) { return tr.ml.point(L * (i0 + i) / gni); });
+          [&](int i) { return tr.ml.point(ring_s[i0 + i]); });
       orient_outward(local);
       PhantomBranch br;
       br.name = ps.name;

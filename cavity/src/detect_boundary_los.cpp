@@ -183,10 +183,15 @@ Section detect_boundary_los(const EmbreeScene& scene, const Plane& plane, const 
     };
     for (int i = 0; i < n;) {
       int best = -1;
+      const double g2 = opt.max_gap * opt.max_gap;
       for (int m = 2; m <= M; ++m) {
         const int j = (i + m) % n;
-        const double chord = (pts[j] - pts[i]).norm();
-        if (chord > opt.max_gap || L[i + m] - L[i] <= 2.0 * chord + opt.max_gap) continue;
+        const double path = L[i + m] - L[i];
+        if (path <= opt.max_gap) continue;  // cheap reject first: a slit's path is longer than the slit is wide
+        const double c2 = (pts[j] - pts[i]).squaredNorm();
+        if (c2 > g2) continue;
+        const double chord = std::sqrt(c2);
+        if (path <= 2.0 * chord + opt.max_gap) continue;
         bool behind = true;
         for (int k = 1; k < m && behind; ++k) {
           const int r = (i + k) % n;

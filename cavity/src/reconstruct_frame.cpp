@@ -154,41 +154,58 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
   r.slices.resize(n);
   r.sections.resize(n);
   std::optional<Eigen::Vector3d> previous_centroid;
-  for (size_t i = 0; i < n; ++i) {
-    const GridPlane& gp = r.grid.planes[i];
-    t0 = Clock::now();
-    r.slices[i] = slice_scene(bvh, gp.plane).slice;
-    r.times.slicing += since(t0);
-
-    // Seed from the neighbour when it is free here, else from the midline point.
+  // Slices the plane, seeds it from the neighbour (when free there) or the midline point, detects the boundary.
+  auto process = [&](const Plane& plane, PlaneSlice& slice) {
+    auto t = Clock::now();
+    slice = slice_scene(bvh, plane).slice;
+    r.times.slicing += since(t);
     std::vector<Point2> candidates;
-    if (previous_centroid) candidates.push_back(gp.plane.to_2d(*previous_centroid));
+    if (previous_centroid) candidates.push_back(plane.to_2d(*previous_centroid));
     candidates.push_back(Point2::Zero());
     Point2 seed = candidates.back();
     for (const Point2& c : candidates)
-      if (!inside_material(r.slices[i], c)) {
+      if (!inside_material(slice, c)) {
         seed = c;
         break;
       }
-
-    t0 = Clock::now();
+    t = Clock::now();
     Section s;
     try {
-      s = detect(o, bvh, r.slices[i], seed);
+      s = detect(o, bvh, slice, seed);
     } catch (const RunError& e) {
       s = Section{};
       s.diagnostics.method = boundary_method_name(o.method);
       s.diagnostics.message = e.what();
     }
-    r.times.boundary += since(t0);
-    s.index = static_cast<int>(i);
-    s.plane = gp.plane;
-    s.s = gp.s;
+    r.times.boundary += since(t);
+    s.plane = plane;
     s.seed = seed;
+    return s;
+  };
+  for (size_t i = 0; i < n; ++i) {
+    const GridPlane& gp = r.grid.planes[i];
+    Section s = process(gp.plane, r.slices[i]);
+    s.s = gp.s;
+    for (size_t k = 0; s.polygons.empty() && k < o.leak_retry_shifts.size(); ++k) {
+      const double shift = o.leak_retry_shifts[k] * o.spacing;
+      Plane moved = gp.plane;
+      moved.origin += shift * moved.normal;
+      PlaneSlice moved_slice;
+      Section retry = process(moved, moved_slice);
+      if (!retry.polygons.empty()) {
+        r.warnings.push_back("plane " + std::to_string(i) + " (s = " + std::to_string(gp.s) + " mm) leaked: " +
+                             s.diagnostics.message + "; moved by " + std::to_string(shift) + " mm along its normal");
+        retry.s = gp.s + shift;
+        s = std::move(retry);
+        r.slices[i] = std::move(moved_slice);
+        r.shifted_planes.push_back(static_cast<int>(i));
+      }
+    }
+    s.index = static_cast<int>(i);
     if (s.polygons.empty()) {
       r.leaked_planes.push_back(static_cast<int>(i));
     } else if (const SectionPolygon* mp = main_polygon(s)) {
-      previous_centroid = gp.plane.to_3d(mp->centroid);
+      previous_centroid = s.plane.to_3d(mp->centroid);
     }
     r.sections[i] = std::move(s);
     if (progress) progress(0.9 * double(i + 1) / double(n));
@@ -217,23 +234,31 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
   if (o.loft != LoftMethod::none && best_len >= 2) {
     const std::span<const Section> run(r.sections.data() + best_begin, best_len);
     t0 = Clock::now();
-    if (o.loft == LoftMethod::tube) {
-      TubeLoftOptions to = o.tube;
-      to.certify = false;
-      TubeLoftResult lr = loft_tube(run, to);
-      r.surface = std::move(lr.mesh);
-      r.loft_diagnostics = to_json(lr.diagnostics);
-    } else {
-      BranchingLoftOptions bo = o.branching;
-      bo.certify = false;
-      BranchingLoftResult lr = loft_branching(run, bo);
-      r.surface = std::move(lr.mesh);
-      r.loft_diagnostics = to_json(lr.diagnostics);
+    // The sections are our own data: a loft that rejects them is a failed run, reported, not bad user input.
+    try {
+      if (o.loft == LoftMethod::tube) {
+        TubeLoftOptions to = o.tube;
+        to.certify = false;
+        TubeLoftResult lr = loft_tube(run, to);
+        r.surface = std::move(lr.mesh);
+        r.loft_diagnostics = to_json(lr.diagnostics);
+      } else {
+        BranchingLoftOptions bo = o.branching;
+        bo.certify = false;
+        BranchingLoftResult lr = loft_branching(run, bo);
+        r.surface = std::move(lr.mesh);
+        r.loft_diagnostics = to_json(lr.diagnostics);
+      }
+    } catch (const Error& e) {
+      r.loft_error = std::string(loft_method_name(o.loft)) + " loft failed: " + e.what();
+      r.surface = TriMesh{};
     }
     r.times.loft = since(t0);
-    t0 = Clock::now();
-    r.certification = check_surface(r.surface);
-    r.times.certify = since(t0);
+    if (r.loft_error.empty()) {
+      t0 = Clock::now();
+      r.certification = check_surface(r.surface);
+      r.times.certify = since(t0);
+    }
   }
   if (progress) progress(1.0);
   r.times.total = since(t_total);

@@ -430,6 +430,7 @@ TriMesh load_mesh(const fs::path& file, const LoadOptions& options) {
   if (fs::file_size(file, ec) == 0) throw InputError(file.string() + ": empty file, expected a mesh");
   if (!(options.weld_tolerance >= 0) || !std::isfinite(options.weld_tolerance))
     throw InputError(file.string() + ": weld tolerance must be a finite number >= 0");
+  if (!options.transform.allFinite()) throw InputError(file.string() + ": the load transform has non-finite entries");
 
   const std::string ext = lower_extension(file);
   TriMesh raw = ext == ".ply"   ? PlyReader(file, read_all(file)).read()

@@ -69,6 +69,22 @@ TEST(AreaFunction, SectionsBecomeCellsAndKeepTrapezoidVolume) {
   EXPECT_NEAR(ap.perimeter_of(1), 0.060, 1e-12);
 }
 
+TEST(AreaFunction, ReconstructionCsvWithExtraColumnsAndLeakedPlanes) {
+  // The header `vtrecon reconstruct` writes; the leaked plane (area 0) is left out, its neighbours span it.
+  const auto p = write_file("rec_af.csv",
+                            "s_mm,area_mm2,main_area_mm2,polygons,perimeter_mm,leaked\n"
+                            "0,100,100,1,40,0\n10,200,150,2,70,0\n20,0,0,0,0,1\n30,300,300,1,80,0\n");
+  const AreaFunction af = read_area_function_csv(p);
+  ASSERT_EQ(af.size(), 3);
+  EXPECT_EQ(af.dropped_sections, 1);
+  EXPECT_NEAR(af.length[0], 5e-3, 1e-12);
+  EXPECT_NEAR(af.length[1], 15e-3, 1e-12);  // from 5 to 20 mm: the midpoint with s = 30
+  EXPECT_NEAR(af.length[2], 10e-3, 1e-12);
+  EXPECT_NEAR(af.area[1], 200e-6, 1e-15);
+  ASSERT_EQ(af.perimeter.size(), 3u);
+  EXPECT_NEAR(af.perimeter[2], 0.080, 1e-12);
+}
+
 TEST(AreaFunction, ResamplingPreservesVolumeAndLength) {
   AreaFunction af;
   af.length = {0.01, 0.03, 0.02, 0.005};

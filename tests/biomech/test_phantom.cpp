@@ -185,6 +185,8 @@ TEST(Phantom, ArticulatorsAndCavityTileTheBlock) {
   o.branches.clear();
   o.gap_mm = 0;
   o.overlap_mm = 0;
+  // Neighbours' chords differ by their sagitta, which falls with the square of the sampling density.
+  o.resolution = 1.5;
   const PhantomResult r = make_phantom(o);
   std::vector<MeshQuery> q;
   for (const auto& a : r.scene.articulators) q.emplace_back(a.mesh);

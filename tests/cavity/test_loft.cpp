@@ -158,6 +158,27 @@ TEST(LoftTube, StartPlanePutsVertexZeroOnTheMidSagittalPlane) {
   }
 }
 
+TEST(LoftTube, StartLinePutsVertexZeroNearestToTheLine) {
+  std::vector<Section> s = cylinder_sections(6.0, 20.0, 5, 180);
+  TubeLoftOptions o;
+  o.samples = 40;
+  o.start_line = std::make_pair(Eigen::Vector3d(0.5, 6.2, 0), Eigen::Vector3d(-0.05, 0, 1));  // slanted
+  const TubeLoftResult r = loft_tube(s, o);
+  for (int i = 0; i < 5; ++i) {
+    // The line pierces plane z at (0.5 - 0.05 z, 6.2): vertex 0 is the contour point nearest to it.
+    const Eigen::Vector2d q(0.5 - 0.05 * 5.0 * i, 6.2), v0(r.mesh.V(i * 40, 0), r.mesh.V(i * 40, 1));
+    const Ring2& ring = s[i].polygons[0].shape.outer;
+    double nearest = 1e9;
+    for (size_t k = 0; k < ring.size(); ++k) {
+      const Eigen::Vector2d a = ring[k], d = ring[(k + 1) % ring.size()] - a;
+      const double f = std::clamp((q - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+      nearest = std::min(nearest, (a + f * d - q).norm());
+    }
+    EXPECT_NEAR((v0 - q).norm(), nearest, 1e-9) << "section " << i;
+    EXPECT_NEAR(v0.x(), 0.5 - 0.25 * i, 0.1) << "section " << i;
+  }
+}
+
 TEST(LoftTube, DeformingSequenceKeepsIdenticalConnectivity) {
   TubeLoftOptions o;
   o.samples = 64;

@@ -56,8 +56,7 @@ TEST(LoftPhantom, BranchingLoftKeepsEverySideBranch) {
   EXPECT_LE(c.mean, 0.08);
   EXPECT_LE(c.p95, 0.3);
   EXPECT_LE(std::abs(c.volume_error), 0.005);
-  // The flat partition at merges leaves crotch errors of a few mm (issue 5 asks for <= 1 mm; not reached yet).
-  EXPECT_LE(c.max, 4.0);
+  EXPECT_LE(c.max, 1.0);
   // Every point of the ground truth, branches included, is close to the loft: no branch is missing.
   EXPECT_LE(c.b_to_a.max, 1.0);
 }

@@ -13,6 +13,7 @@ struct AreaFunction {
   std::vector<double> area;       // m^2, one per segment, > 0
   std::vector<double> perimeter;  // m, one per segment, or empty: a circular cross-section is assumed
   std::string source;             // where it came from (file name), for messages and reports
+  int dropped_sections = 0;       // reconstruction rows flagged leaked = 1 and left out
 
   int size() const { return static_cast<int>(area.size()); }
   double total_length() const;    // m
@@ -29,8 +30,9 @@ void validate(const AreaFunction& af);
 //  * `x_cm_from_glottis,area_cm2` (../shared/reference/areafunctions): each row is a segment whose centre is x;
 //    segment boundaries are the midpoints between consecutive centres, the outer ones mirrored, so that uniform
 //    tables (x = (k-0.5)dx) give segments of exactly dx starting at the glottis;
-//  * `s_mm,area_mm2[,perimeter_mm]` (a reconstruction's area_function.csv): each row samples the area at one
-//    slicing plane at distance s from the glottis; see sections_to_area_function for the conversion.
+//  * columns `s_mm`, `area_mm2`, optionally `perimeter_mm` and `leaked`, others ignored (a reconstruction's
+//    area_function.csv): each row samples the area at one slicing plane at distance s from the glottis; rows with
+//    leaked != 0 (no area measured) are left out; see sections_to_area_function for the conversion.
 // Throws InputError for an unreadable file, an unknown header, malformed numbers, non-increasing positions,
 // areas <= 0 or not finite, fewer than two rows.
 AreaFunction read_area_function_csv(const std::filesystem::path& file);

@@ -48,6 +48,7 @@ struct SeamSetting {
 struct PhantomCounts {
   std::vector<int> stations, columns;   // per articulator (scene order)
   int cavity_stations = 0, cavity_columns = 0;
+  std::vector<int> cavity_intervals;    // rings between consecutive area-function knots (0, centres..., L)
 };
 
 struct PhantomOptions {

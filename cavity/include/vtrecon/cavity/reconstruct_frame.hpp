@@ -39,6 +39,11 @@ struct ReconstructOptions {
   // The first and last planes are moved this far inwards from the glottis and lip landmarks: a plane exactly at the
   // end of a model usually lies on its end faces, where the cut is degenerate.
   double end_inset = 0.05;   // mm
+  // A plane that lies inside a slit between two articulators (a gap across the tract, e.g. where the larynx ends and
+  // the pharynx wall begins) cuts no tissue on that side and leaks. Such a plane is retried moved along its normal by
+  // these fractions of the spacing, in order; the first that does not leak is kept (Section::s and the plane say
+  // where it ended up, and a warning names it). Empty: no retries.
+  std::vector<double> leak_retry_shifts = {0.25, -0.25, 0.45, -0.45};
   SemiPolarGridOptions semi_polar;
   MidlineEstimateOptions midline_estimate;
 
@@ -84,6 +89,8 @@ struct FrameResult {
   TriMesh surface;                  // empty when loft == none or when too few planes reconstructed
   std::optional<Certification> certification;
   nlohmann::json loft_diagnostics = nlohmann::json::object();
+  std::string loft_error;           // why the loft could not be built (then `surface` is empty)
+  std::vector<int> shifted_planes;  // planes moved by a leak retry
   std::vector<std::string> warnings;
   StageTimes times;
 };
