@@ -15,6 +15,8 @@ packages=(
   libgtest-dev libbenchmark-dev
   gmsh python3-meshio praat                          # real readers/analysers used by the tests
 )
+# Optional, only for -DVTRECON_BUILD_BASELINES=ON (bench/baselines/openvdb_cavity; off by default):
+#   apt-get install libopenvdb-dev libboost-iostreams-dev
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then missing+=("$p"); fi

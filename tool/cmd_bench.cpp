@@ -11,6 +11,8 @@
 #include <iostream>
 #include <memory>
 #include <numbers>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "commands.hpp"
@@ -64,9 +66,16 @@ std::vector<Ray> in_plane_rays(const FrameResult& r, int rays_per_plane, double 
 
 int run(const Options& opt) {
   if (opt.runs < 1) throw InputError("--runs: expected a positive number of runs, got " + std::to_string(opt.runs));
-  auto t0 = Clock::now();
-  Scene scene = load_scene(opt.scene);
-  const double load_s = seconds_since(t0);
+  // Load floor: median over the runs too (the first load also pays for a cold file cache).
+  Scene scene;
+  std::vector<double> loads;
+  Clock::time_point t0;
+  for (int i = 0; i < opt.runs; ++i) {
+    t0 = Clock::now();
+    scene = load_scene(opt.scene);
+    loads.push_back(seconds_since(t0));
+  }
+  const double load_s = median(loads);
 
   ReconstructOptions ro = reconstruct_options_from_json(scene.reconstruction, opt.scene);
   auto set_choice = [&](const std::string& key, const std::string& value) {
@@ -89,8 +98,8 @@ int run(const Options& opt) {
   FrameResult last;
   std::optional<EmbreeScene> scene_bvh;
   for (int i = 0; i < opt.runs; ++i) {
+    scene_bvh.reset();  // freeing the previous BVH is not part of the build
     t0 = Clock::now();
-    scene_bvh.reset();
     scene_bvh.emplace(build_scene_bvh(scene));
     const double bvh_s = seconds_since(t0);
     last = reconstruct_frame(scene, *scene_bvh, ro);
@@ -163,7 +172,10 @@ int run(const Options& opt) {
             << boundary_method_name(ro.method) << ", loft " << loft_method_name(ro.loft) << ", median of "
             << opt.runs << " runs\n";
   std::cout << "  surface: " << last.surface.F.rows() << " faces, "
-            << (certified ? "certified" : (last.loft_error.empty() ? "NOT certified" : "none: " + last.loft_error))
+            << (certified                   ? std::string("certified")
+                : !last.loft_error.empty()  ? "none: " + last.loft_error
+                : ro.loft == LoftMethod::none ? std::string("none (--loft none)")
+                                              : std::string("NOT certified"))
             << '\n';
   std::cout << "  stage            time [ms]   x load floor   x ray floor\n";
   for (const char* k : {"bvh", "grid", "slicing", "boundary", "loft", "certify", "total", "total_after_bvh"}) {

@@ -21,6 +21,9 @@
 #include <vtrecon/mesh/write_file_atomic.hpp>
 #include <vtrecon/viewer_offscreen/write_standard_pictures.hpp>
 #include <vtrecon/acoustics/analyse_tract.hpp>
+#include <vtrecon/mesh/mesh_volume.hpp>
+#include <vtrecon/mesh/tet_quality.hpp>
+#include <vtrecon/mesh/write_tet_mesh.hpp>
 
 namespace vtrecon::tool {
 namespace {
@@ -28,7 +31,8 @@ namespace {
 struct Options {
   std::string scene, out, method, loft, grid, truth;
   double spacing = 0;
-  bool json = false, render = false, acoustics = false;
+  bool json = false, render = false, acoustics = false, volume = false;
+  std::vector<std::string> formats;
 };
 
 // One row per plane. area_mm2 is the tract's own section (the polygon holding the seed, else the largest): the 1D
@@ -171,6 +175,30 @@ int run(const Options& opt) {
       if (truth) {
         const SurfaceComparison cmp = compare_surfaces(r.surface, *truth);
         report["surface_vs_truth"] = to_json(cmp);
+        spdlog::info("surface vs truth: mean {:.4f} mm, p95 {:.4f} mm, max {:.4f} mm, volume error {:.3f}%", cmp.mean,
+                     cmp.p95, cmp.max, 100 * cmp.volume_error);
+      }
+      if (opt.volume) {
+        // Tetrahedral mesh of the certified surface, boundary labels carried to the boundary faces.
+        ProgressBar vbar("volume mesh");
+        const VolumeMeshOptions vo;
+        const auto tv = std::chrono::steady_clock::now();
+        const VolumeMeshResult vm = mesh_volume(r.surface, vo, [&](double f) { vbar.update(f); });
+        vbar.finish();
+        const double volume_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count();
+        write_tet_mesh(vm.mesh, out / "cavity.msh");
+        nlohmann::json written = nlohmann::json::array({"cavity.msh"});
+        for (const std::string& f : opt.formats) {
+          const std::string ext = f == "msh22" ? "msh22.msh" : f == "tetgen" ? "node" : f;
+          WriteTetMeshOptions wo;
+          if (f == "msh22") wo.format = TetMeshFormat::msh22;
+          write_tet_mesh(vm.mesh, out / ("cavity." + ext), wo);
+          written.push_back("cavity." + ext);
+        }
+        const TetQuality q = tet_quality(vm.mesh);
+        report["volume_mesh"] = {{"files", written}, {"quality", to_json(q)}, {"options", to_json(vo)},
+                                 {"diagnostics", to_json(vm.diagnostics)}, {"seconds", volume_seconds}};
+        spdlog::info("volume mesh: {} tetrahedra in {:.1f} s", vm.mesh.T.rows(), volume_seconds);
       }
     } else {
       exit_code = 1;
@@ -241,6 +269,12 @@ void register_reconstruct(CLI::App& app, Action& action) {
   cmd->add_option("--spacing", opt->spacing, "Distance between slicing planes, mm")->check(CLI::PositiveNumber);
   cmd->add_option("--truth", opt->truth, "Ground-truth cavity mesh: adds the surface comparison to report.json");
   cmd->add_flag("--json", opt->json, "Also print report.json to stdout");
+  cmd->add_flag("--volume", opt->volume,
+                "Also mesh the certified surface with tetrahedra (CGAL Mesh_3): cavity.msh (Gmsh 4.1, physical groups "
+                "inlet/outlet/wall_k/bridge) and its quality in report.json");
+  cmd->add_option("--formats", opt->formats, "With --volume, more formats: msh22, vtu, mesh (MEDIT), tetgen")
+      ->check(CLI::IsMember({"msh22", "vtu", "mesh", "tetgen"}))
+      ->delimiter(',');
   cmd->add_flag("--acoustics", opt->acoustics,
                 "Also run the 1D acoustic model on the area function: transfer_function.csv, formants.json, "
                 "vowel.wav, spectrum.png");

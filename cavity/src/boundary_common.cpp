@@ -261,8 +261,9 @@ std::vector<SectionPolygon> assemble_polygons(std::vector<Ring2> rings, std::vec
   return polys;
 }
 
-void simplify_ring(Ring2& ring, std::vector<int>& labels, double tolerance) {
+void simplify_ring(Ring2& ring, std::vector<int>& labels, double tolerance, std::vector<int>* payload) {
   if (labels.size() != ring.size()) labels.assign(ring.size(), kBridgeEdge);
+  if (payload && payload->size() != ring.size()) payload->assign(ring.size(), -1);
   // Passes that drop non-adjacent vertices, so every kept vertex is followed by at most one dropped one and the
   // merged edge simply takes the dropped vertex's outgoing label.
   for (bool changed = true; changed && ring.size() > 3;) {
@@ -289,15 +290,92 @@ void simplify_ring(Ring2& ring, std::vector<int>& labels, double tolerance) {
     if (!dropped) break;
     changed = true;
     Ring2 r;
-    std::vector<int> l;
+    std::vector<int> l, pl;
     for (size_t i = 0; i < n; ++i) {
       if (drop[i]) continue;
       r.push_back(ring[i]);
       l.push_back(drop[(i + 1) % n] ? labels[(i + 1) % n] : labels[i]);
+      if (payload) pl.push_back((*payload)[i]);
     }
     ring.swap(r);
     labels.swap(l);
+    if (payload) payload->swap(pl);
   }
+}
+
+namespace {
+double point_segment_distance(const Point2& p, const Point2& a, const Point2& b) {
+  return (closest_on_segment(a, b, p) - p).norm();
+}
+// Zero when the segments cross properly; otherwise the smallest endpoint-to-segment distance. Where rounding could
+// flip an orientation sign, an endpoint lies within rounding distance of the other segment, so the endpoint
+// distances already report the pair as conflicting for any tolerance above the rounding error.
+double segment_distance(const Point2& a, const Point2& b, const Point2& c, const Point2& d) {
+  auto orient = [](const Point2& p, const Point2& q, const Point2& r) {
+    return (q.x() - p.x()) * (r.y() - p.y()) - (q.y() - p.y()) * (r.x() - p.x());
+  };
+  const double o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+  if (((o1 > 0 && o2 < 0) || (o1 < 0 && o2 > 0)) && ((o3 > 0 && o4 < 0) || (o3 < 0 && o4 > 0))) return 0.0;
+  return std::min({point_segment_distance(a, c, d), point_segment_distance(b, c, d), point_segment_distance(c, a, b),
+                   point_segment_distance(d, a, b)});
+}
+}  // namespace
+
+std::vector<RingConflict> ring_conflicts(const std::vector<Ring2>& rings, double tolerance) {
+  std::vector<RingConflict> out;
+  struct Edge {
+    double x0, x1, y0, y1;
+    int ring, index;
+  };
+  std::vector<Edge> edges;
+  for (int r = 0; r < static_cast<int>(rings.size()); ++r) {
+    const Ring2& ring = rings[r];
+    const int n = static_cast<int>(ring.size());
+    if (n < 3) {
+      out.push_back({r, -1, r, -1});
+      continue;
+    }
+    for (int i = 0; i < n; ++i) {
+      const Point2& a = ring[i];
+      const Point2& b = ring[(i + 1) % n];
+      if ((b - a).norm() <= tolerance) out.push_back({r, i, r, i});
+      edges.push_back({std::min(a.x(), b.x()) - tolerance, std::max(a.x(), b.x()) + tolerance,
+                       std::min(a.y(), b.y()) - tolerance, std::max(a.y(), b.y()) + tolerance, r, i});
+    }
+  }
+  // Sweep along x over the boxes (grown by the tolerance): only pairs whose boxes overlap are tested.
+  std::sort(edges.begin(), edges.end(), [](const Edge& a, const Edge& b) { return a.x0 < b.x0; });
+  for (size_t i = 0; i < edges.size(); ++i) {
+    const Edge& e = edges[i];
+    const Ring2& re = rings[e.ring];
+    const int ne = static_cast<int>(re.size());
+    const Point2& a = re[e.index];
+    const Point2& b = re[(e.index + 1) % ne];
+    for (size_t j = i + 1; j < edges.size() && edges[j].x0 <= e.x1; ++j) {
+      const Edge& f = edges[j];
+      if (f.y0 > e.y1 || f.y1 < e.y0) continue;
+      const Ring2& rf = rings[f.ring];
+      const Point2& c = rf[f.index];
+      const int nf = static_cast<int>(rf.size());
+      const Point2& d = rf[(f.index + 1) % nf];
+      double dist;
+      if (e.ring == f.ring && (f.index == (e.index + 1) % ne || e.index == (f.index + 1) % ne)) {
+        // Neighbours share a vertex; they conflict when one folds back onto the other (a spike).
+        const bool e_first = f.index == (e.index + 1) % ne;
+        const Point2& p = e_first ? a : c;  // the start of the first edge
+        const Point2& q = e_first ? d : b;  // the end of the second edge
+        dist = std::min(e_first ? point_segment_distance(p, c, d) : point_segment_distance(p, a, b),
+                        e_first ? point_segment_distance(q, a, b) : point_segment_distance(q, c, d));
+      } else {
+        dist = segment_distance(a, b, c, d);
+      }
+      if (dist <= tolerance) out.push_back({e.ring, e.index, f.ring, f.index});
+    }
+  }
+  for (int r = 0; r < static_cast<int>(rings.size()); ++r)
+    if (rings[r].size() == 3 && std::abs(signed_area(rings[r])) <= tolerance * tolerance)
+      out.push_back({r, 0, r, 1});
+  return out;
 }
 
 std::vector<GapBridge> bridges_from_labels(const std::vector<SectionPolygon>& polygons) {

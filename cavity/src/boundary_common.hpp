@@ -82,7 +82,19 @@ std::vector<SectionPolygon> assemble_polygons(std::vector<Ring2> rings, std::vec
 // Turns runs of kBridgeEdge edges of the section's polygons into GapBridge records.
 std::vector<GapBridge> bridges_from_labels(const std::vector<SectionPolygon>& polygons);
 
-// Removes consecutive duplicate vertices and vertices where the ring goes straight on with one label.
-void simplify_ring(Ring2& ring, std::vector<int>& labels, double tolerance);
+// Removes consecutive duplicate vertices and vertices where the ring goes straight on with one label. `payload`
+// (optional, one value per vertex) is filtered along with the vertices.
+void simplify_ring(Ring2& ring, std::vector<int>& labels, double tolerance, std::vector<int>* payload = nullptr);
+
+// A place where rings are not simple and disjoint: edge `edge_a` of ring `ring_a` comes within the tolerance of edge
+// `edge_b` of ring `ring_b` (crossing, touching, overlapping, or folding back onto its neighbour), or has zero
+// length (then both sides name the same edge), or the ring has fewer than 3 vertices (edge -1).
+struct RingConflict {
+  int ring_a = -1, edge_a = -1, ring_b = -1, edge_b = -1;
+};
+// Every conflict among the rings (edge i runs from vertex i to vertex i+1). Robust: two edges conflict when their
+// distance is at most `tolerance`, so a tolerance well above the rounding error of the coordinates makes "no
+// conflict" hold in exact arithmetic too (what an exact-predicate triangulator of the rings then sees).
+std::vector<RingConflict> ring_conflicts(const std::vector<Ring2>& rings, double tolerance);
 
 }  // namespace vtrecon::detail

@@ -1,10 +1,12 @@
 #include <vtrecon/cavity/detect_boundary_gc.hpp>
 
 #include <algorithm>
+#include <limits>
 #include <chrono>
 #include <cmath>
 #include <deque>
 #include <numbers>
+#include <string>
 
 #include <vtrecon/error.hpp>
 
@@ -301,6 +303,17 @@ Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const Gc
         if (grow(p, r, region).leaked) alive[region] = 0;  // outside air: its disks stay to mark it explored
       }
     }
+    // A side cavity opens beside the tract (piriform fossae behind the aryepiglottic folds, sublingual cavity under
+    // the tongue tip): an enclosed region farther than enclosed_max_distance from the seed's region is air between
+    // the outer faces of articulators, outside the tract, and is dropped.
+    std::vector<double> gap(alive.size(), std::numeric_limits<double>::infinity());
+    for (const Disk& d : disks) {
+      if (d.region == 0 || !alive[d.region]) continue;
+      for (const Disk& m : disks)
+        if (m.region == 0) gap[d.region] = std::min(gap[d.region], (d.c - m.c).norm() - d.r - m.r);
+    }
+    for (size_t k = 1; k < alive.size(); ++k)
+      if (alive[k] && gap[k] > opt.enclosed_max_distance) alive[k] = 0;
   }
 
   int kept = 0;
@@ -321,7 +334,6 @@ Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const Gc
 
   // Snap every contour vertex onto its nearest boundary point; label edges by the boundary they run along.
   const double snap = opt.snap_factor * rmin;
-  std::vector<std::vector<int>> labels(rings.size());
   auto along_boundary = [&](int s0, int s1, const Point2& p0, const Point2& p1) {
     if (s0 == s1) return true;
     const Segment2& a = segs[s0];
@@ -372,12 +384,22 @@ Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const Gc
     };
     return dseg(a, b) <= 1e-9 * std::max(1.0, p0.norm());
   };
-  for (size_t k = 0; k < rings.size(); ++k) {
-    Ring2& r = rings[k];
-    std::vector<int> on(r.size(), -1);
+  // Snapping a contour vertex onto its nearest boundary point can make edges cross (vertices near a slit snap to
+  // alternate walls, a thin tissue spur pulls two stretches of contour onto one point, ...). `allow` says per raw
+  // vertex whether it is snapped; a vertex is still labelled by the boundary within snap distance, so keeping it off
+  // the wall does not turn its edges into bridges.
+  struct Built {
+    Ring2 ring;
+    std::vector<int> labels, origin;  // origin: the raw contour vertex each vertex comes from
+  };
+  auto build_ring = [&](const Ring2& raw, const std::vector<char>& allow) {
+    Ring2 r = raw;
+    std::vector<int> on(r.size(), -1), near(r.size(), -1);
     for (size_t i = 0; i < r.size(); ++i) {
-      const auto nn = grid.nearest(r[i], snap);
-      if (nn.segment >= 0) {
+      const auto nn = grid.nearest(raw[i], snap);
+      if (nn.segment < 0) continue;
+      near[i] = nn.segment;
+      if (allow[i]) {
         r[i] = nn.point;
         on[i] = nn.segment;
       }
@@ -385,8 +407,8 @@ Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const Gc
     std::vector<int> l(r.size());
     for (size_t i = 0; i < r.size(); ++i) {
       const size_t j = (i + 1) % r.size();
-      l[i] = (on[i] >= 0 && on[j] >= 0 && along_boundary(on[i], on[j], r[i], r[j])) ? segs[on[i]].articulator
-                                                                                     : kBridgeEdge;
+      l[i] = (near[i] >= 0 && near[j] >= 0 && along_boundary(near[i], near[j], r[i], r[j])) ? segs[near[i]].articulator
+                                                                                         : kBridgeEdge;
     }
     // Shortest bridges: the contour leaves one wall at P and meets the other at Q somewhere on the rounded union
     // border; the gap is really spanned by the shortest segment from the end of one wall to the other wall. Replace
@@ -396,8 +418,7 @@ Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const Gc
       Point2 p;
       int seg;
     };
-    Ring2 r2;
-    std::vector<int> l2;
+    Built out;
     for (size_t i = 0; i < r.size(); ++i) {
       const size_t j = (i + 1) % r.size();
       std::vector<Pt> pts{{r[i], on[i]}, {r[j], on[j]}};
@@ -425,19 +446,203 @@ Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const Gc
         }
       }
       for (size_t m = 0; m + 1 < pts.size(); ++m) {
-        r2.push_back(pts[m].p);
-        l2.push_back(lab[m]);
+        out.ring.push_back(pts[m].p);
+        out.labels.push_back(lab[m]);
+        out.origin.push_back(static_cast<int>(i));  // inserted points vanish when vertex i is not snapped
       }
     }
-    r.swap(r2);
-    labels[k] = std::move(l2);
-    detail::simplify_ring(r, labels[k], 1e-7);
+    detail::simplify_ring(out.ring, out.labels, 1e-7, &out.origin);
+    return out;
+  };
+
+  const int nr = static_cast<int>(rings.size());
+  std::vector<std::vector<char>> allow(nr);
+  std::vector<Built> built(nr);
+  std::vector<char> fallback(nr, 0);
+  std::vector<double> raw_sign(nr);
+  std::vector<std::vector<double>> disp(nr);  // how far snapping moves each raw vertex (0: not snapped)
+  double coord = 1.0;
+  for (int k = 0; k < nr; ++k) {
+    allow[k].assign(rings[k].size(), 1);
+    built[k] = build_ring(rings[k], allow[k]);
+    raw_sign[k] = signed_area(rings[k]) > 0 ? 1.0 : -1.0;
+    disp[k].assign(rings[k].size(), 0.0);
+    for (size_t i = 0; i < rings[k].size(); ++i)
+      if (const auto nn = grid.nearest(rings[k][i], snap); nn.segment >= 0) disp[k][i] = std::max(nn.distance, 1e-300);
+    for (const Point2& p : rings[k]) coord = std::max(coord, p.cwiseAbs().maxCoeff());
   }
-  sec.polygons = detail::assemble_polygons(std::move(rings), std::move(labels));
+  // Far above the rounding error of the coordinates, far below the grid step: no conflict at this tolerance means
+  // simple, disjoint rings for exact predicates too.
+  const double tol = std::max(1e-6, 1e-10 * coord);
+  auto give_up = [&](int k) {
+    fallback[k] = 1;
+    std::fill(allow[k].begin(), allow[k].end(), 0);
+  };
+  // Problems of the current rings: edge conflicts; when there are none, rings whose orientation no longer matches
+  // their nesting (an outer must be CCW at even depth, a hole CW at odd depth) or that flipped against the trace.
+  // Also spikes: vertices where the ring turns back at less than kSpikeDeg, a thin antenna or notch that snapping
+  // pulled out of the contour; simple, but a loft between such sections folds its walls.
+  constexpr double kSpikeDeg = 15.0;
+  auto find_problems = [&](std::vector<detail::RingConflict>& conflicts, std::vector<int>& bad_rings,
+                           std::vector<std::pair<int, int>>& spikes) {
+    std::vector<Ring2> cur;
+    std::vector<int> id;
+    for (int k = 0; k < nr; ++k)
+      if (built[k].ring.size() >= 3) {  // a ring simplified below 3 vertices encloses nothing and is dropped
+        cur.push_back(built[k].ring);
+        id.push_back(k);
+      }
+    conflicts = detail::ring_conflicts(cur, tol);
+    for (detail::RingConflict& c : conflicts) {
+      c.ring_a = id[c.ring_a];
+      c.ring_b = id[c.ring_b];
+    }
+    bad_rings.clear();
+    spikes.clear();
+    for (size_t a = 0; a < cur.size(); ++a) {
+      const Ring2& r = cur[a];
+      const int n = static_cast<int>(r.size());
+      for (int v = 0; v < n; ++v) {
+        const Point2 e1 = r[(v + n - 1) % n] - r[v], e2 = r[(v + 1) % n] - r[v];
+        const double ang = std::atan2(std::abs(e1.x() * e2.y() - e1.y() * e2.x()), e1.dot(e2)) * 180.0 / std::numbers::pi;
+        if (ang < kSpikeDeg) spikes.push_back({id[a], v});
+      }
+    }
+    if (!conflicts.empty()) return;
+    for (size_t a = 0; a < cur.size(); ++a) {
+      int depth = 0;
+      for (size_t b = 0; b < cur.size(); ++b)
+        if (b != a && contains(cur[b], cur[a][0])) ++depth;
+      const double sa = signed_area(cur[a]);
+      if ((sa > 0) != (depth % 2 == 0) || sa * raw_sign[id[a]] <= 0) bad_rings.push_back(id[a]);
+    }
+  };
+  constexpr int kPasses = 32;
+  std::vector<detail::RingConflict> conflicts;
+  std::vector<int> bad_rings;
+  std::vector<std::pair<int, int>> spikes;
+  for (int pass = 0;; ++pass) {
+    find_problems(conflicts, bad_rings, spikes);
+    if (conflicts.empty() && bad_rings.empty() && spikes.empty()) break;
+    if (pass >= kPasses) {
+      if (conflicts.empty() && bad_rings.empty()) break;  // spikes alone never cost a ring its snapping
+      // Whatever is still in conflict takes its unsnapped contour; once all are, stop (the trace is simple).
+      bool changed = false;
+      auto all_fallback = [&](int k) {
+        if (!fallback[k]) {
+          give_up(k);
+          changed = true;
+        }
+      };
+      for (const auto& c : conflicts) {
+        all_fallback(c.ring_a);
+        all_fallback(c.ring_b);
+      }
+      for (int k : bad_rings) all_fallback(k);
+      if (!changed) break;
+      for (int k = 0; k < nr; ++k)
+        if (fallback[k]) built[k] = build_ring(rings[k], allow[k]);
+      continue;
+    }
+    std::vector<char> dirty(nr, 0);
+    // Per conflict, first only the one vertex of the two edges that snapping moved farthest (the usual culprit: a
+    // vertex pulled onto a wall across a slit or spur); from pass kAllEnds on, every end of both edges; from pass
+    // kRanges on, every raw vertex the edges stand for (a stretch merged into one straight edge along the wall).
+    constexpr int kAllEnds = 16, kRanges = 24;
+    auto candidates = [&](int k, int e, std::vector<std::pair<int, int>>& out) {
+      const Built& bk = built[k];
+      const int n = static_cast<int>(bk.ring.size());
+      if (e < 0 || n < 3) return false;
+      const int m = static_cast<int>(rings[k].size());
+      const int o0 = bk.origin[e], o1 = bk.origin[(e + 1) % n];
+      out.push_back({k, o0});
+      out.push_back({k, o1});
+      if (pass >= kRanges)
+        for (int v = o0; v != o1; v = (v + 1) % m) out.push_back({k, v});
+      return true;
+    };
+    auto unsnap = [&](int k, int v) {
+      if (fallback[k] || !allow[k][v]) return false;
+      allow[k][v] = 0;
+      dirty[k] = 1;
+      return true;
+    };
+    for (const auto& c : conflicts) {
+      std::vector<std::pair<int, int>> cand;
+      bool ok = candidates(c.ring_a, c.edge_a, cand);
+      ok = candidates(c.ring_b, c.edge_b, cand) && ok;
+      if (!ok) {
+        for (int k : {c.ring_a, c.ring_b})
+          if (!fallback[k]) {
+            give_up(k);
+            dirty[k] = 1;
+          }
+        continue;
+      }
+      if (pass >= kAllEnds) {
+        for (const auto& [k, v] : cand) unsnap(k, v);
+        continue;
+      }
+      int best = -1;
+      for (size_t q = 0; q < cand.size(); ++q) {
+        const auto [k, v] = cand[q];
+        if (fallback[k] || !allow[k][v] || disp[k][v] <= 0.0) continue;
+        if (best < 0 || disp[k][v] > disp[cand[best].first][cand[best].second]) best = static_cast<int>(q);
+      }
+      if (best >= 0) unsnap(cand[best].first, cand[best].second);
+    }
+    for (int k : bad_rings)
+      if (!fallback[k]) {
+        give_up(k);
+        dirty[k] = 1;
+      }
+    // A spike: unsnap its tip, or when the tip is a raw vertex, the snapped neighbour that moved farthest.
+    for (const auto& [k, v] : spikes) {
+      if (fallback[k] || dirty[k]) continue;  // a ring changed this pass is looked at again next pass
+      const Built& bk = built[k];
+      const int n = static_cast<int>(bk.ring.size());
+      const int tip = bk.origin[v];
+      if (allow[k][tip] && disp[k][tip] > 0.0) {
+        unsnap(k, tip);
+        continue;
+      }
+      int best = -1;
+      for (int o : {bk.origin[(v + n - 1) % n], bk.origin[(v + 1) % n]})
+        if (allow[k][o] && disp[k][o] > 0.0 && (best < 0 || disp[k][o] > disp[k][best])) best = o;
+      if (best >= 0) unsnap(k, best);
+    }
+    bool any = false;
+    for (int k = 0; k < nr; ++k)
+      if (dirty[k]) {
+        built[k] = build_ring(rings[k], allow[k]);
+        any = true;
+      }
+    // Nothing left to unsnap at this level where the conflicts are: escalate at once (remaining spikes stay).
+    if (!any && conflicts.empty() && bad_rings.empty()) break;
+    if (!any) pass = pass < kAllEnds ? kAllEnds - 1 : pass < kRanges ? kRanges - 1 : kPasses - 1;
+  }
+
+  std::vector<std::string> notes;
+  const int fell_back = static_cast<int>(std::count(fallback.begin(), fallback.end(), 1));
+  if (fell_back)
+    notes.push_back(std::to_string(fell_back) + " contour ring(s) kept unsnapped: snapping them onto the boundary "
+                    "made edges cross");
+  if (!conflicts.empty() || !bad_rings.empty())
+    notes.push_back("the contour is not simple even unsnapped (" + std::to_string(conflicts.size()) +
+                    " edge conflict(s), " + std::to_string(bad_rings.size()) + " misnested ring(s))");
+  std::vector<Ring2> final_rings;
+  std::vector<std::vector<int>> labels;
+  for (Built& bk : built)
+    if (bk.ring.size() >= 3) {
+      final_rings.push_back(std::move(bk.ring));
+      labels.push_back(std::move(bk.labels));
+    }
+  sec.polygons = detail::assemble_polygons(std::move(final_rings), std::move(labels));
   update_measures(sec);
   sec.diagnostics.bridges = detail::bridges_from_labels(sec.polygons);
   const int regions = static_cast<int>(std::count(alive.begin(), alive.end(), 1));
-  if (regions > 1) sec.diagnostics.message = std::to_string(regions - 1) + " enclosed side region(s) found";
+  if (regions > 1) notes.insert(notes.begin(), std::to_string(regions - 1) + " enclosed side region(s) found");
+  for (size_t k = 0; k < notes.size(); ++k) sec.diagnostics.message += (k ? "; " : "") + notes[k];
   sec.diagnostics.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sec;
 }

@@ -83,6 +83,22 @@ Section detect(const ReconstructOptions& o, const EmbreeScene& bvh, const PlaneS
   }
 }
 
+// Planes along a midline at the spacing, or exactly o.planes of them evenly spaced.
+SlicingGrid midline_planes(const std::vector<Eigen::Vector3d>& midline, const ReconstructOptions& o) {
+  MidlinePlanesOptions po;
+  po.spacing = o.spacing;
+  if (o.planes < 2) return planes_along_midline(midline, po);
+  double length = 0;
+  for (size_t i = 1; i < midline.size(); ++i) length += (midline[i] - midline[i - 1]).norm();
+  // Resampling keeps both ends; nudge the spacing until the count is the requested one (rounding at the end).
+  for (double f : {1.0, 1.0 + 1e-7, 1.0 - 1e-7, 1.0 + 1e-4, 1.0 - 1e-4}) {
+    po.spacing = f * length / double(o.planes - 1);
+    SlicingGrid g = planes_along_midline(midline, po);
+    if (static_cast<int>(g.planes.size()) == o.planes) return g;
+  }
+  throw RunError("reconstruction: cannot place exactly " + std::to_string(o.planes) + " planes along the midline");
+}
+
 SlicingGrid build_grid(const Scene& scene, const EmbreeScene& bvh, const ReconstructOptions& o, FrameResult& r) {
   const Landmarks& lm = scene.landmarks;
   switch (o.grid) {
@@ -101,9 +117,7 @@ SlicingGrid build_grid(const Scene& scene, const EmbreeScene& bvh, const Reconst
       mo.spacing = o.spacing;
       r.midline = estimate_midline(bvh, lm, mo);
       if (!r.midline->converged) r.warnings.push_back("midline estimate did not converge: " + r.midline->message);
-      MidlinePlanesOptions po;
-      po.spacing = o.spacing;
-      return planes_along_midline(trim_polyline(r.midline->midline, o.end_inset, o.end_inset), po);
+      return midline_planes(trim_polyline(r.midline->midline, o.end_inset, o.end_inset), o);
     }
     case GridKind::midline:
     default: {
@@ -111,9 +125,7 @@ SlicingGrid build_grid(const Scene& scene, const EmbreeScene& bvh, const Reconst
         throw InputError(scene.source.string() +
                          ": /reconstruction/grid is \"midline\" but /landmarks/midline is missing (expected a "
                          "polyline of at least 2 points from the glottis to the lips; or use grid \"auto_midline\")");
-      MidlinePlanesOptions po;
-      po.spacing = o.spacing;
-      return planes_along_midline(trim_polyline(lm.midline, o.end_inset, o.end_inset), po);
+      return midline_planes(trim_polyline(lm.midline, o.end_inset, o.end_inset), o);
     }
   }
 }

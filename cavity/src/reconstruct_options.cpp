@@ -121,6 +121,7 @@ ReconstructOptions reconstruct_options_from_json(const nlohmann::json& j, const 
                      {{"midline", GridKind::midline}, {"semi_polar", GridKind::semi_polar},
                       {"auto_midline", GridKind::auto_midline}});
   f.number("spacing_mm", o.spacing, true);
+  f.integer("planes", o.planes, 0);
   f.number("end_inset_mm", o.end_inset);
   f.choice<BoundaryMethod>("method", o.method,
                            {{"GC", BoundaryMethod::gc}, {"LoS", BoundaryMethod::los}, {"CF", BoundaryMethod::cf},
@@ -140,6 +141,7 @@ ReconstructOptions reconstruct_options_from_json(const nlohmann::json& j, const 
     g.number("grid_step_mm", o.gc.grid_step);
     g.number("snap_factor", o.gc.snap_factor, true);
     g.boolean("find_enclosed", o.gc.find_enclosed);
+    g.number("enclosed_max_distance_mm", o.gc.enclosed_max_distance, true);
   }
   if (const auto* x = f.object("los")) {
     Fields g(*x, where, f.path("los"));
@@ -192,6 +194,7 @@ nlohmann::json to_json(const ReconstructOptions& o) {
   return {
       {"grid", grid_kind_name(o.grid)},
       {"spacing_mm", o.spacing},
+      {"planes", o.planes},
       {"end_inset_mm", o.end_inset},
       {"method", boundary_method_name(o.method)},
       {"window_radius_mm", o.window_radius},
@@ -203,7 +206,8 @@ nlohmann::json to_json(const ReconstructOptions& o) {
         {"max_disks", o.gc.max_disks},
         {"grid_step_mm", o.gc.grid_step},
         {"snap_factor", o.gc.snap_factor},
-        {"find_enclosed", o.gc.find_enclosed}}},
+        {"find_enclosed", o.gc.find_enclosed},
+        {"enclosed_max_distance_mm", o.gc.enclosed_max_distance}}},
       {"los",
        {{"rays", o.los.rays},
         {"max_distance_mm", o.los.max_distance},

@@ -11,7 +11,7 @@ vtrecon_add_test(test_boundary
     test_boundary_gc.cpp
     test_boundary_los.cpp
     test_boundary_robust.cpp
-  LIBS vtrecon_cavity)
+  LIBS vtrecon_cavity vtrecon_biomech)
 
 vtrecon_add_test(test_slicing
   SOURCES

@@ -2,7 +2,15 @@
 // polygons per plane, region within 0.5% of the exact area.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <string>
+
+#include <vtrecon/biomech/make_phantom.hpp>
 #include <vtrecon/cavity/detect_boundary_gc.hpp>
+#include <vtrecon/cavity/reconstruct_frame.hpp>
 #include <vtrecon/error.hpp>
 
 #include "test_boundary_shapes.hpp"
@@ -155,4 +163,140 @@ TEST(BoundaryGC, BadInput) {
   const Section out = detect_boundary_gc(s.slice(), {30, 30}, gc_options({10, 10}, 40));
   EXPECT_TRUE(out.diagnostics.leaked);
   EXPECT_TRUE(out.polygons.empty());
+}
+
+// ---- Validity of GC's output on the default phantom ----------------------------------------------------------------
+// Snapping the traced contour onto the articulators must never make rings cross: the branching loft triangulates
+// the sections with exact predicates and rejects anything but simple, disjoint, correctly nested rings.
+
+namespace {
+
+double point_segment_distance(const Point2& p, const Point2& a, const Point2& b) {
+  const Point2 d = b - a;
+  const double l2 = d.squaredNorm();
+  const double t = l2 > 0 ? std::clamp((p - a).dot(d) / l2, 0.0, 1.0) : 0.0;
+  return (a + t * d - p).norm();
+}
+
+// 0 for a proper crossing, else the smallest endpoint-to-segment distance (independent of the library's helper).
+double segment_distance(const Point2& a, const Point2& b, const Point2& c, const Point2& d) {
+  auto orient = [](const Point2& p, const Point2& q, const Point2& r) {
+    return (q - p).x() * (r - p).y() - (q - p).y() * (r - p).x();
+  };
+  const double o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+  if (o1 * o2 < 0 && o3 * o4 < 0) return 0.0;
+  return std::min({point_segment_distance(a, c, d), point_segment_distance(b, c, d), point_segment_distance(c, a, b),
+                   point_segment_distance(d, a, b)});
+}
+
+// Empty when the section's rings are simple, disjoint, oriented and nested correctly; else what is wrong.
+std::string section_defect(const Section& sec, double tol) {
+  struct R {
+    const Ring2* ring;
+    int poly;
+    bool hole;
+  };
+  std::vector<R> rings;
+  for (size_t p = 0; p < sec.polygons.size(); ++p) {
+    const PolygonWithHoles2& sh = sec.polygons[p].shape;
+    if (sh.outer_labels.size() != sh.outer.size()) return "outer labels size";
+    rings.push_back({&sh.outer, static_cast<int>(p), false});
+    if (sh.hole_labels.size() != sh.holes.size()) return "hole label count";
+    for (size_t h = 0; h < sh.holes.size(); ++h) {
+      if (sh.hole_labels[h].size() != sh.holes[h].size()) return "hole labels size";
+      rings.push_back({&sh.holes[h], static_cast<int>(p), true});
+    }
+  }
+  for (size_t a = 0; a < rings.size(); ++a) {
+    const Ring2& ra = *rings[a].ring;
+    const int na = static_cast<int>(ra.size());
+    if (na < 3) return "ring with fewer than 3 vertices";
+    const double sa = signed_area(ra);
+    if (rings[a].hole ? sa >= 0 : sa <= 0) return "ring orientation (outer CCW, holes CW expected)";
+    for (size_t b = a; b < rings.size(); ++b) {
+      const Ring2& rb = *rings[b].ring;
+      const int nb = static_cast<int>(rb.size());
+      for (int i = 0; i < na; ++i) {
+        const Point2 &p0 = ra[i], &p1 = ra[(i + 1) % na];
+        if ((p1 - p0).norm() <= tol) return "zero-length edge or repeated vertex";
+        for (int j = (a == b ? i + 1 : 0); j < nb; ++j) {
+          const Point2 &q0 = rb[j], &q1 = rb[(j + 1) % nb];
+          if (std::max(p0.x(), p1.x()) + tol < std::min(q0.x(), q1.x()) ||
+              std::max(q0.x(), q1.x()) + tol < std::min(p0.x(), p1.x()) ||
+              std::max(p0.y(), p1.y()) + tol < std::min(q0.y(), q1.y()) ||
+              std::max(q0.y(), q1.y()) + tol < std::min(p0.y(), p1.y()))
+            continue;
+          double d;
+          if (a == b && j == (i + 1) % na)
+            d = std::min(point_segment_distance(p0, q0, q1), point_segment_distance(q1, p0, p1));  // spike
+          else if (a == b && i == (j + 1) % nb)
+            d = std::min(point_segment_distance(q0, p0, p1), point_segment_distance(p1, q0, q1));
+          else
+            d = segment_distance(p0, p1, q0, q1);
+          if (d <= tol) {
+            std::ostringstream s;
+            s << "edges touch or cross: ring " << a << " edge " << i << " (" << p0.transpose() << ") and ring " << b
+              << " edge " << j << " (" << q0.transpose() << ")";
+            return s.str();
+          }
+        }
+      }
+    }
+  }
+  // With no crossings, one vertex decides nesting: a hole inside its own outer, no ring of one polygon inside
+  // another polygon's area.
+  for (const R& r : rings) {
+    const Point2& q = (*r.ring)[0];
+    if (r.hole && !contains(sec.polygons[r.poly].shape.outer, q)) return "hole outside its outer ring";
+    for (size_t p = 0; p < sec.polygons.size(); ++p) {
+      if (static_cast<int>(p) == r.poly) continue;
+      const PolygonWithHoles2& sh = sec.polygons[p].shape;
+      bool in = contains(sh.outer, q);
+      for (const Ring2& h : sh.holes) in = in && !contains(h, q);
+      if (in) return "polygons overlap";
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
+TEST(BoundaryGC, DefaultPhantomSectionsAreSimpleDisjointRings) {
+  PhantomOptions po;
+  po.branches = phantom_branch_names();
+  po.gap_mm = 0.5;
+  po.overlap_mm = 1.0;
+  const PhantomResult ph = make_phantom(po);
+  const EmbreeScene bvh = build_scene_bvh(ph.scene);
+  // The pipeline's own planes (2 mm), and a second, offset set of planes to cut other places of the same tract.
+  for (double spacing : {2.0, 1.3}) {
+    SCOPED_TRACE("spacing " + std::to_string(spacing));
+    ReconstructOptions ro;
+    ro.loft = LoftMethod::none;
+    ro.spacing = spacing;
+    const FrameResult fr = reconstruct_frame(ph.scene, bvh, ro);
+    int reconstructed = 0, polygons = 0;
+    for (const Section& sec : fr.sections) {
+      if (sec.polygons.empty()) continue;
+      ++reconstructed;
+      polygons += static_cast<int>(sec.polygons.size());
+      EXPECT_EQ(sec.diagnostics.message.find("not simple"), std::string::npos) << sec.diagnostics.message;
+      const std::string defect = section_defect(sec, 1e-7);
+      EXPECT_TRUE(defect.empty()) << "plane " << sec.index << " (s = " << sec.s << " mm): " << defect;
+      // No thin antennas or notches: before the fix, snapping left 2-4 degree spikes here that made the branching
+      // loft's walls intersect.
+      for (const SectionPolygon& p : sec.polygons) {
+        std::vector<const Ring2*> rs{&p.shape.outer};
+        for (const Ring2& h : p.shape.holes) rs.push_back(&h);
+        for (const Ring2* r : rs)
+          for (size_t v = 0; v < r->size(); ++v) {
+            const Point2 e1 = (*r)[(v + r->size() - 1) % r->size()] - (*r)[v], e2 = (*r)[(v + 1) % r->size()] - (*r)[v];
+            const double deg = std::atan2(std::abs(e1.x() * e2.y() - e1.y() * e2.x()), e1.dot(e2)) * 180 / std::numbers::pi;
+            EXPECT_GE(deg, 10.0) << "plane " << sec.index << " vertex " << (*r)[v].transpose();
+          }
+      }
+    }
+    EXPECT_GE(reconstructed, static_cast<int>(0.95 * fr.sections.size()));
+    EXPECT_GT(polygons, reconstructed);  // the side branches appear as separate polygons in some planes
+  }
 }

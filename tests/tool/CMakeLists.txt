@@ -2,3 +2,6 @@
 vtrecon_add_test(test_tool
   SOURCES test_tool_check.cpp
   LIBS vtrecon_mesh nlohmann_json::nlohmann_json)
+vtrecon_add_test(test_tool_bench
+  SOURCES test_tool_bench.cpp
+  LIBS nlohmann_json::nlohmann_json)

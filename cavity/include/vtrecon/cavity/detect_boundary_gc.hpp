@@ -9,6 +9,9 @@
 // straight bridge edges (label kBridgeEdge, listed in diagnostics.bridges). So r_min is the gap-closing scale and side
 // cavities wider than 2*r_min are found. Results may hold several polygons (find_enclosed) and polygons with holes
 // (an articulator section inside the air). Open chains are walls like any other. Plain double precision, no CGAL.
+// The rings are always simple, disjoint and nested correctly (outer CCW, holes CW): a vertex whose snap would make
+// edges cross or touch (or leave a spike sharper than 15 degrees) keeps its traced position; a ring that cannot be
+// made simple that way keeps its whole traced contour, and diagnostics.message says so.
 #include <vtrecon/cavity/detect_boundary_gb.hpp>
 
 namespace vtrecon {
@@ -24,6 +27,9 @@ struct GcOptions {
   // cavities that are separate in this plane, e.g. the piriform fossae below the aryepiglottic folds). Regions
   // that reach the window are outside air and are dropped.
   bool find_enclosed = false;
+  // With find_enclosed: enclosed regions farther than this (mm, gap between disks) from the seed's region are air
+  // outside the tract (between outer faces of articulators) and are dropped.
+  double enclosed_max_distance = 5.0;
 };
 
 // Throws InputError for non-finite input, a seed outside the window or options out of range; RunError when the seed

@@ -36,6 +36,9 @@ struct ReconstructOptions {
   // (estimate_midline.hpp); `semi_polar`: the thesis' grid from the landmarks.
   GridKind grid = GridKind::midline;
   double spacing = 2.0;      // mm between planes
+  // > 0: this many planes, evenly spaced along the midline, instead of `spacing` (midline grids). A sequence whose
+  // tract changes length keeps the same number of planes, so the tube loft keeps its connectivity frame to frame.
+  int planes = 0;
   // The first and last planes are moved this far inwards from the glottis and lip landmarks: a plane exactly at the
   // end of a model usually lies on its end faces, where the cut is degenerate.
   double end_inset = 0.05;   // mm

@@ -1,0 +1,5 @@
+# End-to-end accuracy on phantoms: phantom (biomech) -> reconstruction (cavity) -> acoustics.
+vtrecon_add_test(test_pipeline
+  SOURCES
+    test_reconstruct_phantom.cpp
+  LIBS vtrecon_cavity vtrecon_biomech vtrecon_acoustics)
