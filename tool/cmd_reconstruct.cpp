@@ -107,7 +107,7 @@ int run(const Options& opt) {
       {"options", to_json(ro)},
       {"planes", r.sections.size()},
       {"leaked_planes", r.leaked_planes},
-      {"grid", {{"length_mm", r.grid.length}, {"note", r.grid.note}, {"planes_cross", !r.grid_check.ok},
+      {"grid", {{"length_mm", r.grid.length}, {"note", r.grid.note}, {"crossing_sections", r.crossing_sections},
                 {"min_crossing_distance_mm", r.grid_check.min_distance}}},
       {"warnings", r.warnings},
       {"loft", r.loft_diagnostics},

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <vtrecon/error.hpp>
 #include <vtrecon/geom/slice_mesh.hpp>
@@ -44,6 +45,23 @@ bool inside_material(const PlaneSlice& slice, const Point2& p) {
     else ++it->second;
   }
   return std::any_of(parity.begin(), parity.end(), [](auto& q) { return q.second % 2 == 1; });
+}
+
+// Distance from p to the nearest cut segment of any articulator.
+double clearance(const PlaneSlice& slice, const Point2& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const SlicePolyline& c : slice.chains) {
+    const size_t n = c.points.size();
+    for (size_t i = 0; i + 1 < n + (c.closed ? 1 : 0); ++i) {
+      const Point2& a = c.points[i];
+      const Point2& b = c.points[(i + 1) % n];
+      const Point2 ab = b - a;
+      const double len2 = ab.squaredNorm();
+      const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+      best = std::min(best, (a + t * ab - p).norm());
+    }
+  }
+  return best;
 }
 
 // The polygon of a section the tract continues through: the one holding the seed, else the largest.
@@ -157,10 +175,6 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
     for (GridPlane& gp : r.grid.planes) gp.s += o.end_inset;
   r.times.grid = since(t0);
   if (r.grid.planes.size() < 2) throw InputError("reconstruction: the slicing grid has fewer than 2 planes");
-  r.grid_check = check_grid(r.grid, o.window_radius);
-  if (!r.grid_check.ok)
-    r.warnings.push_back("slicing planes cross inside the window: " + std::to_string(r.grid_check.crossings.size()) +
-                         " pairs (closest " + std::to_string(r.grid_check.min_distance) + " mm)");
 
   const size_t n = r.grid.planes.size();
   r.slices.resize(n);
@@ -175,11 +189,26 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
     if (previous_centroid) candidates.push_back(plane.to_2d(*previous_centroid));
     candidates.push_back(Point2::Zero());
     Point2 seed = candidates.back();
+    bool found = false;
     for (const Point2& c : candidates)
       if (!inside_material(slice, c)) {
         seed = c;
+        found = true;
         break;
       }
+    // Both inside tissue (a grid line that cuts through the tongue, say): the nearest free point around the first
+    // candidate, searched on rings of growing radius, so the neighbour's region is still what seeds this plane.
+    for (double rad = 0.5; !found && rad <= o.seed_search_radius; rad += 0.5) {
+      const int steps = std::max(8, static_cast<int>(std::ceil(2 * M_PI * rad / 0.5)));
+      for (int k = 0; k < steps && !found; ++k) {
+        const double a = 2 * M_PI * k / steps;
+        const Point2 p = candidates.front() + rad * Point2(std::cos(a), std::sin(a));
+        if (clearance(slice, p) >= 2.0 * o.gc.r_min && !inside_material(slice, p)) {
+          seed = p;
+          found = true;
+        }
+      }
+    }
     t = Clock::now();
     Section s;
     try {
@@ -222,6 +251,30 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
     r.sections[i] = std::move(s);
     if (progress) progress(0.9 * double(i + 1) / double(n));
   }
+
+  // Planes must not cross inside the cavity: every section lies behind the next plane and in front of the previous
+  // one. Checked on the detected sections themselves (check_grid only knows a radius around the midline).
+  double extent = 0;
+  for (const Section& s : r.sections)
+    for (const SectionPolygon& p : s.polygons)
+      for (const Point2& q : p.shape.outer) extent = std::max(extent, q.norm());
+  r.grid_check = check_grid(r.grid, std::max(extent, 1e-3));
+  for (size_t i = 0; i + 1 < n; ++i) {
+    const Section& a = r.sections[i];
+    const Section& b = r.sections[i + 1];
+    auto crosses = [](const Section& s, const Plane& other, double sign) {
+      for (const SectionPolygon& p : s.polygons)
+        for (const Point2& q : p.shape.outer)
+          if (sign * other.signed_distance(s.plane.to_3d(q)) > 1e-9) return true;
+      return false;
+    };
+    if (crosses(a, b.plane, 1.0) || crosses(b, a.plane, -1.0)) r.crossing_sections.push_back(static_cast<int>(i));
+  }
+  if (!r.crossing_sections.empty())
+    r.warnings.push_back(std::to_string(r.crossing_sections.size()) +
+                         " pairs of consecutive planes cross inside the detected sections (first: planes " +
+                         std::to_string(r.crossing_sections.front()) + " and " +
+                         std::to_string(r.crossing_sections.front() + 1) + "); the surface may self-intersect there");
 
   // The loft takes the longest run of consecutive reconstructed planes.
   size_t best_begin = 0, best_len = 0;

@@ -127,6 +127,7 @@ ReconstructOptions reconstruct_options_from_json(const nlohmann::json& j, const 
                            {{"GC", BoundaryMethod::gc}, {"LoS", BoundaryMethod::los}, {"CF", BoundaryMethod::cf},
                             {"GB", BoundaryMethod::gb}});
   f.number("window_radius_mm", o.window_radius, true);
+  f.number("seed_search_radius_mm", o.seed_search_radius);
   f.choice<LoftMethod>("loft", o.loft,
                        {{"tube", LoftMethod::tube}, {"branching", LoftMethod::branching}, {"none", LoftMethod::none}});
   if (const auto* x = f.object("ground_truth")) {
@@ -198,6 +199,7 @@ nlohmann::json to_json(const ReconstructOptions& o) {
       {"end_inset_mm", o.end_inset},
       {"method", boundary_method_name(o.method)},
       {"window_radius_mm", o.window_radius},
+      {"seed_search_radius_mm", o.seed_search_radius},
       {"loft", loft_method_name(o.loft)},
       {"ground_truth", o.ground_truth},
       {"gc",

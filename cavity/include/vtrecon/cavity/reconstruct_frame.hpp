@@ -51,6 +51,8 @@ struct ReconstructOptions {
   MidlineEstimateOptions midline_estimate;
 
   BoundaryMethod method = BoundaryMethod::gc;
+  // When both seed candidates lie inside tissue, the nearest free point within this radius (mm) of the first one.
+  double seed_search_radius = 15.0;
   double window_radius = 40.0;  // mm: the region of interest around the seed; a region reaching it has leaked
   GbOptions gb;
   CfOptions cf;
@@ -88,6 +90,7 @@ struct FrameResult {
   std::vector<PlaneSlice> slices;   // per plane (empty chains for LoS, which casts rays instead)
   std::vector<Section> sections;    // per plane, in grid order; a leaked plane has no polygons
   std::vector<int> leaked_planes;
+  std::vector<int> crossing_sections;  // i: planes i and i+1 cross inside the detected sections
   std::optional<MidlineEstimate> midline;  // when the grid was auto_midline
   TriMesh surface;                  // empty when loft == none or when too few planes reconstructed
   std::optional<Certification> certification;
