@@ -14,6 +14,7 @@
 #include <vtrecon/cavity/compare_surfaces.hpp>
 #include <fstream>
 #include <vtrecon/cavity/reconstruct_frame.hpp>
+#include <vtrecon/cavity/remesh_surface.hpp>
 #include <vtrecon/cavity/section_json.hpp>
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/io.hpp>
@@ -33,6 +34,7 @@ struct Options {
   double spacing = 0;
   bool json = false, render = false, acoustics = false, volume = false;
   std::vector<std::string> formats;
+  double remesh = 0;
 };
 
 // One row per plane. area_mm2 is the tract's own section (the polygon holding the seed, else the largest): the 1D
@@ -178,6 +180,15 @@ int run(const Options& opt) {
         spdlog::info("surface vs truth: mean {:.4f} mm, p95 {:.4f} mm, max {:.4f} mm, volume error {:.3f}%", cmp.mean,
                      cmp.p95, cmp.max, 100 * cmp.volume_error);
       }
+      if (opt.remesh > 0) {
+        // Isotropic remeshing keeps the labels and the rims between them and is certified again.
+        RemeshOptions rm;
+        rm.target_edge_mm = opt.remesh;
+        RemeshResult rr = remesh_surface(r.surface, rm);
+        report["remesh"] = {{"target_edge_mm", opt.remesh}, {"faces", rr.mesh.num_faces()}};
+        r.surface = std::move(rr.mesh);
+        save_mesh(r.surface, out / "cavity_remeshed.ply");
+      }
       if (opt.volume) {
         // Tetrahedral mesh of the certified surface, boundary labels carried to the boundary faces.
         ProgressBar vbar("volume mesh");
@@ -272,6 +283,10 @@ void register_reconstruct(CLI::App& app, Action& action) {
   cmd->add_flag("--volume", opt->volume,
                 "Also mesh the certified surface with tetrahedra (CGAL Mesh_3): cavity.msh (Gmsh 4.1, physical groups "
                 "inlet/outlet/wall_k/bridge) and its quality in report.json");
+  cmd->add_option("--remesh", opt->remesh,
+                  "Isotropic remeshing of the certified surface to this edge length (mm) before --volume; writes "
+                  "cavity_remeshed.ply")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--formats", opt->formats, "With --volume, more formats: msh22, vtu, mesh (MEDIT), tetgen")
       ->check(CLI::IsMember({"msh22", "vtu", "mesh", "tetgen"}))
       ->delimiter(',');
