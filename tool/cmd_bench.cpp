@@ -78,14 +78,8 @@ int run(const Options& opt) {
   const double load_s = median(loads);
 
   ReconstructOptions ro = reconstruct_options_from_json(scene.reconstruction, opt.scene);
-  auto set_choice = [&](const std::string& key, const std::string& value) {
-    if (value.empty()) return;
-    nlohmann::json j = to_json(ro);
-    j[key] = value;
-    ro = reconstruct_options_from_json(j, "command line --" + key);
-  };
-  set_choice("method", opt.method);
-  set_choice("loft", opt.loft);
+  if (!opt.method.empty()) set_reconstruct_option(ro, "method", opt.method);
+  if (!opt.loft.empty()) set_reconstruct_option(ro, "loft", opt.loft);
 
   int triangles = 0;
   for (const Articulator& a : scene.articulators) triangles += static_cast<int>(a.mesh.F.rows());

@@ -63,15 +63,9 @@ int run(const Options& opt) {
   namespace fs = std::filesystem;
   Scene scene = load_scene(opt.scene);
   ReconstructOptions ro = reconstruct_options_from_json(scene.reconstruction, opt.scene);
-  auto set_choice = [&](const std::string& key, const std::string& value) {
-    if (value.empty()) return;
-    nlohmann::json j = to_json(ro);
-    j[key] = value;
-    ro = reconstruct_options_from_json(j, "command line --" + key);
-  };
-  set_choice("method", opt.method);
-  set_choice("loft", opt.loft);
-  set_choice("grid", opt.grid);
+  if (!opt.method.empty()) set_reconstruct_option(ro, "method", opt.method);
+  if (!opt.loft.empty()) set_reconstruct_option(ro, "loft", opt.loft);
+  if (!opt.grid.empty()) set_reconstruct_option(ro, "grid", opt.grid);
   if (opt.spacing > 0) ro.spacing = opt.spacing;
 
   std::error_code ec;

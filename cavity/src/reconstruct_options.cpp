@@ -190,6 +190,12 @@ ReconstructOptions reconstruct_options_from_json(const nlohmann::json& j, const 
   return o;
 }
 
+void set_reconstruct_option(ReconstructOptions& o, const std::string& key, const std::string& value) {
+  nlohmann::json j = to_json(o);
+  j[key] = value;
+  o = reconstruct_options_from_json(j, "command line --" + key);
+}
+
 nlohmann::json to_json(const ReconstructOptions& o) {
   auto v3 = [](const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };
   return {

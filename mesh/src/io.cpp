@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "atomic_write.hpp"
+#include <vtrecon/mesh/write_file_atomic.hpp>
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/weld.hpp>
 
@@ -467,7 +467,7 @@ void save_mesh(const TriMesh& mesh, const fs::path& file) {
       throw InputError(file.string() + ": cannot save: face " + std::to_string(i / 3) + " refers to vertex " +
                        std::to_string(mesh.F.data()[i]) + " of " + std::to_string(n));
   if (!mesh.V.allFinite()) throw InputError(file.string() + ": cannot save: non-finite vertex coordinates");
-  detail::write_atomic(
+  write_file_atomic(
       file,
       [&](std::ostream& out) {
         if (ext == ".obj") write_obj(mesh, out);

@@ -8,7 +8,7 @@
 #include <set>
 #include <sstream>
 
-#include "atomic_write.hpp"
+#include <vtrecon/mesh/write_file_atomic.hpp>
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/fem_io.hpp>
 #include <vtrecon/mesh/io.hpp>
@@ -267,7 +267,7 @@ json scene_to_json(const Scene& scene, const fs::path& base_dir) {
 void save_scene(const Scene& scene, const fs::path& json_file) {
   const fs::path dir = json_file.parent_path().empty() ? fs::path(".") : json_file.parent_path();
   const std::string text = scene_to_json(scene, dir).dump(2) + "\n";
-  detail::write_atomic(json_file, [&](std::ostream& out) { out << text; }, false);
+  write_file_atomic(json_file, [&](std::ostream& out) { out << text; }, false);
 }
 
 }  // namespace vtrecon

@@ -76,6 +76,8 @@ struct ReconstructOptions {
 // (file) in error messages; unknown fields are errors (a typo must not silently fall back to a default).
 ReconstructOptions reconstruct_options_from_json(const nlohmann::json& j, const std::string& where);
 nlohmann::json to_json(const ReconstructOptions& options);
+// Sets one top-level field from text (a command-line override, e.g. "method" = "LoS"), validated like the file.
+void set_reconstruct_option(ReconstructOptions& options, const std::string& key, const std::string& value);
 std::string boundary_method_name(BoundaryMethod m);  // "GB", "CF", "LoS", "GC"
 std::string loft_method_name(LoftMethod m);          // "none", "tube", "branching"
 std::string grid_kind_name(GridKind g);              // "midline", "semi_polar", "auto_midline"
