@@ -6,19 +6,16 @@
 #include <cmath>
 #include <sstream>
 #include <vtrecon/error.hpp>
+
+#include "vector_text.hpp"
 #include <vtrecon/geom/plane.hpp>
 
 namespace vtrecon {
 
 namespace {
 
-bool finite(const Eigen::Vector3d& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
-
-std::string str(const Eigen::Vector3d& v) {
-  std::ostringstream o;
-  o << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
-  return o.str();
-}
+using detail::finite;
+using detail::str;
 
 // Equally spaced points along a polyline, ends kept; at least 3 points so there is an interior to move.
 std::vector<Eigen::Vector3d> resample(const std::vector<Eigen::Vector3d>& p, double spacing) {

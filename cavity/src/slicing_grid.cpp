@@ -7,17 +7,14 @@
 #include <sstream>
 #include <vtrecon/error.hpp>
 
+#include "vector_text.hpp"
+
 namespace vtrecon {
 
 namespace {
 
-bool finite(const Eigen::Vector3d& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
-
-std::string str(const Eigen::Vector3d& v) {
-  std::ostringstream o;
-  o << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
-  return o.str();
-}
+using detail::finite;
+using detail::str;
 
 // Point at arc length s along a polyline with cumulative lengths `cum`.
 Eigen::Vector3d at_length(const std::vector<Eigen::Vector3d>& p, const std::vector<double>& cum, double s) {
