@@ -3,3 +3,9 @@ vtrecon_add_test(test_pipeline
   SOURCES
     test_reconstruct_phantom.cpp
   LIBS vtrecon_cavity vtrecon_biomech vtrecon_acoustics)
+
+# Mesh-quality regression against the committed baseline (quality_baseline.json).
+vtrecon_add_test(test_quality_regression
+  SOURCES
+    test_quality_regression.cpp
+  LIBS vtrecon_cavity vtrecon_biomech)
