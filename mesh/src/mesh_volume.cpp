@@ -19,6 +19,8 @@
 #include <sstream>
 #include <unordered_map>
 #include <utility>
+#include <array>
+#include <cstddef>
 
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/check.hpp>
@@ -82,7 +84,10 @@ void validate(const VolumeMeshOptions& o) {
 }
 
 // Protects Mesh_3 (and the caller's memory) from options that would ask for an absurd number of elements.
-void check_budget(const TriMesh& s, const VolumeMeshOptions& o, double volume, double area) {
+// Returns the vertex budget of the refinement: generous (a multiple of the expected count), so it only stops
+// refinements that cannot terminate (acute unprotected creases, nearly touching sheets, features closer than
+// their protecting balls), which would otherwise run until memory is exhausted.
+std::size_t check_budget(const TriMesh& s, const VolumeMeshOptions& o, double volume, double area) {
   constexpr double kMaxElements = 2e7;
   // Mesh_3 tetrahedra average roughly 0.1 R^3 for circumradius bound R; boundary facets ~0.5 s^2.
   const double h = std::min(o.cell_size_mm, o.facet_size_mm);
@@ -96,6 +101,8 @@ void check_budget(const TriMesh& s, const VolumeMeshOptions& o, double volume, d
       << "); expected sizes that fit the surface (check its units)";
     throw InputError(m.str());
   }
+  constexpr double kBudgetFactor = 10, kMinBudget = 2e5;
+  return static_cast<std::size_t>(std::max(kMinBudget, kBudgetFactor * (0.2 * tets + 0.5 * facets)));
 }
 
 struct EdgeFaces {
@@ -177,7 +184,8 @@ std::vector<FeatureCurve> feature_curves(const TriMesh& s, const std::vector<int
 }
 
 void mesh_with_cgal(const SurfaceMesh& sm, std::vector<FeatureCurve>& curves, const VolumeMeshOptions& options,
-                    VolumeMeshDiagnostics& diag, const std::function<void(double)>& report, C3t3& c3t3);
+                    std::size_t max_vertices, const std::string& name, VolumeMeshDiagnostics& diag,
+                    const std::function<void(double)>& report, C3t3& c3t3);
 void extract(const C3t3& c3t3, const VolumeMeshDiagnostics& diag, const std::string& name, TetMesh& out);
 
 }  // namespace
@@ -217,7 +225,7 @@ VolumeMeshResult mesh_volume(const TriMesh& surface, const VolumeMeshOptions& op
       area += 0.5 * (b - a).cross(c - a).norm();
     }
   }
-  check_budget(surface, options, volume, area);
+  const std::size_t max_vertices = check_budget(surface, options, volume, area);
 
   // Mesh_3 surface patches are numbered 1..K (0 means "no patch" inside CGAL), one per distinct label.
   std::vector<int> face_patch(surface.num_faces(), 1);
@@ -250,7 +258,7 @@ VolumeMeshResult mesh_volume(const TriMesh& surface, const VolumeMeshOptions& op
 
   C3t3 c3t3;
   try {
-    mesh_with_cgal(sm, curves, options, diag, report, c3t3);
+    mesh_with_cgal(sm, curves, options, max_vertices, name, diag, report, c3t3);
   } catch (const CGAL::Failure_exception& e) {
     throw RunError("mesh_volume: CGAL Mesh_3 failed on surface '" + name + "' (" + e.message() +
                    "); try a larger edge_size_mm / facet_size_mm, a larger label_border_angle_deg, or remesh the "
@@ -264,8 +272,33 @@ VolumeMeshResult mesh_volume(const TriMesh& surface, const VolumeMeshOptions& op
 
 namespace {
 
+// Where a runaway refinement piles its vertices up, and on what (corners/curves: feature protection; surface:
+// facet refinement), so the error names the defect of the input surface.
+std::string describe_runaway(const C3t3& c3t3) {
+  std::array<long, 4> by_dimension{0, 0, 0, 0};
+  std::map<std::array<int, 3>, int> cells;  // 2 mm grid cells
+  const auto& tr = c3t3.triangulation();
+  for (auto v = tr.finite_vertices_begin(); v != tr.finite_vertices_end(); ++v) {
+    const int d = c3t3.in_dimension(v);
+    if (d >= 0 && d <= 3) ++by_dimension[static_cast<size_t>(d)];
+    const auto& q = v->point().point();
+    ++cells[{static_cast<int>(std::floor(q.x() / 2)), static_cast<int>(std::floor(q.y() / 2)),
+             static_cast<int>(std::floor(q.z() / 2))}];
+  }
+  auto densest = std::max_element(cells.begin(), cells.end(),
+                                  [](const auto& a, const auto& b) { return a.second < b.second; });
+  std::ostringstream m;
+  m << by_dimension[0] << " corner, " << by_dimension[1] << " feature-curve, " << by_dimension[2] << " surface and "
+    << by_dimension[3] << " volume vertices";
+  if (densest != cells.end())
+    m << "; " << densest->second << " of them in the 2 mm cell at (" << 2 * densest->first[0] << ", "
+      << 2 * densest->first[1] << ", " << 2 * densest->first[2] << ") mm";
+  return m.str();
+}
+
 void mesh_with_cgal(const SurfaceMesh& sm, std::vector<FeatureCurve>& curves, const VolumeMeshOptions& options,
-                    VolumeMeshDiagnostics& diag, const std::function<void(double)>& report, C3t3& c3t3) {
+                    std::size_t max_vertices, const std::string& name, VolumeMeshDiagnostics& diag,
+                    const std::function<void(double)>& report, C3t3& c3t3) {
   using clock = std::chrono::steady_clock;
   // Every random choice (initial points, perturbation directions) is drawn from generators seeded here.
   CGAL::get_default_random() = CGAL::Random(options.seed);
@@ -280,8 +313,16 @@ void mesh_with_cgal(const SurfaceMesh& sm, std::vector<FeatureCurve>& curves, co
                     p::facet_size = options.facet_size_mm, p::facet_distance = options.facet_distance_mm,
                     p::cell_radius_edge_ratio = options.cell_radius_edge_ratio, p::cell_size = options.cell_size_mm);
   auto t0 = clock::now();
-  c3t3 = CGAL::make_mesh_3<C3t3>(domain, criteria, p::features(domain), p::no_perturb(), p::no_exude(),
-                                      p::no_odt(), p::no_lloyd(), p::manifold());
+  CGAL::Mesh_error_code error = CGAL::CGAL_MESH_3_NO_ERROR;
+  c3t3 = CGAL::make_mesh_3<C3t3>(
+      domain, criteria, p::features(domain), p::no_perturb(), p::no_exude(), p::no_odt(), p::no_lloyd(),
+      p::manifold(),
+      p::mesh_3_options(p::maximal_number_of_vertices = max_vertices, p::pointer_to_error_code = &error));
+  if (error != CGAL::CGAL_MESH_3_NO_ERROR)
+    throw RunError("mesh_volume: Mesh_3 refinement of surface '" + name + "' did not converge: it reached " +
+                   std::to_string(max_vertices) + " vertices (" + describe_runaway(c3t3) +
+                   "); expected a surface without acute creases or nearly touching sheets there (try "
+                   "--feature-angle to protect creases, or smooth/remesh the surface)");
   auto t1 = clock::now();
   diag.seconds_refine = std::chrono::duration<double>(t1 - t0).count();
   diag.refine_vertices = static_cast<int>(c3t3.triangulation().number_of_vertices());
