@@ -6,6 +6,9 @@ add_library(vtrecon_cavity
   src/loft_cgal2d.cpp
   src/loft_tube.cpp
   src/loft_branching.cpp
+  src/refine_sections.cpp
+  src/find_stretches.cpp
+  src/drop_touching_polygons.cpp
   src/certify_surface.cpp
   src/compare_surfaces.cpp
   src/remesh_surface.cpp
@@ -16,6 +19,7 @@ add_library(vtrecon_cavity
   src/detect_boundary_gc.cpp
   src/detect_boundary_los.cpp
   src/reconstruct_frame.cpp
+  src/reconstruct_sequence.cpp
   src/reconstruct_options.cpp
   src/section_json.cpp
   src/compare_sections.cpp

@@ -12,6 +12,8 @@
 #include "progress.hpp"
 #include <vtrecon/cavity/compare_sections.hpp>
 #include <vtrecon/cavity/compare_surfaces.hpp>
+#include <vtrecon/cavity/find_stretches.hpp>
+#include <map>
 #include <fstream>
 #include <vtrecon/cavity/reconstruct_frame.hpp>
 #include <vtrecon/cavity/remesh_surface.hpp>
@@ -179,7 +181,7 @@ int run(const Options& opt) {
         RemeshOptions rm;
         rm.target_edge_mm = opt.remesh;
         RemeshResult rr = remesh_surface(r.surface, rm);
-        report["remesh"] = {{"target_edge_mm", opt.remesh}, {"faces", rr.mesh.num_faces()}};
+        report["remesh"] = {{"target_edge_mm", opt.remesh}, {"faces", rr.mesh.num_faces()}, {"diagnostics", to_json(rr.diagnostics)}};
         r.surface = std::move(rr.mesh);
         save_mesh(r.surface, out / "cavity_remeshed.ply");
       }
@@ -212,6 +214,94 @@ int run(const Options& opt) {
       spdlog::error("the surface failed certification ({}); cavity.ply/stl not written, see report.json", problems);
     }
   }
+  TriMesh stretch_union;  // all certified stretches as one multi-component mesh (the pictures show it)
+  // Stretches (runs of reconstructed planes lofted on their own, reconstruct_frame.hpp): each certified one is
+  // written as cavity_stretch_<k>.ply and all certified ones together as cavity_stretches.ply (one multi-component
+  // mesh); a stretch that failed certification is reported with its reason and never written.
+  {
+    auto dist = [](const DistanceStats& d) {
+      return nlohmann::json{{"samples", d.samples}, {"mean_mm", d.mean}, {"rms_mm", d.rms}, {"p95_mm", d.p95},
+                            {"max_mm", d.max}};
+    };
+    // Volumes by sections need a closed truth (a lumen); an open reference tube has no area in its planes.
+    auto closed = [](const TriMesh& m) {
+      std::map<std::pair<int, int>, int> edges;
+      for (int f = 0; f < m.num_faces(); ++f)
+        for (int k = 0; k < 3; ++k) {
+          const int a = m.F(f, k), b = m.F(f, (k + 1) % 3);
+          ++edges[{std::min(a, b), std::max(a, b)}];
+        }
+      return !edges.empty() && std::all_of(edges.begin(), edges.end(), [](const auto& e) { return e.second == 2; });
+    };
+    const bool truth_closed = truth && closed(*truth);
+    nlohmann::json stretches = nlohmann::json::array();
+    TriMesh all;
+    std::vector<Eigen::Vector3d> all_v;
+    std::vector<Eigen::Vector3i> all_f;
+    std::vector<int> all_l;
+    for (size_t k = 0; k < r.stretches.size(); ++k) {
+      const Stretch& st = r.stretches[k];
+      const PlaneRun run{st.first_plane, st.last_plane};
+      nlohmann::json j = {{"index", k}, {"first_plane", st.first_plane}, {"last_plane", st.last_plane},
+                          {"planes", run.size()}, {"s_begin_mm", st.s_begin}, {"s_end_mm", st.s_end},
+                          {"longest", static_cast<int>(k) == r.longest_stretch}, {"certified", st.certified()}};
+      if (!st.loft_error.empty()) j["loft_error"] = st.loft_error;
+      if (st.untrimmed_first_plane >= 0)
+        j["trimmed_from"] = {{"first_plane", st.untrimmed_first_plane}, {"last_plane", st.untrimmed_last_plane},
+                             {"problem", st.untrimmed_problem}};
+      if (st.certification) j["surface"] = to_json(*st.certification);
+      if (st.certified()) {
+        const std::string file = "cavity_stretch_" + std::to_string(k) + ".ply";
+        save_mesh(st.surface, out / file);
+        j["file"] = file;
+        const int base = static_cast<int>(all_v.size());
+        for (int v = 0; v < st.surface.num_vertices(); ++v) all_v.push_back(st.surface.V.row(v).transpose());
+        for (int f = 0; f < st.surface.num_faces(); ++f) {
+          all_f.push_back(st.surface.F.row(f).transpose() + Eigen::Vector3i::Constant(base));
+          all_l.push_back(st.surface.has_labels() ? st.surface.labels(f) : 0);
+        }
+        if (truth) {
+          const StretchComparison c = compare_stretch(st.surface, *truth, r.sections, run, ro.window_radius);
+          j["vs_truth"] = {{"reference_faces_in_range", c.reference_faces_in_range},
+                           {"stretch_to_reference", dist(c.stretch_to_reference)},
+                           {"reference_to_stretch", dist(c.reference_to_stretch)}};
+          spdlog::info("stretch {} (planes {}..{}, s {:.1f}..{:.1f} mm) vs truth: stretch -> truth mean {:.3f} p95 "
+                       "{:.3f} mm; truth in range -> stretch mean {:.3f} p95 {:.3f} mm",
+                       k, st.first_plane, st.last_plane, st.s_begin, st.s_end, c.stretch_to_reference.mean,
+                       c.stretch_to_reference.p95, c.reference_to_stretch.mean, c.reference_to_stretch.p95);
+        }
+        if (truth_closed && truth_sections && truth_sections->sections.size() == r.sections.size()) {
+          std::vector<double> s_mm, area, truth_area;
+          for (int i = st.first_plane; i <= st.last_plane; ++i) {
+            s_mm.push_back(r.sections[i].s);
+            area.push_back(r.sections[i].area);
+            truth_area.push_back(truth_sections->sections[i].truth_area);
+          }
+          const double v = volume_by_sections(s_mm, area), vt = volume_by_sections(s_mm, truth_area);
+          j["volume"] = {{"surface_mm3", st.certification->check.volume}, {"sections_mm3", v},
+                         {"truth_sections_mm3", vt}, {"error", vt > 0 ? (v - vt) / vt : 0.0}};
+          spdlog::info("stretch {}: volume by sections {:.0f} mm3, truth by the same planes {:.0f} mm3 ({:+.1f}%), "
+                       "surface {:.0f} mm3",
+                       k, v, vt, vt > 0 ? 100 * (v - vt) / vt : 0.0, st.certification->check.volume);
+        }
+      }
+      stretches.push_back(j);
+    }
+    if (!all_f.empty()) {
+      all.V.resize(static_cast<int>(all_v.size()), 3);
+      for (size_t i = 0; i < all_v.size(); ++i) all.V.row(static_cast<int>(i)) = all_v[i].transpose();
+      all.F.resize(static_cast<int>(all_f.size()), 3);
+      all.labels.resize(static_cast<int>(all_f.size()));
+      for (size_t i = 0; i < all_f.size(); ++i) {
+        all.F.row(static_cast<int>(i)) = all_f[i].transpose();
+        all.labels(static_cast<int>(i)) = all_l[i];
+      }
+      all.name = "cavity_stretches";
+      save_mesh(all, out / "cavity_stretches.ply");
+      stretch_union = std::move(all);
+    }
+    report["stretches"] = stretches;
+  }
   if (opt.render) {
     // Cross-section plots show each articulator's cut with the detected region.
     std::vector<SectionPlot> plots(r.sections.size());
@@ -234,7 +324,8 @@ int run(const Options& opt) {
       po.reference = &reference;
     }
     const bool good = r.certification && r.certification->certified();
-    const auto files = write_standard_pictures(scene, good ? &r.surface : nullptr, plots, out, po);
+    const TriMesh* shown = stretch_union.num_faces() > 0 ? &stretch_union : good ? &r.surface : nullptr;
+    const auto files = write_standard_pictures(scene, shown, plots, out, po);
     report["pictures"] = nlohmann::json::array();
     for (const auto& f : files) report["pictures"].push_back(f.filename().string());
   }

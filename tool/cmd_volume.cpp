@@ -27,10 +27,12 @@ struct VolumeArgs {
   std::string format;
   std::string report;
   bool json = false;
+  std::string domain = "implicit";
   VolumeMeshOptions options;
 };
 
-int run_volume(const VolumeArgs& a) {
+int run_volume(VolumeArgs a) {
+  a.options.domain = a.domain == "polyhedral" ? VolumeDomain::polyhedral : VolumeDomain::implicit;
   const TriMesh surface = load_mesh(a.surface);
   if (!surface.has_labels())
     spdlog::warn("{}: no face labels (PLY face property \"label\"): every boundary triangle gets label 'unknown'",
@@ -95,9 +97,14 @@ void register_volume(CLI::App& app, Action& action) {
   sub->add_option("--radius-edge", o.cell_radius_edge_ratio, "Upper bound on tetrahedron radius-edge ratio (>= 2)")->capture_default_str();
   sub->add_option("--cell-size", o.cell_size_mm, "Upper bound on tetrahedron circumradius, mm")->capture_default_str();
   sub->add_option("--label-border-angle", o.label_border_angle_deg,
-                  "Protect borders between labels where the surface bends by more than this many degrees (the cap "
-                  "rims); 0 protects every label border")
+                  "Protect the inlet/outlet cap rims where the surface bends by more than this many degrees; 0 "
+                  "protects them everywhere")
       ->capture_default_str();
+  sub->add_option("--domain", args->domain, "How Mesh_3 sees the surface: implicit (inside test, robust) or polyhedral")
+      ->check(CLI::IsMember({"implicit", "polyhedral"}))
+      ->capture_default_str();
+  sub->add_flag("--protect-all-label-borders", o.protect_all_label_borders,
+                "Protect every border between two labels (wall/bridge seams too), not only the cap rims");
   sub->add_option("--feature-angle", o.feature_angle_deg,
                   "Also protect any edge bending by more than this many degrees (0: none)")
       ->capture_default_str();
@@ -107,7 +114,8 @@ void register_volume(CLI::App& app, Action& action) {
   sub->add_option("--lloyd-iterations", o.lloyd_max_iterations, "Lloyd iteration limit")->capture_default_str();
   sub->add_flag("!--no-perturb", o.perturb, "Skip sliver perturbation");
   sub->add_flag("!--no-exude", o.exude, "Skip sliver exudation");
-  sub->add_option("--sliver-bound", o.sliver_bound_deg, "Perturbation/exudation target dihedral angle, degrees")->capture_default_str();
+  sub->add_option("--sliver-bound", o.sliver_bound_deg, "Exudation target dihedral angle, degrees")->capture_default_str();
+  sub->add_option("--perturb-bound", o.perturb_bound_deg, "Perturbation target dihedral angle, degrees")->capture_default_str();
   sub->add_option("--seed", o.seed, "Seed of every random choice (same input and seed: same mesh)")->capture_default_str();
   sub->callback([args, &action] { action = [args] { return run_volume(*args); }; });
 }

@@ -133,6 +133,7 @@ Section detect_boundary_los(const EmbreeScene& scene, const Plane& plane, const 
     return finish();
   }
   const double dtheta = 360.0 / n;
+  bool all_on_rays = true;  // every pts[i] lies on ray i (a bridge's midpoint fallback is the exception)
   for (int k = 1; k <= n; ++k) {
     const int i = (good0 + k) % n;
     if (!bad[i]) continue;
@@ -162,6 +163,7 @@ Section detect_boundary_los(const EmbreeScene& scene, const Plane& plane, const 
       double s = std::numeric_limits<double>::quiet_NaN();
       if (std::abs(den) > 1e-15) s = (w.x() * e.y() - w.y() * e.x()) / den;
       pts[r] = (s > 0) ? Point2(view + s * d) : mid;
+      if (!(s > 0)) all_on_rays = false;
       bridged[r] = 1;
     }
     sec.diagnostics.rays_bridged += len;
@@ -172,8 +174,19 @@ Section detect_boundary_los(const EmbreeScene& scene, const Plane& plane, const 
   // them. Between two boundary points closer than max_gap, a much longer path lying behind their chord is a slit.
   if (opt.max_gap > 0.0) {
     std::vector<double> L(2 * n + 1, 0.0);  // path length prefix over two turns
-    for (int k = 0; k < 2 * n; ++k) L[k + 1] = L[k] + (pts[(k + 1) % n] - pts[k % n]).norm();
+    std::vector<double> edge(n);  // each edge once; the second turn reuses the same lengths
+    for (int k = 0; k < n; ++k) edge[k] = (pts[k + 1 < n ? k + 1 : 0] - pts[k]).norm();
+    for (int k = 0; k < 2 * n; ++k) L[k + 1] = L[k] + edge[k < n ? k : k - n];
     const int M = std::max(4, n / 16);
+    // Early exit of the search below, exact: a point at distance r on ray i is at least r * sin(delta) from ray j
+    // (delta = the angle between them, <= 90 degrees), so once r * sin(m * 2 pi / n) exceeds max_gap no j = i + m
+    // farther on can close a chord <= max_gap. Most of LoS's own time went into scanning those m.
+    std::vector<double> sin_m(M + 1, 0.0);
+    for (int m = 0; m <= M; ++m) {
+      const double delta = 2.0 * std::numbers::pi * m / n;
+      sin_m[m] = delta <= 0.5 * std::numbers::pi ? std::sin(delta) : 0.0;  // 0: no bound beyond 90 degrees
+    }
+    const double gap_bound = opt.max_gap * (1.0 + 1e-9) + 1e-12;
     auto chord_hit = [&](int r, const Point2& A, const Point2& B, double& s) {
       const Point2 d = dir2[r], e = B - A, w = A - view;
       const double den = d.x() * e.y() - d.y() * e.x();
@@ -181,13 +194,19 @@ Section detect_boundary_los(const EmbreeScene& scene, const Plane& plane, const 
       s = (w.x() * e.y() - w.y() * e.x()) / den;
       return s > 0;
     };
+    // A slit's path is longer than the slit is wide: only m with L[i + m] - L[i] > max_gap qualify. The path grows
+    // with m and L[i] with i, so the first such i + m never moves back: one pointer over the whole sweep.
+    int first_long = 0;
     for (int i = 0; i < n;) {
       int best = -1;
       const double g2 = opt.max_gap * opt.max_gap;
-      for (int m = 2; m <= M; ++m) {
-        const int j = (i + m) % n;
+      const double ri = all_on_rays ? (pts[i] - view).norm() : 0.0;
+      first_long = std::max(first_long, i + 2);
+      while (first_long <= i + M && L[first_long] - L[i] <= opt.max_gap) ++first_long;
+      for (int m = first_long - i; m <= M; ++m) {
+        if (ri * sin_m[m] > gap_bound) break;
+        const int j = i + m < n ? i + m : i + m - n;
         const double path = L[i + m] - L[i];
-        if (path <= opt.max_gap) continue;  // cheap reject first: a slit's path is longer than the slit is wide
         const double c2 = (pts[j] - pts[i]).squaredNorm();
         if (c2 > g2) continue;
         const double chord = std::sqrt(c2);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <cstdio>
 
 #include <Eigen/Geometry>
 
@@ -53,6 +54,7 @@ struct Poly {
   IdRing outer_ids;
   std::vector<IdRing> hole_ids;
   SideUse side[2];  // 0: slab towards the previous section, 1: towards the next
+  bool detached = false;  // part of a pocket connected to neither end section: left out
 };
 
 struct PlaneData {
@@ -92,12 +94,7 @@ Eigen::AlignedBox2d box_of(const Ring2& r) {
   return b;
 }
 
-bool inside(const PolygonWithHoles2& p, const Point2& q) {
-  if (!contains(p.outer, q)) return false;
-  for (const Ring2& h : p.holes)
-    if (contains(h, q)) return false;
-  return true;
-}
+bool inside(const PolygonWithHoles2& p, const Point2& q) { return contains(p, q); }
 
 // Overlap of two polygons for correspondence. Consecutive sections of one tube overlap almost entirely; when each
 // centroid lies inside the other polygon the smaller area stands in for the overlap (it only ranks links), which
@@ -148,6 +145,106 @@ double seg_distance(const Point2& p, const Point2& a, const Point2& b, double* p
   const double f = l2 > 0 ? std::clamp((p - a).dot(d) / l2, 0.0, 1.0) : 0.0;
   if (param) *param = f;
   return (a + f * d - p).norm();
+}
+
+// Drops contour vertices that lie within `tol` of the chord joining their neighbours, the deviation measured over
+// every input vertex the chord replaces, so the contour moves by at most `tol`, and the tips of micro-spikes
+// (below). Detected contours carry notches of
+// a few micrometres where a bridge meets a wall (an edge that runs backwards for 0.002 mm); the bands tiled onto
+// two such notches on consecutive planes fold through each other. A merged edge keeps the label of the longer of
+// its two edges.
+constexpr double kSpikeFactor = 10.0;
+
+void simplify_ring(detail::CleanRing& r, double tol) {
+  const int n = static_cast<int>(r.pts.size());
+  if (!(tol > 0) || n <= 3) return;
+  std::vector<int> keep(n), labels = r.labels;  // labels[k]: edge keep[k] -> keep[k + 1]
+  for (int k = 0; k < n; ++k) keep[k] = k;
+  std::vector<char> noise(n, 0);
+  const Ring2& P = r.pts;
+  for (bool changed = true; changed && keep.size() > 3;) {
+    changed = false;
+    for (size_t k = 0; k < keep.size() && keep.size() > 3;) {
+      const size_t m = keep.size(), kp = (k + m - 1) % m;
+      const int ip = keep[kp], in = keep[(k + 1) % m];
+      double dev = 0.0;
+      for (int t = (ip + 1) % n; t != in && dev <= tol; t = (t + 1) % n)
+        if (!noise[t]) dev = std::max(dev, seg_distance(P[t], P[ip], P[in]));
+      // A micro-spike: the contour turns back by more than 120 degrees over an edge shorter than spike_factor * tol
+      // (a bridge end snapped past its wall corner); far below any resolution of the detection, and it folds the
+      // bands of a thin slab.
+      const Point2 e0 = P[ip] - P[keep[k]], e1 = P[in] - P[keep[k]];
+      const double shortest = std::min(e0.norm(), e1.norm());
+      const bool spike = shortest < kSpikeFactor * tol && e0.dot(e1) > 0.5 * e0.norm() * e1.norm();
+      if (dev > tol && !spike) {
+        ++k;
+        continue;
+      }
+      if (dev > tol) noise[keep[k]] = 1;  // a spike tip: later chords need not stay near it
+      if ((P[keep[k]] - P[ip]).norm() < (P[in] - P[keep[k]]).norm()) labels[kp] = labels[k];
+      keep.erase(keep.begin() + static_cast<std::ptrdiff_t>(k));
+      labels.erase(labels.begin() + static_cast<std::ptrdiff_t>(k));
+      changed = true;
+    }
+  }
+  if (static_cast<int>(keep.size()) == n) return;
+  detail::CleanRing out;
+  for (int k : keep) out.pts.push_back(P[k]);
+  out.labels = std::move(labels);
+  // A contour that simplification would turn over or flatten stays as it was.
+  if (std::abs(signed_area(out.pts)) < 0.5 * std::abs(signed_area(P)) ||
+      (signed_area(out.pts) > 0) != (signed_area(P) > 0))
+    return;
+  r = std::move(out);
+}
+
+// True when two edges (p0, p1) and (q0, q1) intersect or touch (double-precision orientation tests; a near-touch
+// counts, which only makes the check below more cautious).
+bool edges_meet(const Point2& p0, const Point2& p1, const Point2& q0, const Point2& q1) {
+  auto orient = [](const Point2& a, const Point2& b, const Point2& c) {
+    const double d = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
+    return d > 0 ? 1 : (d < 0 ? -1 : 0);
+  };
+  const int o1 = orient(p0, p1, q0), o2 = orient(p0, p1, q1), o3 = orient(q0, q1, p0), o4 = orient(q0, q1, p1);
+  if (o1 != o2 && o3 != o4) return true;
+  auto on = [](const Point2& a, const Point2& b, const Point2& c) {  // c on segment ab, given collinear
+    return std::min(a.x(), b.x()) <= c.x() && c.x() <= std::max(a.x(), b.x()) && std::min(a.y(), b.y()) <= c.y() &&
+           c.y() <= std::max(a.y(), b.y());
+  };
+  return (o1 == 0 && on(p0, p1, q0)) || (o2 == 0 && on(p0, p1, q1)) || (o3 == 0 && on(q0, q1, p0)) ||
+         (o4 == 0 && on(q0, q1, p1));
+}
+
+// True when no two edges of the rings meet except consecutive edges of one ring at their shared vertex.
+bool rings_are_simple(const std::vector<const Ring2*>& rings) {
+  struct Edge {
+    Point2 a, b;
+    Eigen::AlignedBox2d box;
+    int ring, index, size;
+  };
+  std::vector<Edge> edges;
+  for (int r = 0; r < static_cast<int>(rings.size()); ++r) {
+    const Ring2& R = *rings[r];
+    const int n = static_cast<int>(R.size());
+    for (int k = 0; k < n; ++k) {
+      Eigen::AlignedBox2d b(R[k]);
+      b.extend(R[(k + 1) % n]);
+      edges.push_back({R[k], R[(k + 1) % n], b, r, k, n});
+    }
+  }
+  std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) { return x.box.min().x() < y.box.min().x(); });
+  for (size_t i = 0; i < edges.size(); ++i)
+    for (size_t j = i + 1; j < edges.size() && edges[j].box.min().x() <= edges[i].box.max().x(); ++j) {
+      const Edge& e = edges[i];
+      const Edge& f = edges[j];
+      if (!e.box.intersects(f.box)) continue;
+      if (e.ring == f.ring) {
+        const int d = std::abs(e.index - f.index);
+        if (d == 1 || d == e.size - 1) continue;  // consecutive: they share a vertex by construction
+      }
+      if (edges_meet(e.a, e.b, f.a, f.b)) return false;
+    }
+  return true;
 }
 
 // Cells separating the partners along the middle of the gap between them: for every pair, the half-plane
@@ -304,6 +401,50 @@ void tile_rings(const IdRing& A, const IdRing& B, const MatrixX3d& V, int dir, s
   }
 }
 
+// A star of the correspondence forest: `centre` (a polygon of one plane) continues into several `partners` of the
+// neighbouring plane across slab `slab`. `centre_side` is the centre's side facing them (1: a split towards the
+// next plane, 0: a merge from the previous one). The centre's outer region is partitioned into one part per
+// partner (projected into the centre's plane: `partners_here`); the largest part of each cell is tiled to its
+// partner, the others are capped in the plane.
+void partition_star(Poly& centre, int centre_side, std::vector<Poly>& neighbours, const std::vector<int>& partners,
+                    const std::vector<PolygonWithHoles2>& partners_here, int slab, int centre_index,
+                    std::vector<Tile>& tiles, int& correspondences) {
+  std::vector<PolygonWithHoles2> shapes;
+  Eigen::AlignedBox2d box = centre.box;
+  for (int q : partners) {
+    shapes.push_back(partners_here[q]);
+    box.extend(box_of(partners_here[q].outer));
+  }
+  const Point2 pad = Point2::Constant(1.0 + 0.1 * box.diagonal().norm());
+  box = Eigen::AlignedBox2d(box.min() - pad, box.max() + pad);
+  const std::vector<Ring2> cells = partition_cells(shapes, box, centre.outer.pts);
+  SideUse& use = centre.side[centre_side];
+  use = {SideUse::pieces, {}, {}, -1};
+  for (size_t k = 0; k < partners.size(); ++k) {
+    std::vector<Ring2> parts = detail::clip_ring_to_convex(centre.outer.pts, cells[k]);
+    size_t big = 0;
+    for (size_t q = 1; q < parts.size(); ++q)
+      if (std::abs(signed_area(parts[q])) > std::abs(signed_area(parts[big]))) big = q;
+    Poly& partner = neighbours[partners[k]];
+    if (parts.empty()) {
+      partner.side[1 - centre_side] = {};
+      continue;
+    }
+    for (size_t q = 0; q < parts.size(); ++q) {
+      Piece piece;
+      piece.pts = std::move(parts[q]);
+      piece.partner = q == big ? partners[k] : -1;
+      if (q == big) {
+        const RingRef here{centre_index, -2 - static_cast<int>(use.parts.size())}, there{partners[k], -1};
+        tiles.push_back(centre_side == 1 ? Tile{slab, here, there} : Tile{slab, there, here});
+        ++correspondences;
+      }
+      use.parts.push_back(std::move(piece));
+    }
+    partner.side[1 - centre_side] = {SideUse::rings, std::vector<char>(partner.holes.size(), 0), {}, centre_index};
+  }
+}
+
 }  // namespace
 
 BranchingLoftResult loft_branching(std::span<const Section> sections, const BranchingLoftOptions& options) {
@@ -315,6 +456,12 @@ BranchingLoftResult loft_branching(std::span<const Section> sections, const Bran
   if (!(options.min_overlap_fraction >= 0.0 && options.min_overlap_fraction < 1.0))
     throw InputError("loft_branching: min_overlap_fraction = " + std::to_string(options.min_overlap_fraction) +
                      "; expected a value in [0, 1)");
+  if (!(options.max_detached_fraction >= 0.0) || !std::isfinite(options.max_detached_fraction))
+    throw InputError("loft_branching: max_detached_fraction = " + std::to_string(options.max_detached_fraction) +
+                     "; expected a finite value >= 0");
+  if (!(options.simplify_tolerance >= 0.0) || !std::isfinite(options.simplify_tolerance))
+    throw InputError("loft_branching: simplify_tolerance = " + std::to_string(options.simplify_tolerance) +
+                     " mm; expected a finite value >= 0");
   const int S = static_cast<int>(sections.size());
   diag.sections = S;
 
@@ -341,6 +488,22 @@ BranchingLoftResult loft_branching(std::span<const Section> sections, const Bran
         p.holes.push_back(detail::clean_ring(sh.holes[h], sh.hole_labels.empty() ? std::vector<int>{}
                                                                                   : sh.hole_labels[h],
                                              false, ctx + " hole " + std::to_string(h)));
+      if (options.simplify_tolerance > 0) {
+        // Kept only when the simplified rings are still simple and apart: a chord across a narrow neck could touch
+        // the contour's other side (the overlap booleans then see no polygon at all).
+        detail::CleanRing outer = p.outer;
+        std::vector<detail::CleanRing> holes = p.holes;
+        simplify_ring(outer, options.simplify_tolerance);
+        for (detail::CleanRing& h : holes) simplify_ring(h, options.simplify_tolerance);
+        std::vector<const Ring2*> rings{&outer.pts};
+        for (const detail::CleanRing& h : holes) rings.push_back(&h.pts);
+        if (rings_are_simple(rings)) {
+          p.outer = std::move(outer);
+          p.holes = std::move(holes);
+        } else {
+          ++diag.unsimplified_polygons;
+        }
+      }
       p.shape.outer = p.outer.pts;
       for (const auto& h : p.holes) p.shape.holes.push_back(h.pts);
       p.area = area(p.shape);
@@ -448,86 +611,83 @@ BranchingLoftResult loft_branching(std::span<const Section> sections, const Bran
         continue;
       }
       if (adj_a[a].size() >= 2) {
-        // a splits: partition a into one part per partner of the next section.
-        const std::vector<int>& partners = adj_a[a];
-        std::vector<PolygonWithHoles2> shapes;
-        Eigen::AlignedBox2d box = pa.box;
-        for (int b : partners) {
-          shapes.push_back(b_in_a[b]);
-          box.extend(box_of(b_in_a[b].outer));
-        }
-        const Point2 pad = Point2::Constant(1.0 + 0.1 * box.diagonal().norm());
-        box = Eigen::AlignedBox2d(box.min() - pad, box.max() + pad);
-        const std::vector<Ring2> cells = partition_cells(shapes, box, pa.outer.pts);
-        pa.side[1] = {SideUse::pieces, {}, {}, -1};
-        for (size_t k = 0; k < partners.size(); ++k) {
-          std::vector<Ring2> parts = detail::clip_ring_to_convex(pa.outer.pts, cells[k]);
-          size_t big = 0;
-          for (size_t q = 1; q < parts.size(); ++q)
-            if (std::abs(signed_area(parts[q])) > std::abs(signed_area(parts[big]))) big = q;
-          Poly& pb = PB.polys[partners[k]];
-          if (parts.empty()) {
-            pb.side[0] = {};
-            continue;
-          }
-          for (size_t q = 0; q < parts.size(); ++q) {
-            Piece piece;
-            piece.pts = std::move(parts[q]);
-            piece.partner = q == big ? partners[k] : -1;
-            if (q == big) {
-              tiles.push_back({s, {a, -2 - static_cast<int>(pa.side[1].parts.size())}, {partners[k], -1}});
-              ++diag.correspondences;
-            }
-            pa.side[1].parts.push_back(std::move(piece));
-          }
-          pb.side[0] = {SideUse::rings, std::vector<char>(pb.holes.size(), 0), {}, a};
-        }
+        partition_star(pa, 1, PB.polys, adj_a[a], b_in_a, s, a, tiles, diag.correspondences);
         ++diag.splits;
         diag.events.push_back("section " + std::to_string(s) + ": polygon " + std::to_string(a) + " splits into " +
-                              std::to_string(partners.size()));
+                              std::to_string(adj_a[a].size()));
       }
     }
     for (int b = 0; b < nb; ++b) {
       if (adj_b[b].size() < 2) continue;
-      // b merges several polygons of the previous section: partition b into one part per partner.
-      Poly& pb = PB.polys[b];
-      const std::vector<int>& partners = adj_b[b];
-      std::vector<PolygonWithHoles2> shapes;
-      Eigen::AlignedBox2d box = pb.box;
-      for (int a : partners) {
-        shapes.push_back(a_in_b[a]);
-        box.extend(box_of(a_in_b[a].outer));
-      }
-      const Point2 pad = Point2::Constant(1.0 + 0.1 * box.diagonal().norm());
-      box = Eigen::AlignedBox2d(box.min() - pad, box.max() + pad);
-      const std::vector<Ring2> cells = partition_cells(shapes, box, pb.outer.pts);
-      pb.side[0] = {SideUse::pieces, {}, {}, -1};
-      for (size_t k = 0; k < partners.size(); ++k) {
-        std::vector<Ring2> parts = detail::clip_ring_to_convex(pb.outer.pts, cells[k]);
-        size_t big = 0;
-        for (size_t q = 1; q < parts.size(); ++q)
-          if (std::abs(signed_area(parts[q])) > std::abs(signed_area(parts[big]))) big = q;
-        Poly& pa = PA.polys[partners[k]];
-        if (parts.empty()) {
-          pa.side[1] = {};
-          continue;
-        }
-        for (size_t q = 0; q < parts.size(); ++q) {
-          Piece piece;
-          piece.pts = std::move(parts[q]);
-          piece.partner = q == big ? partners[k] : -1;
-          if (q == big) {
-            tiles.push_back({s, {partners[k], -1}, {b, -2 - static_cast<int>(pb.side[0].parts.size())}});
-            ++diag.correspondences;
-          }
-          pb.side[0].parts.push_back(std::move(piece));
-        }
-        pa.side[1] = {SideUse::rings, std::vector<char>(pa.holes.size(), 0), {}, b};
-      }
+      partition_star(PB.polys[b], 0, PA.polys, adj_b[b], a_in_b, s, b, tiles, diag.correspondences);
       ++diag.merges;
       diag.events.push_back("section " + std::to_string(s + 1) + ": polygon " + std::to_string(b) + " merges " +
-                            std::to_string(partners.size()) + " polygons");
+                            std::to_string(adj_b[b].size()) + " polygons");
     }
+  }
+
+  // --- pockets connected to neither end section (a region enclosed in some planes that never joins the tract,
+  // e.g. a slit between two articulators wide enough to hold air): not part of the cavity, left out. ---
+  if (!options.keep_detached) {
+    std::vector<int> offset(S + 1, 0);
+    for (int i = 0; i < S; ++i) offset[i + 1] = offset[i] + static_cast<int>(planes[i].polys.size());
+    std::vector<int> parent(offset[S]);
+    for (int k = 0; k < offset[S]; ++k) parent[k] = k;
+    auto find = [&](int x) {
+      while (parent[x] != x) x = parent[x] = parent[parent[x]];
+      return x;
+    };
+    for (const Tile& t : tiles) parent[find(offset[t.slab] + t.a.poly)] = find(offset[t.slab + 1] + t.b.poly);
+    std::vector<char> anchored(offset[S], 0);
+    for (int k = offset[0]; k < offset[1]; ++k) anchored[find(k)] = 1;
+    for (int k = offset[S - 1]; k < offset[S]; ++k) anchored[find(k)] = 1;
+    std::vector<char> tiled(offset[S], 0);
+    for (const Tile& t : tiles) tiled[find(offset[t.slab] + t.a.poly)] = 1;
+    // Volume estimate of every component: each tiled pair of outer regions as a prism of their mean area.
+    std::vector<double> volume(offset[S], 0.0);
+    double anchored_volume = 0.0;
+    auto region_area = [&](int plane, int side, const RingRef& ref) {
+      const Poly& p = planes[plane].polys[ref.poly];
+      return ref.which <= -2 ? std::abs(signed_area(p.side[side].parts[-2 - ref.which].pts)) : p.area;
+    };
+    for (const Tile& t : tiles) {
+      if (t.a.which >= 0) continue;  // hole to hole: inside the outer regions' prism
+      const int root = find(offset[t.slab] + t.a.poly);
+      const double v = 0.5 * (region_area(t.slab, 1, t.a) + region_area(t.slab + 1, 0, t.b)) *
+                       (centroids[t.slab + 1] - centroids[t.slab]).norm();
+      volume[root] += v;
+      if (anchored[root]) anchored_volume += v;
+    }
+    std::vector<std::pair<int, int>> range(offset[S], {S, -1});  // sections spanned by each pocket
+    std::vector<int> count(offset[S], 0);
+    for (int i = 0; i < S; ++i)
+      for (int k = 0; k < static_cast<int>(planes[i].polys.size()); ++k) {
+        const int root = find(offset[i] + k);
+        if (anchored[root] || !tiled[root]) continue;
+        ++count[root];
+        range[root].first = std::min(range[root].first, i);
+        range[root].second = std::max(range[root].second, i);
+        // A large pocket is more likely a connection the correspondence missed than air outside the tract: kept.
+        if (volume[root] > options.max_detached_fraction * anchored_volume) continue;
+        Poly& p = planes[i].polys[k];
+        p.detached = true;
+        p.side[0] = p.side[1] = {};
+        ++diag.detached_polygons;
+      }
+    for (int root = 0; root < offset[S]; ++root)
+      if (count[root] > 0) {
+        const bool kept = volume[root] > options.max_detached_fraction * anchored_volume;
+        char share[32];
+        std::snprintf(share, sizeof share, "%.2f", 100.0 * volume[root] / std::max(anchored_volume, 1e-300));
+        diag.events.push_back("sections " + std::to_string(range[root].first) + "-" +
+                              std::to_string(range[root].second) + ": a pocket of " + std::to_string(count[root]) +
+                              " polygons (" + share + "% of the tract's volume) joins neither the first nor the last "
+                              "section; " + (kept ? "kept as a separate component (larger than max_detached_fraction)"
+                                                  : "left out"));
+      }
+    const size_t before = tiles.size();
+    std::erase_if(tiles, [&](const Tile& t) { return planes[t.slab].polys[t.a.poly].detached; });
+    diag.correspondences -= static_cast<int>(before - tiles.size());
   }
 
   // --- pass 2: vertices. Partition cuts add vertices on outer contours (shared by both slabs) and inside. ---
@@ -713,6 +873,7 @@ BranchingLoftResult loft_branching(std::span<const Section> sections, const Bran
       const SideUse& U = p.side[1];
       const std::string what = "polygon " + std::to_string(k);
       if (D.kind == SideUse::none && U.kind == SideUse::none) {
+        if (p.detached) continue;
         ++diag.isolated_polygons;
         diag.events.push_back("section " + std::to_string(i) + ": " + what + " overlaps nothing; left out");
         continue;
@@ -778,6 +939,8 @@ nlohmann::json to_json(const BranchingLoftDiagnostics& d) {
           {"holes_capped", d.holes_capped},
           {"dropped_links", d.dropped_links},
           {"isolated_polygons", d.isolated_polygons},
+          {"detached_polygons", d.detached_polygons},
+          {"unsimplified_polygons", d.unsimplified_polygons},
           {"events", d.events},
           {"seconds", d.seconds}};
 }

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 #include <set>
+#include <vtrecon/cavity/drop_touching_polygons.hpp>
+#include <vtrecon/cavity/find_stretches.hpp>
 #include <vtrecon/error.hpp>
 #include <vtrecon/geom/slice_mesh.hpp>
 
@@ -221,6 +223,12 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
     r.times.boundary += since(t);
     s.plane = plane;
     s.seed = seed;
+    for (const DroppedPolygon& d : drop_touching_polygons(s, o.min_polygon_gap)) {
+      const Eigen::Vector3d c = plane.to_3d(d.centroid);
+      r.warnings.push_back("side polygon of " + std::to_string(d.area) + " mm^2 at (" + std::to_string(c.x()) + ", " +
+                           std::to_string(c.y()) + ", " + std::to_string(c.z()) + ") dropped: it lies " +
+                           std::to_string(d.distance) + " mm from another polygon of its plane (< min_polygon_gap_mm)");
+    }
     return s;
   };
   for (size_t i = 0; i < n; ++i) {
@@ -276,28 +284,34 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
                          std::to_string(r.crossing_sections.front()) + " and " +
                          std::to_string(r.crossing_sections.front() + 1) + "); the surface may self-intersect there");
 
-  // The loft takes the longest run of consecutive reconstructed planes.
-  size_t best_begin = 0, best_len = 0;
-  for (size_t i = 0; i < n;) {
-    if (r.sections[i].polygons.empty()) {
-      ++i;
-      continue;
-    }
-    size_t j = i;
-    while (j < n && !r.sections[j].polygons.empty()) ++j;
-    if (j - i > best_len) best_begin = i, best_len = j - i;
-    i = j;
-  }
-  if (best_len == 0)
+  // Every run of >= 2 consecutive reconstructed planes is lofted and certified on its own (a stretch): on real data
+  // planes leak here and there, and a leak must cost only the planes that leaked. A lone plane between two leaks
+  // cannot be lofted and is left out.
+  const std::vector<PlaneRun> runs = find_stretches(r.sections, 2);
+  if (std::all_of(r.sections.begin(), r.sections.end(), [](const Section& s) { return s.polygons.empty(); }))
     throw RunError("reconstruction: no plane could be reconstructed (" + std::to_string(n) +
                    " planes; first reason: " + r.sections.front().diagnostics.message + ")");
-  if (best_len < n)
-    r.warnings.push_back("loft uses planes " + std::to_string(best_begin) + ".." +
-                         std::to_string(best_begin + best_len - 1) + " of 0.." + std::to_string(n - 1) + " (" +
-                         std::to_string(r.leaked_planes.size()) + " planes leaked or failed)");
+  {
+    int covered = 0;
+    std::string list;
+    for (const PlaneRun& run : runs) {
+      covered += run.size();
+      list += (list.empty() ? "" : ", ") + std::to_string(run.first) + ".." + std::to_string(run.last);
+    }
+    if (covered < static_cast<int>(n))
+      r.warnings.push_back("loft uses planes " + (list.empty() ? std::string("(none)") : list) + " of 0.." +
+                           std::to_string(n - 1) + " (" + std::to_string(r.leaked_planes.size()) +
+                           " planes leaked or failed)");
+  }
 
-  if (o.loft != LoftMethod::none && best_len >= 2) {
-    const std::span<const Section> run(r.sections.data() + best_begin, best_len);
+  // Lofts and certifies one run; the result is the run's Stretch.
+  auto loft_run = [&](const PlaneRun& pr, bool refine) {
+    Stretch st;
+    st.first_plane = pr.first;
+    st.last_plane = pr.last;
+    st.s_begin = r.sections[pr.first].s;
+    st.s_end = r.sections[pr.last].s;
+    const std::span<const Section> run(r.sections.data() + pr.first, static_cast<size_t>(pr.size()));
     t0 = Clock::now();
     // The sections are our own data: a loft that rejects them is a failed run, reported, not bad user input.
     try {
@@ -305,24 +319,114 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
         TubeLoftOptions to = o.tube;
         to.certify = false;
         TubeLoftResult lr = loft_tube(run, to);
-        r.surface = std::move(lr.mesh);
-        r.loft_diagnostics = to_json(lr.diagnostics);
+        st.surface = std::move(lr.mesh);
+        st.loft_diagnostics = to_json(lr.diagnostics);
       } else {
         BranchingLoftOptions bo = o.branching;
         bo.certify = false;
-        BranchingLoftResult lr = loft_branching(run, bo);
-        r.surface = std::move(lr.mesh);
-        r.loft_diagnostics = to_json(lr.diagnostics);
+        if (refine) {
+          RefineSectionsOptions ro = o.refine;
+          ro.min_overlap_fraction = bo.min_overlap_fraction;
+          // Seeded like the grid's planes: from the main polygon of the section before it.
+          auto detect_between = [&](const Plane& plane, const Section& before) {
+            if (const SectionPolygon* mp = main_polygon(before)) previous_centroid = before.plane.to_3d(mp->centroid);
+            PlaneSlice slice;
+            return process(plane, slice);
+          };
+          RefineSectionsResult refined = refine_sections(run, detect_between, ro);
+          t0 = Clock::now();  // the inserted planes' slicing and detection are counted in those stages
+          // Certified inside: planes on which the loft folds are dropped again.
+          RefinedLoftResult rl = loft_refined_sections(refined, bo);
+          st.surface = std::move(rl.loft.mesh);
+          st.loft_diagnostics = to_json(rl.loft.diagnostics);
+          st.loft_diagnostics["refine"] = to_json(refined.diagnostics);
+          st.loft_diagnostics["refine"]["dropped_planes"] = rl.dropped_planes;
+          r.warnings.insert(r.warnings.end(), rl.warnings.begin(), rl.warnings.end());
+          st.certification = std::move(rl.certification);
+          r.times.certify += rl.certify_seconds;
+          t0 += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(rl.certify_seconds));
+        } else {
+          BranchingLoftResult lr = loft_branching(run, bo);
+          st.surface = std::move(lr.mesh);
+          st.loft_diagnostics = to_json(lr.diagnostics);
+        }
       }
     } catch (const Error& e) {
-      r.loft_error = std::string(loft_method_name(o.loft)) + " loft failed: " + e.what();
-      r.surface = TriMesh{};
+      st.loft_error = std::string(loft_method_name(o.loft)) + " loft failed: " + e.what();
+      st.surface = TriMesh{};
     }
-    r.times.loft = since(t0);
-    if (r.loft_error.empty()) {
+    r.times.loft += since(t0);
+    if (st.loft_error.empty() && !st.certification) {
       t0 = Clock::now();
-      r.certification = check_surface(r.surface);
-      r.times.certify = since(t0);
+      st.certification = check_surface(st.surface);
+      r.times.certify += since(t0);
+    }
+    return st;
+  };
+  if (o.loft != LoftMethod::none) {
+    // Refinement is an accuracy step: when the refined loft of a run fails certification (seen on Badin: a side
+    // branch ending on the run's last plane), the run's own sections are lofted instead, with a warning.
+    auto loft_checked = [&](const PlaneRun& pr) {
+      Stretch st = loft_run(pr, o.loft == LoftMethod::branching && o.refine_events);
+      if (!st.certified() && o.loft == LoftMethod::branching && o.refine_events) {
+        Stretch plain = loft_run(pr, false);
+        if (plain.certified()) {
+          r.warnings.push_back("stretch of planes " + std::to_string(pr.first) + ".." + std::to_string(pr.last) +
+                               ": the refined loft failed certification (" +
+                               (!st.loft_error.empty() ? st.loft_error
+                                : st.certification && !st.certification->problems.empty()
+                                    ? st.certification->problems.front()
+                                    : std::string("no certification")) +
+                               "); lofted without inserted planes");
+          plain.loft_diagnostics["refine_failed"] = true;
+          return plain;
+        }
+      }
+      return st;
+    };
+    for (const PlaneRun& pr : runs) {
+      Stretch st = loft_checked(pr);
+      // A loft that fails on one end section (seen on real data: a hole in the end cap, a side branch ending on
+      // it) is retried without that end plane, then without the first one; the first certified is kept and the
+      // planes given up are named. A stretch that still fails is reported as failed, with its first reason.
+      if (!st.certified() && pr.size() > 2) {
+        const std::string reason = !st.loft_error.empty() ? st.loft_error
+                                   : st.certification && !st.certification->problems.empty()
+                                       ? st.certification->problems.front()
+                                       : std::string("no certification");
+        for (const PlaneRun& shorter : {PlaneRun{pr.first, pr.last - 1}, PlaneRun{pr.first + 1, pr.last}}) {
+          Stretch retry = loft_checked(shorter);
+          if (!retry.certified()) continue;
+          r.warnings.push_back("stretch of planes " + std::to_string(pr.first) + ".." + std::to_string(pr.last) +
+                               " failed certification (" + reason + "); planes " + std::to_string(shorter.first) +
+                               ".." + std::to_string(shorter.last) + " certified and kept");
+          retry.untrimmed_first_plane = pr.first;
+          retry.untrimmed_last_plane = pr.last;
+          retry.untrimmed_problem = reason;
+          st = std::move(retry);
+          break;
+        }
+      }
+      r.stretches.push_back(std::move(st));
+      const Stretch& st_ref = r.stretches.back();
+      const PlaneRun kept{st_ref.first_plane, st_ref.last_plane};
+      if (r.longest_stretch < 0 ||
+          kept.size() > r.stretches[r.longest_stretch].last_plane - r.stretches[r.longest_stretch].first_plane + 1)
+        r.longest_stretch = static_cast<int>(r.stretches.size()) - 1;
+      if (!st_ref.certified())
+        r.warnings.push_back("stretch of planes " + std::to_string(pr.first) + ".." + std::to_string(pr.last) +
+                             " not certified: " +
+                             (!st_ref.loft_error.empty() ? st_ref.loft_error
+                              : st_ref.certification && !st_ref.certification->problems.empty()
+                                  ? st_ref.certification->problems.front()
+                                  : std::string("no certification")));
+    }
+    if (r.longest_stretch >= 0) {
+      const Stretch& best = r.stretches[r.longest_stretch];
+      r.surface = best.surface;
+      r.certification = best.certification;
+      r.loft_diagnostics = best.loft_diagnostics;
+      r.loft_error = best.loft_error;
     }
   }
   if (progress) progress(1.0);

@@ -128,6 +128,10 @@ ReconstructOptions reconstruct_options_from_json(const nlohmann::json& j, const 
                             {"GB", BoundaryMethod::gb}});
   f.number("window_radius_mm", o.window_radius, true);
   f.number("seed_search_radius_mm", o.seed_search_radius);
+  f.number("min_polygon_gap_mm", o.min_polygon_gap);
+  if (o.min_polygon_gap < 0)
+    throw InputError(where + ": /reconstruction/min_polygon_gap_mm: expected a number >= 0, found " +
+                     std::to_string(o.min_polygon_gap));
   f.choice<LoftMethod>("loft", o.loft,
                        {{"tube", LoftMethod::tube}, {"branching", LoftMethod::branching}, {"none", LoftMethod::none}});
   if (const auto* x = f.object("ground_truth")) {
@@ -171,6 +175,16 @@ ReconstructOptions reconstruct_options_from_json(const nlohmann::json& j, const 
   if (const auto* x = f.object("branching")) {
     Fields g(*x, where, f.path("branching"));
     g.number("min_overlap_fraction", o.branching.min_overlap_fraction, true);
+    g.number("simplify_tolerance_mm", o.branching.simplify_tolerance);
+    g.boolean("keep_detached", o.branching.keep_detached);
+    g.number("max_detached_fraction", o.branching.max_detached_fraction);
+  }
+  f.boolean("refine_events", o.refine_events);
+  if (const auto* x = f.object("refine")) {
+    Fields g(*x, where, f.path("refine"));
+    g.number("event_resolution_mm", o.refine.event_resolution, true);
+    g.integer("max_inserted_planes", o.refine.max_inserted_planes, 0);
+    g.number("max_wall_slope", o.refine.max_wall_slope);
   }
   if (const auto* x = f.object("semi_polar")) {
     Fields g(*x, where, f.path("semi_polar"));
@@ -193,6 +207,7 @@ ReconstructOptions reconstruct_options_from_json(const nlohmann::json& j, const 
 void set_reconstruct_option(ReconstructOptions& o, const std::string& key, const std::string& value) {
   nlohmann::json j = to_json(o);
   j[key] = value;
+  if (key == "refine_events" && (value == "true" || value == "false")) j[key] = value == "true";
   o = reconstruct_options_from_json(j, "command line --" + key);
 }
 
@@ -206,6 +221,7 @@ nlohmann::json to_json(const ReconstructOptions& o) {
       {"method", boundary_method_name(o.method)},
       {"window_radius_mm", o.window_radius},
       {"seed_search_radius_mm", o.seed_search_radius},
+      {"min_polygon_gap_mm", o.min_polygon_gap},
       {"loft", loft_method_name(o.loft)},
       {"ground_truth", o.ground_truth},
       {"gc",
@@ -230,7 +246,16 @@ nlohmann::json to_json(const ReconstructOptions& o) {
         {"window_segments", o.cf.window_segments}}},
       {"gb", {{"window_segments", o.gb.window_segments}}},
       {"tube", {{"samples", o.tube.samples}}},
-      {"branching", {{"min_overlap_fraction", o.branching.min_overlap_fraction}}},
+      {"branching",
+       {{"min_overlap_fraction", o.branching.min_overlap_fraction},
+        {"simplify_tolerance_mm", o.branching.simplify_tolerance},
+        {"keep_detached", o.branching.keep_detached},
+        {"max_detached_fraction", o.branching.max_detached_fraction}}},
+      {"refine_events", o.refine_events},
+      {"refine",
+       {{"event_resolution_mm", o.refine.event_resolution},
+        {"max_inserted_planes", o.refine.max_inserted_planes},
+        {"max_wall_slope", o.refine.max_wall_slope}}},
       {"semi_polar",
        {{"bend_radius_mm", o.semi_polar.bend_radius},
         {"pharynx_direction", v3(o.semi_polar.pharynx_direction)},

@@ -71,4 +71,11 @@ bool contains(const Ring2& r, const Point2& p) {
   return in;
 }
 
+bool contains(const PolygonWithHoles2& polygon, const Point2& p) {
+  if (!contains(polygon.outer, p)) return false;
+  for (const Ring2& h : polygon.holes)
+    if (contains(h, p)) return false;
+  return true;
+}
+
 }  // namespace vtrecon

@@ -4,6 +4,13 @@
 #include <CGAL/Mesh_criteria_3.h>
 #include <CGAL/Mesh_triangulation_3.h>
 #include <CGAL/Polyhedral_mesh_domain_with_features_3.h>
+#include <CGAL/Labeled_mesh_domain_3.h>
+#include <CGAL/Mesh_domain_with_polyline_features_3.h>
+#include <CGAL/Side_of_triangle_mesh.h>
+#include <CGAL/Polygon_mesh_processing/bbox.h>
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
 #include <CGAL/Random.h>
 #include <CGAL/exceptions.h>
 #include <CGAL/Surface_mesh.h>
@@ -27,17 +34,21 @@
 #include <vtrecon/mesh/labels.hpp>
 #include <vtrecon/mesh/mesh_volume.hpp>
 
+#include "point_in_surface.hpp"
+
 namespace vtrecon {
 namespace {
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = K::Point_3;
 using SurfaceMesh = CGAL::Surface_mesh<Point>;
-using Domain = CGAL::Polyhedral_mesh_domain_with_features_3<K, SurfaceMesh>;
+using PolyDomain = CGAL::Polyhedral_mesh_domain_with_features_3<K, SurfaceMesh>;
+using ImplicitDomain = CGAL::Mesh_domain_with_polyline_features_3<CGAL::Labeled_mesh_domain_3<K>>;
 // Sequential on purpose: the parallel refinement's result depends on thread scheduling.
-using Tr = CGAL::Mesh_triangulation_3<Domain, CGAL::Default, CGAL::Sequential_tag>::type;
-using C3t3 = CGAL::Mesh_complex_3_in_triangulation_3<Tr, Domain::Corner_index, Domain::Curve_index>;
-using Criteria = CGAL::Mesh_criteria_3<Tr>;
+template <class D>
+using TrOf = typename CGAL::Mesh_triangulation_3<D, CGAL::Default, CGAL::Sequential_tag>::type;
+template <class D>
+using C3t3Of = CGAL::Mesh_complex_3_in_triangulation_3<TrOf<D>, typename D::Corner_index, typename D::Curve_index>;
 using Polyline = std::vector<Point>;
 using FeatureCurve = std::pair<Polyline, std::vector<int>>;  // polyline and its incident surface patches
 
@@ -81,6 +92,8 @@ void validate(const VolumeMeshOptions& o) {
           o.lloyd_max_iterations);
   require(std::isfinite(o.sliver_bound_deg) && o.sliver_bound_deg > 0 && o.sliver_bound_deg < 60,
           "sliver_bound_deg", "in (0, 60)", o.sliver_bound_deg);
+  require(std::isfinite(o.perturb_bound_deg) && o.perturb_bound_deg > 0 && o.perturb_bound_deg < 60,
+          "perturb_bound_deg", "in (0, 60)", o.perturb_bound_deg);
 }
 
 // Protects Mesh_3 (and the caller's memory) from options that would ask for an absurd number of elements.
@@ -112,8 +125,11 @@ struct EdgeFaces {
 // Feature curves: chains of input edges between faces of different labels (plus sharp edges on request), split
 // where the chain branches or the pair of incident patches changes, so polylines meet only at their endpoints.
 std::vector<FeatureCurve> feature_curves(const TriMesh& s, const std::vector<int>& patch,
-                                         double label_border_angle_deg, double feature_angle_deg,
-                                         int& feature_edges) {
+                                         const VolumeMeshOptions& o, int& feature_edges) {
+  const double label_border_angle_deg = o.label_border_angle_deg, feature_angle_deg = o.feature_angle_deg;
+  auto rim = [&](int f) {
+    return !s.has_labels() || s.labels[f] == surface_label::inlet || s.labels[f] == surface_label::outlet;
+  };
   std::map<std::pair<int, int>, EdgeFaces> edges;
   for (int f = 0; f < s.num_faces(); ++f)
     for (int k = 0; k < 3; ++k) {
@@ -136,7 +152,8 @@ std::vector<FeatureCurve> feature_curves(const TriMesh& s, const std::vector<int
     if (e.f1 < 0) continue;
     int p0 = patch[e.f0], p1 = patch[e.f1];
     const double cos_bend = normal(e.f0).dot(normal(e.f1));
-    bool feature = p0 != p1 && (label_border_angle_deg <= 0 || cos_bend < cos_border);
+    bool feature = p0 != p1 && (o.protect_all_label_borders || rim(e.f0) || rim(e.f1)) &&
+                   (label_border_angle_deg <= 0 || cos_bend < cos_border);
     if (!feature && feature_angle_deg > 0) feature = cos_bend < cos_limit;
     if (feature) fe.push_back({key.first, key.second, {std::min(p0, p1), std::max(p0, p1)}});
   }
@@ -183,11 +200,16 @@ std::vector<FeatureCurve> feature_curves(const TriMesh& s, const std::vector<int
   return curves;
 }
 
-void mesh_with_cgal(const SurfaceMesh& sm, std::vector<FeatureCurve>& curves, const VolumeMeshOptions& options,
-                    std::size_t max_vertices, const std::string& name, VolumeMeshDiagnostics& diag,
-                    const std::function<void(double)>& report, C3t3& c3t3);
-void extract(const C3t3& c3t3, const VolumeMeshDiagnostics& diag, const std::string& name, TetMesh& out);
+// Surface label of the boundary facet of a c3t3 (the patch it lies on, or the nearest input face's label).
+using LabelOfFacet = std::function<int(int patch, const Eigen::Vector3d& centroid)>;
 
+template <class D>
+void refine_and_optimise(const D& domain, const VolumeMeshOptions& options, std::size_t max_vertices,
+                         const std::string& name, VolumeMeshDiagnostics& diag,
+                         const std::function<void(double)>& report, C3t3Of<D>& c3t3);
+template <class C3t3, class PatchIndex>
+void extract(const C3t3& c3t3, PatchIndex patch_index, const LabelOfFacet& label_of, const std::string& name,
+             TetMesh& out);
 }  // namespace
 
 VolumeMeshResult mesh_volume(const TriMesh& surface, const VolumeMeshOptions& options,
@@ -251,20 +273,84 @@ VolumeMeshResult mesh_volume(const TriMesh& surface, const VolumeMeshOptions& op
                        " cannot be added to a 2-manifold halfedge mesh, expected a closed 2-manifold surface");
     put(pid, fh, face_patch[f]);
   }
-  auto curves = feature_curves(surface, face_patch, options.label_border_angle_deg, options.feature_angle_deg,
-                               diag.feature_edges);
+  auto curves = feature_curves(surface, face_patch, options, diag.feature_edges);
   diag.feature_curves = static_cast<int>(curves.size());
   report(0.05);
 
-  C3t3 c3t3;
-  try {
-    mesh_with_cgal(sm, curves, options, max_vertices, name, diag, report, c3t3);
-  } catch (const CGAL::Failure_exception& e) {
-    throw RunError("mesh_volume: CGAL Mesh_3 failed on surface '" + name + "' (" + e.message() +
-                   "); try a larger edge_size_mm / facet_size_mm, a larger label_border_angle_deg, or remesh the "
-                   "surface (very short input edges on protected label borders are the usual cause)");
+  const std::string cgal_hint =
+      "); try a larger edge_size_mm / facet_size_mm or a larger label_border_angle_deg, or remesh the surface";
+  // Every random choice (initial points, perturbation directions) is drawn from generators seeded here.
+  CGAL::get_default_random() = CGAL::Random(options.seed);
+  CGAL::Random domain_rng(options.seed);
+  if (options.domain == VolumeDomain::polyhedral) {
+    PolyDomain domain(sm, &domain_rng);
+    if (!curves.empty())
+      domain.add_features_and_incidences(curves.begin(), curves.end(),
+                                         CGAL::First_of_pair_property_map<FeatureCurve>(),
+                                         CGAL::Second_of_pair_property_map<FeatureCurve>());
+    C3t3Of<PolyDomain> c3t3;
+    try {
+      refine_and_optimise(domain, options, max_vertices, name, diag, report, c3t3);
+    } catch (const CGAL::Failure_exception& e) {
+      throw RunError("mesh_volume: CGAL Mesh_3 (polyhedral domain) failed on surface '" + name + "' (" +
+                     e.message() + cgal_hint + ", or use the implicit domain");
+    }
+    const LabelOfFacet label_of = [&](int patch, const Eigen::Vector3d&) {
+      return patch >= 1 && patch <= static_cast<int>(diag.labels.size()) ? diag.labels[patch - 1]
+                                                                          : surface_label::unknown;
+    };
+    extract(c3t3, [](int patch) { return patch; }, label_of, name, result.mesh);
+  } else {
+    // The domain is the inside of the surface, asked point by point (ray parity on an AABB tree); Mesh_3 finds
+    // the boundary by bisection between inside and outside points. Unlike the polyhedral domain it never
+    // intersects segments with input triangles, so slivers, near-duplicate vertices and knife-edge folds of a
+    // lofted surface cannot stall or break it: what it cannot resolve at the requested accuracy it leaves out.
+    const CGAL::Bbox_3 box = CGAL::Polygon_mesh_processing::bbox(sm);
+    // Rays along the surface's thinnest extent (left-right for a vocal tract) cross it the fewest times.
+    int thin = 0;
+    for (int k = 1; k < 3; ++k)
+      if (box.max(k) - box.min(k) < box.max(thin) - box.min(thin)) thin = k;
+    std::vector<std::array<Point, 3>> triangles;
+    triangles.reserve(static_cast<size_t>(surface.num_faces()));
+    for (auto f : sm.faces()) {
+      auto h = sm.halfedge(f);
+      triangles.push_back({sm.point(sm.source(h)), sm.point(sm.target(h)), sm.point(sm.target(sm.next(h)))});
+    }
+    const CGAL::Side_of_triangle_mesh<SurfaceMesh, K> cgal_inside(sm);
+    const detail::PointInSurface<K> inside(triangles, thin, [&cgal_inside](const Point& q) {
+      return cgal_inside(q) != CGAL::ON_UNBOUNDED_SIDE;
+    });
+    const std::function<double(const Point&)> level = [&inside](const Point& q) { return inside(q) ? -1.0 : 1.0; };
+    const Point centre((box.xmin() + box.xmax()) / 2, (box.ymin() + box.ymax()) / 2, (box.zmin() + box.zmax()) / 2);
+    const double diagonal = std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
+                                      CGAL::square(box.zmax() - box.zmin()));
+    const double radius = 0.5 * diagonal + std::max(options.facet_size_mm, 1e-3 * diagonal);
+    // The bisection stops at relative_error * (bounding sphere diameter): 1e-7 of ~200 mm is 0.02 um, far below
+    // facet_distance_mm, so boundary vertices lie on the input surface.
+    ImplicitDomain domain = ImplicitDomain::create_implicit_mesh_domain(
+        level, K::Sphere_3(centre, radius * radius), CGAL::parameters::relative_error_bound = 1e-7,
+        CGAL::parameters::p_rng = &domain_rng);
+    std::vector<Polyline> polylines;
+    for (const FeatureCurve& c : curves) polylines.push_back(c.first);
+    if (!polylines.empty()) domain.add_features(polylines.begin(), polylines.end());
+    C3t3Of<ImplicitDomain> c3t3;
+    try {
+      refine_and_optimise(domain, options, max_vertices, name, diag, report, c3t3);
+    } catch (const CGAL::Failure_exception& e) {
+      throw RunError("mesh_volume: CGAL Mesh_3 (implicit domain) failed on surface '" + name + "' (" +
+                     e.message() + cgal_hint);
+    }
+    // Boundary facets take the label of the nearest input face to their centroid.
+    using Primitive = CGAL::AABB_face_graph_triangle_primitive<SurfaceMesh>;
+    CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>> tree(faces(sm).first, faces(sm).second, sm);
+    tree.accelerate_distance_queries();
+    const LabelOfFacet label_of = [&](int, const Eigen::Vector3d& c) {
+      if (!surface.has_labels()) return surface_label::unknown;
+      const auto hit = tree.closest_point_and_primitive(Point(c.x(), c.y(), c.z()));
+      return static_cast<int>(surface.labels[static_cast<Eigen::Index>(hit.second.idx())]);
+    };
+    extract(c3t3, [](const auto&) { return 0; }, label_of, name, result.mesh);
   }
-  extract(c3t3, diag, name, result.mesh);
   result.mesh.name = surface.name;
   report(1.0);
   return result;
@@ -274,6 +360,7 @@ namespace {
 
 // Where a runaway refinement piles its vertices up, and on what (corners/curves: feature protection; surface:
 // facet refinement), so the error names the defect of the input surface.
+template <class C3t3>
 std::string describe_runaway(const C3t3& c3t3) {
   std::array<long, 4> by_dimension{0, 0, 0, 0};
   std::map<std::array<int, 3>, int> cells;  // 2 mm grid cells
@@ -296,25 +383,19 @@ std::string describe_runaway(const C3t3& c3t3) {
   return m.str();
 }
 
-void mesh_with_cgal(const SurfaceMesh& sm, std::vector<FeatureCurve>& curves, const VolumeMeshOptions& options,
-                    std::size_t max_vertices, const std::string& name, VolumeMeshDiagnostics& diag,
-                    const std::function<void(double)>& report, C3t3& c3t3) {
+template <class D>
+void refine_and_optimise(const D& domain, const VolumeMeshOptions& options, std::size_t max_vertices,
+                         const std::string& name, VolumeMeshDiagnostics& diag,
+                         const std::function<void(double)>& report, C3t3Of<D>& c3t3) {
   using clock = std::chrono::steady_clock;
-  // Every random choice (initial points, perturbation directions) is drawn from generators seeded here.
-  CGAL::get_default_random() = CGAL::Random(options.seed);
-  CGAL::Random domain_rng(options.seed);
-  Domain domain(sm, &domain_rng);
-  if (!curves.empty())
-    domain.add_features_and_incidences(curves.begin(), curves.end(), CGAL::First_of_pair_property_map<FeatureCurve>(),
-                                       CGAL::Second_of_pair_property_map<FeatureCurve>());
-
+  using Criteria = CGAL::Mesh_criteria_3<TrOf<D>>;
   namespace p = CGAL::parameters;
   Criteria criteria(p::edge_size = options.edge_size_mm, p::facet_angle = options.facet_angle_deg,
                     p::facet_size = options.facet_size_mm, p::facet_distance = options.facet_distance_mm,
                     p::cell_radius_edge_ratio = options.cell_radius_edge_ratio, p::cell_size = options.cell_size_mm);
   auto t0 = clock::now();
   CGAL::Mesh_error_code error = CGAL::CGAL_MESH_3_NO_ERROR;
-  c3t3 = CGAL::make_mesh_3<C3t3>(
+  c3t3 = CGAL::make_mesh_3<C3t3Of<D>>(
       domain, criteria, p::features(domain), p::no_perturb(), p::no_exude(), p::no_odt(), p::no_lloyd(),
       p::manifold(),
       p::mesh_3_options(p::maximal_number_of_vertices = max_vertices, p::pointer_to_error_code = &error));
@@ -338,7 +419,7 @@ void mesh_with_cgal(const SurfaceMesh& sm, std::vector<FeatureCurve>& curves, co
   report(0.75);
   if (options.perturb)
     diag.perturb_result = code_name(
-        CGAL::perturb_mesh_3(c3t3, domain, p::time_limit = 0, p::sliver_bound = options.sliver_bound_deg));
+        CGAL::perturb_mesh_3(c3t3, domain, p::time_limit = 0, p::sliver_bound = options.perturb_bound_deg));
   report(0.9);
   if (options.exude)
     diag.exude_result =
@@ -346,11 +427,14 @@ void mesh_with_cgal(const SurfaceMesh& sm, std::vector<FeatureCurve>& curves, co
   diag.seconds_optimise = std::chrono::duration<double>(clock::now() - t1).count();
 }
 
-void extract(const C3t3& c3t3, const VolumeMeshDiagnostics& diag, const std::string& name, TetMesh& out) {
+template <class C3t3, class PatchIndex>
+void extract(const C3t3& c3t3, PatchIndex patch_index, const LabelOfFacet& label_of, const std::string& name,
+             TetMesh& out) {
+  using Tr = typename C3t3::Triangulation;
   // Only vertices of tetrahedra inside the domain are kept, renumbered in cell order (deterministic).
-  std::unordered_map<Tr::Vertex_handle, int> index;
+  std::unordered_map<typename Tr::Vertex_handle, int> index;
   std::vector<Eigen::Vector3d> nodes;
-  auto node = [&](Tr::Vertex_handle v) {
+  auto node = [&](typename Tr::Vertex_handle v) {
     auto [it, inserted] = index.try_emplace(v, static_cast<int>(nodes.size()));
     if (inserted) {
       const auto& q = v->point().point();
@@ -373,7 +457,7 @@ void extract(const C3t3& c3t3, const VolumeMeshDiagnostics& diag, const std::str
   std::vector<std::array<int, 3>> tris;
   std::vector<int> tri_label;
   for (auto f = c3t3.facets_in_complex_begin(); f != c3t3.facets_in_complex_end(); ++f) {
-    Tr::Facet facet = *f;
+    typename Tr::Facet facet = *f;
     if (!c3t3.is_in_complex(facet.first)) facet = c3t3.triangulation().mirror_facet(facet);
     if (!c3t3.is_in_complex(facet.first)) continue;  // a facet between two outside cells bounds no tetrahedron
     const auto cell = facet.first;
@@ -385,10 +469,7 @@ void extract(const C3t3& c3t3, const VolumeMeshDiagnostics& diag, const std::str
     const Eigen::Vector3d &a = nodes[t[0]], &b = nodes[t[1]], &cc = nodes[t[2]];
     if ((b - a).cross(cc - a).dot(nodes[opposite] - a) > 0) std::swap(t[1], t[2]);  // normal away from the cell
     tris.push_back(t);
-    const int patch_index = static_cast<int>(c3t3.surface_patch_index(*f));
-    tri_label.push_back(patch_index >= 1 && patch_index <= static_cast<int>(diag.labels.size())
-                            ? diag.labels[patch_index - 1]
-                            : surface_label::unknown);
+    tri_label.push_back(label_of(static_cast<int>(patch_index(c3t3.surface_patch_index(*f))), (a + b + cc) / 3.0));
   }
   out.V.resize(static_cast<Eigen::Index>(nodes.size()), 3);
   for (size_t v = 0; v < nodes.size(); ++v) out.V.row(static_cast<Eigen::Index>(v)) = nodes[v];
@@ -417,6 +498,8 @@ nlohmann::json to_json(const VolumeMeshOptions& o) {
           {"cell_size_mm", o.cell_size_mm},
           {"label_border_angle_deg", o.label_border_angle_deg},
           {"feature_angle_deg", o.feature_angle_deg},
+          {"protect_all_label_borders", o.protect_all_label_borders},
+          {"domain", o.domain == VolumeDomain::implicit ? "implicit" : "polyhedral"},
           {"odt", o.odt},
           {"odt_max_iterations", o.odt_max_iterations},
           {"lloyd", o.lloyd},
@@ -424,6 +507,7 @@ nlohmann::json to_json(const VolumeMeshOptions& o) {
           {"perturb", o.perturb},
           {"exude", o.exude},
           {"sliver_bound_deg", o.sliver_bound_deg},
+          {"perturb_bound_deg", o.perturb_bound_deg},
           {"seed", o.seed},
           {"check_input", o.check_input}};
 }

@@ -2,6 +2,7 @@ vtrecon_add_test(test_cavity
   SOURCES
     test_loft.cpp
     test_loft_phantom.cpp
+    test_loft_refine.cpp
   LIBS vtrecon_cavity vtrecon_biomech)
 
 vtrecon_add_test(test_boundary
@@ -23,3 +24,9 @@ vtrecon_add_test(test_boundary_phantom
   SOURCES
     test_boundary_phantom.cpp
   LIBS vtrecon_biomech vtrecon_cavity)
+
+# Frame-parallel sequences (TBB): identical results on 1 and 2 threads.
+vtrecon_add_test(test_reconstruct_sequence
+  SOURCES
+    test_reconstruct_sequence.cpp
+  LIBS vtrecon_cavity vtrecon_biomech)

@@ -358,6 +358,80 @@ TEST(LoftBranching, HoleThatOpensAndPolygonAppearing) {
   EXPECT_NEAR(volume(r.mesh), exact, 0.005 * exact);
 }
 
+TEST(LoftBranching, PocketJoiningNeitherEndIsLeftOut) {
+  // A tract r = 6 from z = 0 to 10 and, 15 mm beside it, a small pocket in the planes z = 4 and 6 only (an
+  // enclosed slit between two articulators, say): it never reaches the glottis or the lips.
+  std::vector<Section> s;
+  for (int i = 0; i <= 5; ++i) {
+    const double z = 2.0 * i;
+    std::vector<SectionPolygon> p{poly(circle(0, 0, 6, 160))};
+    if (z == 4 || z == 6) p.push_back(poly(circle(15, 0, 1.5, 40)));
+    s.push_back(section_at(z, std::move(p)));
+  }
+  const BranchingLoftResult r = loft_branching(s);
+  expect_certified(r.mesh);
+  EXPECT_EQ(r.diagnostics.detached_polygons, 2);
+  EXPECT_EQ(r.diagnostics.branch_starts, 0);
+  EXPECT_EQ(r.check.components, 1);
+  const double cylinder = kPi * 36 * 10;
+  EXPECT_NEAR(volume(r.mesh), cylinder, 0.005 * cylinder);
+  BranchingLoftOptions keep;
+  keep.keep_detached = true;
+  const BranchingLoftResult k = loft_branching(s, keep);
+  expect_certified(k.mesh);
+  EXPECT_EQ(k.diagnostics.detached_polygons, 0);
+  EXPECT_EQ(k.check.components, 2);
+  EXPECT_NEAR(volume(k.mesh) - volume(r.mesh), kPi * 2.25 * 2, 0.02 * kPi * 2.25 * 2);
+  // A pocket of 10 % of the tract's volume is more likely a connection the correspondence missed: kept, and the
+  // event says so.
+  for (int i = 2; i <= 3; ++i) s[i].polygons.back() = poly(circle(15, 0, 4, 80));
+  for (Section& sec : s) update_measures(sec);
+  const BranchingLoftResult big = loft_branching(s);
+  expect_certified(big.mesh);
+  EXPECT_EQ(big.diagnostics.detached_polygons, 0);
+  EXPECT_EQ(big.check.components, 2);
+  bool said = false;
+  for (const std::string& e : big.diagnostics.events) said = said || e.find("kept as a separate component") != std::string::npos;
+  EXPECT_TRUE(said);
+}
+
+TEST(LoftBranching, SimplificationDropsOnlyVerticesWithinTheTolerance) {
+  // Contours sampled every 0.016 mm (2000 vertices on r = 5): within 0.005 mm of the chords most vertices go.
+  const std::vector<Section> s = cylinder_sections(5.0, 10.0, 3, 2000);
+  BranchingLoftOptions none;
+  none.simplify_tolerance = 0;
+  const BranchingLoftResult full = loft_branching(s, none);
+  const BranchingLoftResult r = loft_branching(s);
+  expect_certified(r.mesh);
+  EXPECT_EQ(full.mesh.num_vertices(), 3 * 2000);
+  EXPECT_LT(r.mesh.num_vertices(), 3 * 2000 / 10);
+  // Every chord stays within 0.005 mm of the circle: the area lost is below perimeter * 0.005.
+  const double v_full = volume(full.mesh), v = volume(r.mesh);
+  EXPECT_LT(v, v_full);
+  EXPECT_LT(v_full - v, 2 * kPi * 5 * 0.005 * 10);
+  for (int i = 0; i < r.mesh.num_vertices(); ++i)
+    EXPECT_NEAR(std::hypot(r.mesh.V(i, 0), r.mesh.V(i, 1)), 5.0, 1e-9);
+  BranchingLoftOptions bad;
+  bad.simplify_tolerance = -1;
+  EXPECT_THROW(loft_branching(s, bad), InputError);
+}
+
+TEST(LoftBranching, MicroSpikesAreRemoved) {
+  // A 10 mm square whose bottom edge carries a spike 0.02 mm long that turns back by 166 degrees (a bridge end
+  // snapped past its wall corner): its tip lies 0.02 mm off the chord, beyond the 0.005 mm tolerance, but the
+  // spike rule drops it, and the vertex left on the straight edge goes by the tolerance.
+  const Ring2 notched{{0, 0}, {4, 0}, {4.04, 0.01}, {4.02, 0}, {10, 0}, {10, 10}, {0, 10}};
+  std::vector<Section> s;
+  for (double z : {0.0, 2.0}) s.push_back(section_at(z, {poly(notched)}));
+  const BranchingLoftResult r = loft_branching(s);
+  expect_certified(r.mesh);
+  EXPECT_EQ(r.mesh.num_vertices(), 2 * 4);
+  EXPECT_NEAR(volume(r.mesh), 200.0, 1e-9);
+  BranchingLoftOptions none;
+  none.simplify_tolerance = 0;
+  EXPECT_EQ(loft_branching(s, none).mesh.num_vertices(), 2 * 7);
+}
+
 TEST(Certify, OpenSurfaceIsRefusedWithTheReport) {
   TubeLoftResult r = loft_tube(cylinder_sections(5, 10, 3, 64), tube_opts(32));
   TriMesh open = r.mesh;

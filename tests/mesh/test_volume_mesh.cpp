@@ -61,13 +61,14 @@ TEST_F(CylinderVolume, BoundaryLabelsCarriedWithAreas) {
   EXPECT_NEAR(area.at(surface_label::inlet), M_PI * r * r, 0.01 * M_PI * r * r);
   EXPECT_NEAR(area.at(surface_label::outlet), M_PI * r * r, 0.01 * M_PI * r * r);
   EXPECT_NEAR(area.at(surface_label::wall(0)), 2 * M_PI * r * L, 0.01 * 2 * M_PI * r * L);
-  // Protected rims: every cap triangle lies exactly in its cap plane (no triangle straddles the sharp rim).
+  // Protected rims: every cap triangle lies in its cap plane (no triangle straddles the sharp rim), to within the
+  // implicit domain's bisection bound (1e-7 of the bounding sphere's diameter: ~3e-6 mm here).
   const TetMesh& m = result_->mesh;
   for (int f = 0; f < m.num_boundary_faces(); ++f) {
     const int label = m.boundary_labels[f];
     if (label == surface_label::wall(0)) continue;
     const double z = label == surface_label::inlet ? 0.0 : L;
-    for (int k = 0; k < 3; ++k) ASSERT_NEAR(m.V(m.B(f, k), 2), z, 1e-6) << "boundary triangle " << f;
+    for (int k = 0; k < 3; ++k) ASSERT_NEAR(m.V(m.B(f, k), 2), z, 1e-5) << "boundary triangle " << f;
   }
   EXPECT_EQ(result_->diagnostics.feature_curves, 2);  // the two cap rims, each a closed polyline
 }
@@ -135,7 +136,24 @@ TEST(MeshVolume, SmoothLabelBorderCarriedButNotProtected) {
   EXPECT_NEAR(q.boundary_area_per_label.at(surface_label::wall(1)), half_wall, 0.05 * half_wall);
   // Asking for every label border protects the seam too: a third, closed curve.
   o.label_border_angle_deg = 0;
+  o.protect_all_label_borders = true;
   EXPECT_EQ(mesh_volume(s, o).diagnostics.feature_curves, 3);
+}
+
+// The polyhedral domain (the input triangles themselves, one patch per label) stays available and agrees.
+TEST(MeshVolume, PolyhedralDomainMeshesTheSameCylinder) {
+  VolumeMeshOptions o;
+  o.facet_size_mm = o.cell_size_mm = 2.0;
+  o.domain = VolumeDomain::polyhedral;
+  const TetQuality q = tet_quality(mesh_volume(labelled_cylinder(5, 20, 64, 10), o).mesh);
+  o.domain = VolumeDomain::implicit;
+  const TetQuality qi = tet_quality(mesh_volume(labelled_cylinder(5, 20, 64, 10), o).mesh);
+  const double exact = M_PI * 25 * 20;
+  EXPECT_NEAR(q.volume_mm3, exact, 0.01 * exact);
+  EXPECT_NEAR(q.volume_mm3, qi.volume_mm3, 0.003 * exact);
+  EXPECT_EQ(q.inverted, 0);
+  EXPECT_EQ(q.boundary_faces_per_label.size(), 3u);
+  EXPECT_EQ(qi.boundary_faces_per_label.size(), 3u);
 }
 
 TEST(MeshVolume, OpenSurfaceIsRefusedWithTheCheckReport) {

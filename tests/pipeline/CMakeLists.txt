@@ -9,3 +9,9 @@ vtrecon_add_test(test_quality_regression
   SOURCES
     test_quality_regression.cpp
   LIBS vtrecon_cavity vtrecon_biomech)
+
+# Issue 5 on real data: the ArtiSynth Badin meshes (skips without ../shared).
+vtrecon_add_test(test_badin
+  SOURCES
+    test_badin.cpp
+  LIBS vtrecon_cavity)

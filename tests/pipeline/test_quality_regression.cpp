@@ -6,12 +6,14 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "test_paths.hpp"
 #include <vtrecon/biomech/make_phantom.hpp>
 #include <vtrecon/cavity/compare_surfaces.hpp>
 #include <vtrecon/cavity/reconstruct_frame.hpp>
+#include <vtrecon/cavity/remesh_surface.hpp>
 #include <vtrecon/mesh/mesh_volume.hpp>
 #include <vtrecon/mesh/tet_quality.hpp>
 
@@ -66,6 +68,16 @@ nlohmann::json surface_metrics(const PhantomResult& ph, LoftMethod loft, double 
           {"abs_volume_error", std::abs(cmp.volume_error)}};
 }
 
+// Element count (both directions: a band), inversions, shape, and volume against a reference volume.
+nlohmann::json volume_metrics(const TetQuality& q, double reference_volume_mm3) {
+  return {{"tets", double(q.tets)},
+          {"tets_low", double(q.tets)},
+          {"inverted", double(q.inverted)},
+          {"min_dihedral_deg", q.min_dihedral_min_deg},
+          {"max_radius_edge", q.radius_edge_max},
+          {"abs_volume_error", std::abs(q.volume_mm3 / reference_volume_mm3 - 1.0)}};
+}
+
 void check(const std::string& config, const nlohmann::json& got) {
   if (print_mode()) std::printf("[baseline] \"%s\": %s\n", config.c_str(), got.dump().c_str());
   const nlohmann::json base = baseline();
@@ -87,11 +99,59 @@ TEST(QualityRegression, VolumeMeshOfTheDefaultPhantomCavity) {
   const VolumeMeshResult vm = mesh_volume(ph.cavity);
   const TetQuality q = tet_quality(vm.mesh);
   const double truth = ph.cavity_volume_mesh_mm3;
-  check("volume_ground_truth_cavity",
-        {{"tets", double(q.tets)},
-         {"tets_low", double(q.tets)},
-         {"inverted", double(q.inverted)},
-         {"min_dihedral_deg", q.min_dihedral_min_deg},
-         {"max_radius_edge", q.radius_edge_max},
-         {"abs_volume_error", std::abs(q.volume_mm3 / truth - 1.0)}});
+  check("volume_ground_truth_cavity", volume_metrics(q, truth));
+}
+
+// The reconstructed surface, not the smooth truth: bridge strips, knife-edge fins where a side branch merges, caps
+// of blind ends. Mesh_3 stalled on it with the polyhedral domain; the bounds are asserted directly too.
+TEST(QualityRegression, VolumeMeshOfTheReconstructedDefaultPhantom) {
+  const PhantomResult ph = make_phantom(phantom(true));
+  ReconstructOptions o;
+  o.loft = LoftMethod::branching;
+  o.spacing = 2.0;
+  EmbreeScene bvh = build_scene_bvh(ph.scene);
+  const FrameResult r = reconstruct_frame(ph.scene, bvh, o);
+  ASSERT_TRUE(r.certification && r.certification->certified()) << r.loft_error;
+  const VolumeMeshResult vm = mesh_volume(r.surface);
+  const TetQuality q = tet_quality(vm.mesh);
+  const double surface_volume = r.certification->check.volume;
+  std::printf("[figures] reconstructed phantom volume mesh: %d tets, min dihedral %.2f deg, max radius-edge %.3f, "
+              "volume %.1f mm^3 vs surface %.1f mm^3, %.1f s refine + %.1f s optimise\n",
+              q.tets, q.min_dihedral_min_deg, q.radius_edge_max, q.volume_mm3, surface_volume,
+              vm.diagnostics.seconds_refine, vm.diagnostics.seconds_optimise);
+  EXPECT_EQ(q.inverted, 0);
+  EXPECT_GE(q.min_dihedral_min_deg, 10.0);
+  EXPECT_LE(std::abs(q.volume_mm3 / surface_volume - 1.0), 0.01);
+  // Every label of the surface reaches the boundary of the volume mesh (inlet, outlet, bridges, caps, walls).
+  std::set<int> in(r.surface.labels.data(), r.surface.labels.data() + r.surface.labels.size());
+  std::set<int> out(vm.mesh.boundary_labels.data(), vm.mesh.boundary_labels.data() + vm.mesh.boundary_labels.size());
+  EXPECT_EQ(in, out);
+  check("volume_reconstructed_branching_2mm", volume_metrics(q, surface_volume));
+}
+
+// Isotropic remeshing of the reconstructed surface: relaxation used to push vertices through the nearly touching
+// sheets of the branching loft's fins (11 self-intersecting pairs at 1 mm); the retry keeps the input there.
+TEST(QualityRegression, RemeshedReconstructionIsCertifiedAndAsAccurate) {
+  const PhantomResult ph = make_phantom(phantom(true));
+  ReconstructOptions o;
+  o.loft = LoftMethod::branching;
+  o.spacing = 2.0;
+  EmbreeScene bvh = build_scene_bvh(ph.scene);
+  const FrameResult r = reconstruct_frame(ph.scene, bvh, o);
+  ASSERT_TRUE(r.certification && r.certification->certified()) << r.loft_error;
+  const RemeshResult m = remesh_surface(r.surface, {.target_edge_mm = 1.0});  // certified or throws
+  EXPECT_TRUE(m.check.certified());
+  EXPECT_EQ(m.check.self_intersections, 0);
+  // Most of the surface is remeshed: only the neighbourhoods of the crossings keep their lofted triangles.
+  EXPECT_LT(m.diagnostics.kept_faces, r.surface.num_faces() / 20);
+  std::set<int> before(r.surface.labels.data(), r.surface.labels.data() + r.surface.labels.size());
+  std::set<int> after(m.mesh.labels.data(), m.mesh.labels.data() + m.mesh.labels.size());
+  EXPECT_EQ(before, after);
+  const SurfaceComparison c = compare_surfaces(m.mesh, ph.cavity);
+  std::printf("[figures] remeshed at 1 mm: %d faces (%d kept as lofted, %d retries), mean %.4f p95 %.4f max %.4f mm, "
+              "volume %.3f%%\n", m.mesh.num_faces(), m.diagnostics.kept_faces, m.diagnostics.retries, c.mean, c.p95,
+              c.max, 100 * c.volume_error);
+  EXPECT_LE(c.mean, 0.05);
+  EXPECT_LE(c.p95, 0.15);
+  EXPECT_LE(std::abs(c.volume_error), 0.006);
 }

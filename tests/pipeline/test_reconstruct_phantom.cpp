@@ -119,18 +119,54 @@ TEST(ReconstructPhantom, TubeLoftOfTheMainTractMatchesTheTruth) {
   EXPECT_LE(std::abs(c.volume_error), 0.005);
 }
 
+// Issue 5: the branching loft of GC sections with adaptive planes at topology events and contour steps
+// (refine_sections.hpp) against the full ground truth, side branches included, at 2 mm and 1 mm planes.
 TEST(ReconstructPhantom, BranchingLoftKeepsTheSideBranches) {
   const PhantomResult ph = make_phantom(default_phantom_options());
-  const FrameResult r = run(ph.scene, BoundaryMethod::gc, LoftMethod::branching, 2.0);
+  for (const double spacing : {2.0, 1.0}) {
+    const FrameResult r = run(ph.scene, BoundaryMethod::gc, LoftMethod::branching, spacing);
+    ASSERT_TRUE(r.certification.has_value()) << r.loft_error;
+    const MeshCheck& k = r.certification->check;
+    EXPECT_TRUE(r.certification->certified()) << spacing << " mm: " << to_json(*r.certification).dump();
+    EXPECT_TRUE(k.closed && k.manifold && k.outward) << spacing;
+    EXPECT_EQ(k.self_intersections, 0) << spacing;
+    EXPECT_EQ(k.components, 1) << spacing;
+    const SurfaceComparison c = compare_surfaces(r.surface, ph.cavity);
+    const nlohmann::json& refine = r.loft_diagnostics.at("refine");
+    std::printf("[figures] branching loft (GC, %.0f mm planes, %d inserted): mean %.4f mm p95 %.4f mm max %.4f mm "
+                "volume %.3f%%; loft %.3f s, certification %.3f s\n",
+                spacing, refine.at("inserted_planes").get<int>(), c.mean, c.p95, c.max, 100 * c.volume_error,
+                r.times.loft, r.times.certify);
+    EXPECT_LE(c.mean, 0.08) << spacing;
+    EXPECT_LE(c.p95, 0.3) << spacing;
+    EXPECT_LE(c.max, 1.0) << spacing;
+    EXPECT_LE(std::abs(c.volume_error), 0.005) << spacing;
+    // Every side branch is there: each point of the ground truth, pockets included (4 to 6.5 mm deep), lies within
+    // 1 mm of the loft, and each pocket begins blind exactly once.
+    EXPECT_LE(c.b_to_a.max, 1.0) << spacing;
+    EXPECT_EQ(r.loft_diagnostics.at("branch_starts").get<int>(), static_cast<int>(ph.branches.size())) << spacing;
+    // Each pocket's blind end, its opening and the flat top of a merged pocket are events that got planes.
+    EXPECT_GE(refine.at("topology_events").get<int>() + refine.at("step_events").get<int>(), 9) << spacing;
+  }
+  // 0.1 mm surface noise, 0.5 mm planes: refined slabs of 0.25 mm next to the cusp where a piriform fossa merges
+  // into the tract can fold their band (one plane at s = 17.3 mm when this was written); such planes are dropped
+  // again and the surface is still certified and as accurate.
+  PhantomOptions noisy = default_phantom_options();
+  noisy.noise_mm = 0.1;
+  const PhantomResult pn = make_phantom(noisy);
+  const FrameResult r = run(pn.scene, BoundaryMethod::gc, LoftMethod::branching, 0.5);
   ASSERT_TRUE(r.certification.has_value()) << r.loft_error;
-  EXPECT_TRUE(r.certification->certified());
-  const SurfaceComparison c = compare_surfaces(r.surface, ph.cavity);
-  std::printf("[figures] branching loft (GC, 2 mm planes): mean %.4f mm p95 %.4f mm max %.4f mm volume %.3f%%\n",
-              c.mean, c.p95, c.max, 100 * c.volume_error);
+  EXPECT_TRUE(r.certification->certified()) << to_json(*r.certification).dump();
+  const SurfaceComparison c = compare_surfaces(r.surface, pn.cavity);
+  std::printf("[figures] branching loft (GC, 0.5 mm planes, noise 0.1 mm, %d planes inserted, %d dropped): mean %.4f mm "
+              "p95 %.4f mm max %.4f mm volume %.3f%%\n",
+              r.loft_diagnostics.at("refine").at("inserted_planes").get<int>(),
+              r.loft_diagnostics.at("refine").at("dropped_planes").get<int>(), c.mean, c.p95, c.max,
+              100 * c.volume_error);
   EXPECT_LE(c.mean, 0.08);
   EXPECT_LE(c.p95, 0.3);
-  // The branches hold ~10% of the cavity volume: a loft without them would be far off.
-  EXPECT_LE(std::abs(c.volume_error), 0.01);
+  EXPECT_LE(c.max, 1.0);
+  EXPECT_LE(std::abs(c.volume_error), 0.005);
 }
 
 TEST(ReconstructPhantom, SequenceKeepsTheTubeConnectivityAndEveryFrameIsCertified) {

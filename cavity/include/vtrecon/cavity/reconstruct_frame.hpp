@@ -20,6 +20,7 @@
 #include <vtrecon/cavity/estimate_midline.hpp>
 #include <vtrecon/cavity/loft_branching.hpp>
 #include <vtrecon/cavity/loft_tube.hpp>
+#include <vtrecon/cavity/refine_sections.hpp>
 #include <vtrecon/cavity/section.hpp>
 #include <vtrecon/cavity/slicing_grid.hpp>
 #include <vtrecon/geom/embree_scene.hpp>
@@ -54,6 +55,10 @@ struct ReconstructOptions {
   // When both seed candidates lie inside tissue, the nearest free point within this radius (mm) of the first one.
   double seed_search_radius = 15.0;
   double window_radius = 40.0;  // mm: the region of interest around the seed; a region reaching it has leaked
+  // > 0: a side polygon closer than this (mm) to another polygon of its section is dropped
+  // (drop_touching_polygons.hpp), with a warning: on the Badin larynx such a pair leaves a non-manifold edge in the
+  // loft. Off by default: the branching loft copes with it on the phantoms, where dropping would lose real pockets.
+  double min_polygon_gap = 0.0;
   GbOptions gb;
   CfOptions cf;
   LosOptions los;
@@ -66,6 +71,11 @@ struct ReconstructOptions {
   LoftMethod loft = LoftMethod::branching;
   TubeLoftOptions tube;
   BranchingLoftOptions branching;
+  // Branching loft: planes inserted where consecutive sections differ in topology or jump (refine_sections.hpp),
+  // detected like the grid's planes, so that branch ends and openings sit within refine.event_resolution of where
+  // they are. Only the loft sees them: `sections` keeps one section per grid plane.
+  bool refine_events = true;
+  RefineSectionsOptions refine;
 
   // Optional: a ground-truth description (JSON written by `vtrecon phantom`), path relative to the scene file.
   // reconstruct_frame ignores it; the tool compares the result with it.
@@ -86,6 +96,21 @@ struct StageTimes {
   double bvh = 0, grid = 0, slicing = 0, boundary = 0, loft = 0, certify = 0, total = 0;  // seconds
 };
 
+// One run of >= 2 consecutive reconstructed planes, lofted and certified as its own closed surface.
+struct Stretch {
+  int first_plane = 0, last_plane = 0;  // grid plane indices, inclusive
+  double s_begin = 0, s_end = 0;        // mm, the s of those planes
+  TriMesh surface;                      // empty when the loft failed; check `certification` before using it
+  std::optional<Certification> certification;
+  nlohmann::json loft_diagnostics = nlohmann::json::object();
+  std::string loft_error;               // why the loft could not be built
+  // When the whole run failed certification and a run one plane shorter passed: the run as found and why it
+  // failed (first/last_plane are then the planes kept). -1 / empty otherwise.
+  int untrimmed_first_plane = -1, untrimmed_last_plane = -1;
+  std::string untrimmed_problem;
+  bool certified() const { return loft_error.empty() && certification && certification->certified(); }
+};
+
 struct FrameResult {
   SlicingGrid grid;
   GridCheck grid_check;
@@ -94,6 +119,11 @@ struct FrameResult {
   std::vector<int> leaked_planes;
   std::vector<int> crossing_sections;  // i: planes i and i+1 cross inside the detected sections
   std::optional<MidlineEstimate> midline;  // when the grid was auto_midline
+  // Every run of >= 2 consecutive reconstructed planes, lofted and certified separately (find_stretches.hpp), in
+  // grid order; empty when loft == none. `surface`, `certification`, `loft_diagnostics` and `loft_error` below are
+  // those of the longest stretch (the first of equally long ones), as before stretches existed.
+  std::vector<Stretch> stretches;
+  int longest_stretch = -1;         // index into `stretches`
   TriMesh surface;                  // empty when loft == none or when too few planes reconstructed
   std::optional<Certification> certification;
   nlohmann::json loft_diagnostics = nlohmann::json::object();
@@ -105,8 +135,8 @@ struct FrameResult {
 
 // Builds the grid, detects the boundary on every plane, lofts and certifies. Throws InputError for bad options or
 // landmarks; RunError when no plane could be reconstructed. Leaking planes do not throw: they are listed in
-// `leaked_planes` with the reason in their Section's diagnostics, and the loft uses the longest run of consecutive
-// reconstructed planes (a warning says which planes were left out). `scene_bvh` must have been built from
+// `leaked_planes` with the reason in their Section's diagnostics, and every run of >= 2 consecutive reconstructed
+// planes is lofted and certified as its own stretch (a warning says which planes were left out). `scene_bvh` must have been built from
 // `scene.articulators` in order. A surface that fails certification is returned with its report (check
 // `certification->certified()`): callers must not write it as if it were good.
 FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& scene_bvh, const ReconstructOptions& options,

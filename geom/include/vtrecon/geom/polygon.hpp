@@ -26,5 +26,6 @@ double area(const PolygonWithHoles2& poly);        // outer minus holes, >= 0 fo
 double perimeter(const Ring2& ring);
 Point2 centroid(const PolygonWithHoles2& poly);    // area centroid
 bool contains(const Ring2& ring, const Point2& p); // even-odd rule
+bool contains(const PolygonWithHoles2& polygon, const Point2& p);  // inside the outer ring, in no hole
 
 }  // namespace vtrecon

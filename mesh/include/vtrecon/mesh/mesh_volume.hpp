@@ -12,6 +12,14 @@
 
 namespace vtrecon {
 
+// How Mesh_3 sees the surface.
+//  * implicit (default): the inside of the surface, asked point by point; the boundary is found by bisection. Robust
+//    to what lofted surfaces have — slivers, near-duplicate vertices, knife-edge folds, bridge strips narrower than
+//    any element — and boundary triangles take the label of the nearest input face.
+//  * polyhedral: the input triangles themselves (AABB intersections), one surface patch per label. Slightly truer to
+//    a clean surface's label borders, but Mesh_3 can stall or fail ("already inserted") on degenerate input.
+enum class VolumeDomain { implicit, polyhedral };
+
 // Defaults target acoustics up to 10 kHz with linear elements: the wavelength at 10 kHz in warm air is ~35 mm,
 // so 2.5 mm elements give ~14 elements per wavelength; facet_distance refines curved (narrow) parts further.
 struct VolumeMeshOptions {
@@ -26,6 +34,13 @@ struct VolumeMeshOptions {
   // protected — protecting a zigzag border of input edges forces tiny elements — yet their faces keep their labels.
   // 0 protects every label border.
   double label_border_angle_deg = 20.0;
+  // Which label borders may be protected: false (default) only the rims of the inlet and outlet caps; true every
+  // border between two labels. Wall/bridge borders of a reconstructed surface are not geometric features: a bridge
+  // strip across a 0.5 mm gap has two borders closer together than any protecting ball may be, and protecting them
+  // stalls Mesh_3 (minutes, then the vertex budget). Unprotected, their facets still take the label of the surface
+  // patch they lie on.
+  bool protect_all_label_borders = false;
+  VolumeDomain domain = VolumeDomain::implicit;
   // Also protect edges (whatever their labels) bending by more than this (degrees); 0: none.
   double feature_angle_deg = 0.0;
   // Optimisers run with iteration limits only, never time limits, so results do not depend on the machine.
@@ -35,9 +50,13 @@ struct VolumeMeshOptions {
   int lloyd_max_iterations = 20;
   bool perturb = true;                  // sliver perturbation (stops when no sliver can be improved)
   bool exude = true;                    // sliver exudation (stops when no sliver can be improved)
-  // Perturbation/exudation target for the smallest dihedral angle. 11 rather than higher: pushing perturbation
-  // further trades slivers for radius-edge ratios above 3 on the phantom (12 degrees: 3.10; 11: 2.73).
+  // Targets for the smallest dihedral angle: exudation (cheap: weights only) to sliver_bound_deg, perturbation
+  // (vertex moves, each re-projected onto the surface) to perturb_bound_deg. Perturbation chasing the last degree
+  // costs most of the meshing time: on the default phantom 11 degrees took 18 s, 10.2 degrees 6 s, for the same
+  // elements — and 10 degrees is what acoustic FEM asks. Pushing either higher trades slivers for radius-edge
+  // ratios above 3 (the polyhedral domain at 12 degrees: 3.10; 11: 2.73).
   double sliver_bound_deg = 11.0;
+  double perturb_bound_deg = 10.2;
   unsigned seed = 0;                    // fixed seed of every random choice: same input, same mesh
   bool check_input = true;              // refuse surfaces that check_mesh does not certify
 };
