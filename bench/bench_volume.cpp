@@ -1,11 +1,17 @@
 // Volume meshing time (CGAL Mesh_3, sequential, default optimisers: perturbation + exudation) of the acoustic
-// sanity tube (radius 10 mm, length 100 mm, labelled caps), from ~12k to ~100k tetrahedra by element size.
-// Counters: tets, tets_per_s (CPU), min dihedral. Target: under 10 s for ~100k tetrahedra on the 2-core VM.
+// sanity tube (radius 10 mm, length 100 mm, labelled caps), from ~12k to ~100k tetrahedra by element size, and of
+// the two cavities the pipeline meshes: the default phantom's ground truth and its reconstruction (the phantom and
+// reconstruction of tests/pipeline/test_quality_regression.cpp, built once outside the timing).
+// Counters: tets, tets_per_s (CPU), min dihedral, max radius-edge, seconds of refinement and of optimisation.
+// Target: under 10 s for ~100k tetrahedra on the 2-core VM. Gmsh side by side: scripts/volume_compare.sh.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "../tests/mesh/volume_test_shapes.hpp"  // the same tube the tests mesh
+#include <vtrecon/biomech/make_phantom.hpp>
+#include <vtrecon/cavity/reconstruct_frame.hpp>
 #include <vtrecon/mesh/mesh_volume.hpp>
 #include <vtrecon/mesh/tet_quality.hpp>
 
@@ -33,6 +39,58 @@ void BM_MeshVolumeCylinder(benchmark::State& state) {
   state.counters["min_dihedral_deg"] = min_dihedral;
 }
 BENCHMARK(BM_MeshVolumeCylinder)->Arg(25)->Arg(16)->Arg(11)->Unit(benchmark::kSecond)->Iterations(1);
+
+// The default phantom with its four side branches, 0.5 mm gaps and 1 mm overlaps (test_quality_regression).
+const PhantomResult& phantom() {
+  static const PhantomResult ph = [] {
+    PhantomOptions o;
+    o.branches = {"piriform", "vallecula", "sublingual", "interdental"};
+    o.gap_mm = 0.5;
+    o.overlap_mm = 1.0;
+    return make_phantom(o);
+  }();
+  return ph;
+}
+
+// Its reconstruction: branching loft, 2 mm plane spacing — bridge strips, fins where branches merge, blind caps.
+const TriMesh& reconstructed_cavity() {
+  static const TriMesh surface = [] {
+    ReconstructOptions o;
+    o.loft = LoftMethod::branching;
+    o.spacing = 2.0;
+    EmbreeScene bvh = build_scene_bvh(phantom().scene);
+    FrameResult r = reconstruct_frame(phantom().scene, bvh, o);
+    if (!r.certification || !r.certification->certified())
+      throw std::runtime_error("bench_volume: the reconstructed phantom cavity is not certified: " + r.loft_error);
+    return r.surface;
+  }();
+  return surface;
+}
+
+void mesh_and_count(benchmark::State& state, const TriMesh& surface) {
+  const VolumeMeshOptions o;  // the defaults `vtrecon volume` uses
+  VolumeMeshResult r;
+  for (auto _ : state) r = mesh_volume(surface, o);
+  const TetQuality q = tet_quality(r.mesh);
+  state.counters["tets"] = q.tets;
+  state.counters["tets_per_s"] = benchmark::Counter(q.tets, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["min_dihedral_deg"] = q.min_dihedral_min_deg;
+  state.counters["max_radius_edge"] = q.radius_edge_max;
+  state.counters["seconds_refine"] = r.diagnostics.seconds_refine;
+  state.counters["seconds_optimise"] = r.diagnostics.seconds_optimise;
+}
+
+void BM_MeshVolumePhantomGroundTruth(benchmark::State& state) {
+  const TriMesh& surface = phantom().cavity;
+  mesh_and_count(state, surface);
+}
+BENCHMARK(BM_MeshVolumePhantomGroundTruth)->Unit(benchmark::kSecond)->Iterations(1);
+
+void BM_MeshVolumePhantomReconstructed(benchmark::State& state) {
+  const TriMesh& surface = reconstructed_cavity();
+  mesh_and_count(state, surface);
+}
+BENCHMARK(BM_MeshVolumePhantomReconstructed)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 

@@ -17,6 +17,7 @@ packages=(
 )
 # Optional, only for -DVTRECON_BUILD_BASELINES=ON (bench/baselines/openvdb_cavity; off by default):
 #   apt-get install libopenvdb-dev libboost-iostreams-dev
+#   apt-get install libgmsh-dev time                   # bench/baselines/gmsh_volume, scripts/volume_compare.sh
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then missing+=("$p"); fi
