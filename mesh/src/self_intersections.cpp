@@ -63,7 +63,11 @@ std::vector<std::pair<int, int>> find_self_intersections(const TriMesh& mesh, co
     }
     if (hit) out.emplace_back(std::min(f, g), std::max(f, g));
   };
-  CGAL::box_self_intersection_d<CGAL::Sequential_tag>(boxes.begin(), boxes.end(), test);
+  // Below `cutoff` boxes the streaming algorithm scans pairs directly instead of recursing. The default (10) suits
+  // few large boxes; a cavity's thousands of small, local triangle boxes run fastest around 1000 (check_mesh on the
+  // 33.7k-face reconstructed phantom: 63 ms at 10, 46 ms at 1000, 63 ms at 5000). The pairs found are the same.
+  constexpr std::ptrdiff_t cutoff = 1000;
+  CGAL::box_self_intersection_d<CGAL::Sequential_tag>(boxes.begin(), boxes.end(), test, cutoff);
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
