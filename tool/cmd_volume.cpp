@@ -116,6 +116,7 @@ void register_volume(CLI::App& app, Action& action) {
   sub->add_flag("!--no-exude", o.exude, "Skip sliver exudation");
   sub->add_option("--sliver-bound", o.sliver_bound_deg, "Exudation target dihedral angle, degrees")->capture_default_str();
   sub->add_option("--perturb-bound", o.perturb_bound_deg, "Perturbation target dihedral angle, degrees")->capture_default_str();
+  sub->add_option("--perturb-max-radius-edge", o.perturb_max_radius_edge, "Perturbation also repairs (and never makes) elements above this radius-edge ratio; 0: off")->capture_default_str();
   sub->add_option("--seed", o.seed, "Seed of every random choice (same input and seed: same mesh)")->capture_default_str();
   sub->callback([args, &action] { action = [args] { return run_volume(*args); }; });
 }

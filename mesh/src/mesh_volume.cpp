@@ -15,12 +15,14 @@
 #include <CGAL/exceptions.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/make_mesh_3.h>
+#include <CGAL/Mesh_3/sliver_criteria.h>
 #include <CGAL/property_map.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -94,6 +96,9 @@ void validate(const VolumeMeshOptions& o) {
           "sliver_bound_deg", "in (0, 60)", o.sliver_bound_deg);
   require(std::isfinite(o.perturb_bound_deg) && o.perturb_bound_deg > 0 && o.perturb_bound_deg < 60,
           "perturb_bound_deg", "in (0, 60)", o.perturb_bound_deg);
+  require(std::isfinite(o.perturb_max_radius_edge) &&
+              (o.perturb_max_radius_edge == 0 || o.perturb_max_radius_edge >= 1),
+          "perturb_max_radius_edge", "0 (off) or >= 1", o.perturb_max_radius_edge);
 }
 
 // Protects Mesh_3 (and the caller's memory) from options that would ask for an absurd number of elements.
@@ -383,6 +388,51 @@ std::string describe_runaway(const C3t3& c3t3) {
   return m.str();
 }
 
+// Perturbation's criterion: CGAL's smallest dihedral angle, or, where a tetrahedron's radius-edge ratio exceeds
+// max_radius_edge, at most the sliver bound scaled by max_radius_edge / ratio. Perturbation moves a vertex only when the worst value
+// around it improves, so with the plain angle it happily trades a sliver for a needle or cap (the reconstructed
+// phantom: radius-edge 6.28 after perturbation, 2.92 before); with the guard such elements count as bad too and are
+// improved instead of made. before_move/valid_move are CGAL's, restated because CGAL's copy the criterion by its
+// own type (slicing off this override).
+template <class Tr>
+class DihedralWithRadiusEdgeGuard : public CGAL::Mesh_3::Min_dihedral_angle_criterion<Tr> {
+  using Base = CGAL::Mesh_3::Min_dihedral_angle_criterion<Tr>;
+  using Tetrahedron_3 = typename Base::Tetrahedron_3;
+  using Cell_vector = typename Base::Cell_vector;
+
+ public:
+  DihedralWithRadiusEdgeGuard(double bound, const Tr& tr, double max_radius_edge)
+      : Base(bound, tr), max_radius_edge_(max_radius_edge) {}
+  using Base::operator();
+  double operator()(const Tetrahedron_3& t) const override {
+    const double dihedral = Base::operator()(t);
+    const auto& gt = this->tr_.geom_traits();
+    const double r2 = CGAL::to_double(gt.compute_squared_radius_3_object()(t[0], t[1], t[2], t[3]));
+    double e2 = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j)
+        e2 = std::min(e2, CGAL::to_double(gt.compute_squared_distance_3_object()(t[i], t[j])));
+    const double ratio = e2 > 0 ? std::sqrt(r2 / e2) : std::numeric_limits<double>::infinity();
+    // Above the bound the value falls below the sliver bound, in proportion, so perturbation works on it.
+    return ratio <= max_radius_edge_ ? dihedral
+                                     : std::min(dihedral, this->sliver_bound_ * max_radius_edge_ / ratio);
+  }
+  void before_move(const Cell_vector& cells) const override { before_ = worst(cells); }
+  bool valid_move(const Cell_vector& cells, const bool soft = false) const override {
+    const double now = worst(cells);
+    return now > before_ || (soft && now > this->sliver_bound_);
+  }
+
+ private:
+  double worst(const Cell_vector& cells) const {
+    double m = this->get_max_value();
+    for (const auto& c : cells) m = std::min(m, (*this)(c));
+    return m;
+  }
+  double max_radius_edge_;
+  mutable double before_ = 0;
+};
+
 template <class D>
 void refine_and_optimise(const D& domain, const VolumeMeshOptions& options, std::size_t max_vertices,
                          const std::string& name, VolumeMeshDiagnostics& diag,
@@ -417,9 +467,18 @@ void refine_and_optimise(const D& domain, const VolumeMeshOptions& options, std:
     diag.lloyd_result = code_name(CGAL::lloyd_optimize_mesh_3(
         c3t3, domain, p::time_limit = 0, p::max_iteration_number = options.lloyd_max_iterations));
   report(0.75);
-  if (options.perturb)
-    diag.perturb_result = code_name(
-        CGAL::perturb_mesh_3(c3t3, domain, p::time_limit = 0, p::sliver_bound = options.perturb_bound_deg));
+  if (options.perturb) {
+    if (options.perturb_max_radius_edge > 0) {
+      const DihedralWithRadiusEdgeGuard<TrOf<D>> criterion(options.perturb_bound_deg, c3t3.triangulation(),
+                                                           options.perturb_max_radius_edge);
+      diag.perturb_result = code_name(CGAL::perturb_mesh_3(c3t3, domain, p::time_limit = 0,
+                                                           p::sliver_bound = options.perturb_bound_deg,
+                                                           p::sliver_criterion = criterion));
+    } else {
+      diag.perturb_result = code_name(
+          CGAL::perturb_mesh_3(c3t3, domain, p::time_limit = 0, p::sliver_bound = options.perturb_bound_deg));
+    }
+  }
   report(0.9);
   if (options.exude)
     diag.exude_result =
@@ -508,6 +567,7 @@ nlohmann::json to_json(const VolumeMeshOptions& o) {
           {"exude", o.exude},
           {"sliver_bound_deg", o.sliver_bound_deg},
           {"perturb_bound_deg", o.perturb_bound_deg},
+          {"perturb_max_radius_edge", o.perturb_max_radius_edge},
           {"seed", o.seed},
           {"check_input", o.check_input}};
 }

@@ -103,7 +103,8 @@ TEST(QualityRegression, VolumeMeshOfTheDefaultPhantomCavity) {
 }
 
 // The reconstructed surface, not the smooth truth: bridge strips, knife-edge fins where a side branch merges, caps
-// of blind ends. Mesh_3 stalled on it with the polyhedral domain; the bounds are asserted directly too.
+// of blind ends. Mesh_3 stalled on it with the polyhedral domain; the bounds (no inversions, min dihedral
+// >= 10 deg, max radius-edge <= 3, volume within 1 % of the surface) are asserted directly too.
 TEST(QualityRegression, VolumeMeshOfTheReconstructedDefaultPhantom) {
   const PhantomResult ph = make_phantom(phantom(true));
   ReconstructOptions o;
@@ -121,6 +122,7 @@ TEST(QualityRegression, VolumeMeshOfTheReconstructedDefaultPhantom) {
               vm.diagnostics.seconds_refine, vm.diagnostics.seconds_optimise);
   EXPECT_EQ(q.inverted, 0);
   EXPECT_GE(q.min_dihedral_min_deg, 10.0);
+  EXPECT_LE(q.radius_edge_max, 3.0);
   EXPECT_LE(std::abs(q.volume_mm3 / surface_volume - 1.0), 0.01);
   // Every label of the surface reaches the boundary of the volume mesh (inlet, outlet, bridges, caps, walls).
   std::set<int> in(r.surface.labels.data(), r.surface.labels.data() + r.surface.labels.size());

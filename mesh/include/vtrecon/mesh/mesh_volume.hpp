@@ -57,6 +57,9 @@ struct VolumeMeshOptions {
   // ratios above 3 (the polyhedral domain at 12 degrees: 3.10; 11: 2.73).
   double sliver_bound_deg = 11.0;
   double perturb_bound_deg = 10.2;
+  // Perturbation also counts elements whose radius-edge ratio exceeds this as bad (and never makes new ones);
+  // 0 turns the guard off (CGAL's plain dihedral-angle criterion).
+  double perturb_max_radius_edge = 3.0;
   unsigned seed = 0;                    // fixed seed of every random choice: same input, same mesh
   bool check_input = true;              // refuse surfaces that check_mesh does not certify
 };
