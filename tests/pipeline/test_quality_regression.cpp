@@ -49,12 +49,17 @@ PhantomOptions phantom(bool branches) {
   return o;
 }
 
-nlohmann::json surface_metrics(const PhantomResult& ph, LoftMethod loft, double spacing) {
+// GC boundaries (the default) on planes `spacing` mm apart, lofted with `loft`.
+FrameResult reconstruct(const PhantomResult& ph, LoftMethod loft, double spacing) {
   ReconstructOptions o;
   o.loft = loft;
   o.spacing = spacing;
   EmbreeScene bvh = build_scene_bvh(ph.scene);
-  const FrameResult r = reconstruct_frame(ph.scene, bvh, o);
+  return reconstruct_frame(ph.scene, bvh, o);
+}
+
+nlohmann::json surface_metrics(const PhantomResult& ph, LoftMethod loft, double spacing) {
+  const FrameResult r = reconstruct(ph, loft, spacing);
   EXPECT_TRUE(r.certification && r.certification->certified()) << r.loft_error;
   if (!r.certification) return {};
   const MeshCheck& c = r.certification->check;
@@ -107,11 +112,7 @@ TEST(QualityRegression, VolumeMeshOfTheDefaultPhantomCavity) {
 // >= 10 deg, max radius-edge <= 3, volume within 1 % of the surface) are asserted directly too.
 TEST(QualityRegression, VolumeMeshOfTheReconstructedDefaultPhantom) {
   const PhantomResult ph = make_phantom(phantom(true));
-  ReconstructOptions o;
-  o.loft = LoftMethod::branching;
-  o.spacing = 2.0;
-  EmbreeScene bvh = build_scene_bvh(ph.scene);
-  const FrameResult r = reconstruct_frame(ph.scene, bvh, o);
+  const FrameResult r = reconstruct(ph, LoftMethod::branching, 2.0);
   ASSERT_TRUE(r.certification && r.certification->certified()) << r.loft_error;
   const VolumeMeshResult vm = mesh_volume(r.surface);
   const TetQuality q = tet_quality(vm.mesh);
@@ -135,11 +136,7 @@ TEST(QualityRegression, VolumeMeshOfTheReconstructedDefaultPhantom) {
 // sheets of the branching loft's fins (11 self-intersecting pairs at 1 mm); the retry keeps the input there.
 TEST(QualityRegression, RemeshedReconstructionIsCertifiedAndAsAccurate) {
   const PhantomResult ph = make_phantom(phantom(true));
-  ReconstructOptions o;
-  o.loft = LoftMethod::branching;
-  o.spacing = 2.0;
-  EmbreeScene bvh = build_scene_bvh(ph.scene);
-  const FrameResult r = reconstruct_frame(ph.scene, bvh, o);
+  const FrameResult r = reconstruct(ph, LoftMethod::branching, 2.0);
   ASSERT_TRUE(r.certification && r.certification->certified()) << r.loft_error;
   const RemeshResult m = remesh_surface(r.surface, {.target_edge_mm = 1.0});  // certified or throws
   EXPECT_TRUE(m.check.certified());
