@@ -13,7 +13,6 @@
 #include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/alpha_wrap_3.h>
-#include <sys/resource.h>
 
 #include <CLI/CLI.hpp>
 #include <Eigen/Geometry>
@@ -27,17 +26,13 @@
 #include <vtrecon/mesh/io.hpp>
 #include <vtrecon/mesh/scene_io.hpp>
 
+#include "baseline_cli.hpp"
+
 namespace {
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = K::Point_3;
 using Mesh = CGAL::Surface_mesh<Point>;
-
-double peak_rss_mib() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_maxrss) / 1024.0;
-}
 
 // Two triangles spanning a square of half-size `half` centred at `c`, normal to `n`.
 void add_cap(const Eigen::Vector3d& c, const Eigen::Vector3d& n, double half, std::vector<Point>& pts,
@@ -103,14 +98,11 @@ int run(const std::string& scene_file, double alpha, double offset, double cap_h
     ++r;
   }
   vtrecon::save_mesh(m, out);
-  const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::cout << nlohmann::json{{"tool", "alpha_wrap_cavity"}, {"alpha_mm", alpha}, {"offset_mm", offset},
-                              {"seeds", seeds.size()}, {"input_triangles", faces.size()},
-                              {"wrap_time_s", wrap_s}, {"total_time_s", total_s}, {"peak_rss_mib", peak_rss_mib()},
-                              {"faces", m.num_faces()}, {"volume_mm3", volume}, {"out", out}}
-                   .dump()
-            << '\n';
-  return 0;
+  const double total_s = vtrecon::baseline::seconds_since(t0);
+  return vtrecon::baseline::report({{"tool", "alpha_wrap_cavity"}, {"alpha_mm", alpha}, {"offset_mm", offset},
+                                    {"seeds", seeds.size()}, {"input_triangles", faces.size()}, {"wrap_time_s", wrap_s},
+                                    {"total_time_s", total_s}, {"faces", m.num_faces()}, {"volume_mm3", volume},
+                                    {"out", out}});
 }
 
 }  // namespace
@@ -126,18 +118,6 @@ int main(int argc, char** argv) {
   app.add_option("--cap", cap, "Half-size (mm) of the square caps closing the glottis and lip ends")
       ->check(CLI::PositiveNumber);
   app.add_option("-o,--out", out, "Output cavity mesh (.ply/.obj/.stl)")->required();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
-  try {
-    return run(scene, alpha, offset, cap, out);
-  } catch (const vtrecon::InputError& e) {
-    std::cerr << "error: " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << '\n';
-    return 1;
-  }
+  return vtrecon::baseline::run_main(app, argc, argv, "alpha_wrap_cavity", scene,
+                                     [&] { return run(scene, alpha, offset, cap, out); });
 }

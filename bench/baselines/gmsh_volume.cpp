@@ -12,7 +12,6 @@
 //
 //   gmsh_volume SURFACE.ply -o out.msh [--mode keep|remesh] [--size 2.5] [--algorithm delaunay|hxt]
 // prints one JSON object: seconds per stage, peak memory, tets, surface volume.
-#include <sys/resource.h>
 
 #include <CLI/CLI.hpp>
 #include <Eigen/Geometry>
@@ -35,17 +34,11 @@
 #include <vtrecon/mesh/labels.hpp>
 #include <vtrecon/mesh/write_tet_mesh.hpp>
 
+#include "baseline_cli.hpp"
+
 namespace {
 
-double peak_rss_mib() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_maxrss) / 1024.0;
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
+using vtrecon::baseline::seconds_since;
 
 double signed_volume(const vtrecon::TriMesh& m) {
   double v = 0;
@@ -222,11 +215,9 @@ int run(const Args& a) {
                       {"seconds_load", seconds_load},
                       {"seconds_surface", seconds_surface},
                       {"seconds_volume", seconds_volume},
-                      {"seconds_total", seconds_since(t_all)},
-                      {"peak_rss_mib", peak_rss_mib()}};
+                      {"seconds_total", seconds_since(t_all)}};
   if (!labelling.is_null()) j["labelling"] = labelling;
-  std::cout << j.dump() << "\n";
-  return 0;
+  return vtrecon::baseline::report(std::move(j));
 }
 
 }  // namespace
@@ -247,22 +238,5 @@ int main(int argc, char** argv) {
   app.add_option("--threads", a.threads, "General.NumThreads")->check(CLI::Range(1, 256));
   app.add_option("--netgen", a.optimize_netgen, "Mesh.OptimizeNetgen (0 or 1; needs a Gmsh built with Netgen, Debian's is not)")->check(CLI::Range(0, 1));
   app.add_flag("-v,--verbose", a.verbose, "Gmsh's own log on the terminal");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;  // bad arguments are bad input: exit 2 like vtrecon
-  }
-  try {
-    return run(a);
-  } catch (const vtrecon::InputError& e) {
-    std::fprintf(stderr, "gmsh_volume: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "gmsh_volume: %s\n", e.what());
-    return 1;
-  } catch (const std::string& e) {
-    // The Gmsh 4.8 API throws its last error message as a bare std::string.
-    std::fprintf(stderr, "gmsh_volume: Gmsh failed on %s: %s\n", a.surface.c_str(), e.c_str());
-    return 1;
-  }
+  return vtrecon::baseline::run_main(app, argc, argv, "gmsh_volume", a.surface, [&] { return run(a); });
 }

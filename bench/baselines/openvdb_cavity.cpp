@@ -11,7 +11,6 @@
 #include <openvdb/tools/LevelSetFilter.h>
 #include <openvdb/tools/MeshToVolume.h>
 #include <openvdb/tools/VolumeToMesh.h>
-#include <sys/resource.h>
 #include <tbb/global_control.h>
 
 #include <CLI/CLI.hpp>
@@ -27,16 +26,11 @@
 #include <vtrecon/mesh/io.hpp>
 #include <vtrecon/mesh/scene_io.hpp>
 
+#include "baseline_cli.hpp"
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-double peak_rss_mib() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_maxrss) / 1024.0;
-}
 
 int run(const std::string& scene_file, double voxel, double closing, const std::string& out) {
   openvdb::initialize();
@@ -69,7 +63,7 @@ int run(const std::string& scene_file, double voxel, double closing, const std::
     else
       openvdb::tools::csgUnion(*tissue, *g);
   }
-  steps["level_sets_union_s"] = since(t);
+  steps["level_sets_union_s"] = vtrecon::baseline::seconds_since(t);
 
   // 2. Closing: LevelSetFilter::offset adds to phi, so a negative offset dilates the tissue.
   t = Clock::now();
@@ -78,7 +72,7 @@ int run(const std::string& scene_file, double voxel, double closing, const std::
     filter.offset(static_cast<float>(-closing));
     filter.offset(static_cast<float>(closing));
   }
-  steps["closing_s"] = since(t);
+  steps["closing_s"] = vtrecon::baseline::seconds_since(t);
 
   // 3. Flood fill of the air from the seeds, inside the slab between the end planes (dense visited array over the
   // tissue's bounding box).
@@ -126,7 +120,7 @@ int run(const std::string& scene_file, double voxel, double closing, const std::
       queue.push_back(n);
     }
   }
-  steps["flood_fill_s"] = since(t);
+  steps["flood_fill_s"] = vtrecon::baseline::seconds_since(t);
 
   // 4. Cavity field on the filled voxels and their neighbours; everything else stays outside (background).
   t = Clock::now();
@@ -150,8 +144,8 @@ int run(const std::string& scene_file, double voxel, double closing, const std::
   std::vector<openvdb::Vec3I> tris;
   std::vector<openvdb::Vec4I> quads;
   openvdb::tools::volumeToMesh(*cavity, points, tris, quads, 0.0, 0.0);
-  steps["extract_s"] = since(t);
-  const double compute_s = since(t_all);
+  steps["extract_s"] = vtrecon::baseline::seconds_since(t);
+  const double compute_s = vtrecon::baseline::seconds_since(t_all);
 
   vtrecon::TriMesh m;
   m.V.resize(static_cast<Eigen::Index>(points.size()), 3);
@@ -175,14 +169,11 @@ int run(const std::string& scene_file, double voxel, double closing, const std::
   }
   if (m.num_faces() == 0) throw vtrecon::RunError("volumeToMesh produced no surface");
   vtrecon::save_mesh(m, out);
-  std::cout << nlohmann::json{{"tool", "openvdb_cavity"}, {"voxel_mm", voxel}, {"closing_mm", closing},
-                              {"threads", tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)},
-                              {"steps_s", steps}, {"compute_time_s", compute_s}, {"peak_rss_mib", peak_rss_mib()},
-                              {"filled_voxels", filled.size()}, {"leaked_to_bounding_box", touched_box},
-                              {"faces", m.num_faces()}, {"volume_mm3", volume}, {"out", out}}
-                   .dump()
-            << '\n';
-  return 0;
+  return vtrecon::baseline::report(
+      {{"tool", "openvdb_cavity"}, {"voxel_mm", voxel}, {"closing_mm", closing},
+       {"threads", tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)},
+       {"steps_s", steps}, {"compute_time_s", compute_s}, {"filled_voxels", filled.size()},
+       {"leaked_to_bounding_box", touched_box}, {"faces", m.num_faces()}, {"volume_mm3", volume}, {"out", out}});
 }
 
 }  // namespace
@@ -198,19 +189,8 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "TBB threads OpenVDB may use (default 1: like VTRecon's single-thread figures)")
       ->check(CLI::PositiveNumber);
   app.add_option("-o,--out", out, "Output cavity mesh (.ply/.obj/.stl)")->required();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
-  }
-  try {
+  return vtrecon::baseline::run_main(app, argc, argv, "openvdb_cavity", scene, [&] {
     const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
     return run(scene, voxel, closing, out);
-  } catch (const vtrecon::InputError& e) {
-    std::cerr << "error: " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << '\n';
-    return 1;
-  }
+  });
 }

@@ -25,15 +25,6 @@ std::vector<Segment2> slice_segments(const PlaneSlice& slice) {
   return segs;
 }
 
-Point2 closest_on_segment(const Point2& a, const Point2& b, const Point2& p, double* param) {
-  const Point2 d = b - a;
-  const double l2 = d.squaredNorm();
-  double t = l2 > 0 ? (p - a).dot(d) / l2 : 0.0;
-  t = std::clamp(t, 0.0, 1.0);
-  if (param) *param = t;
-  return a + t * d;
-}
-
 SegmentGrid::SegmentGrid(std::vector<Segment2> segments) : segs_(std::move(segments)) {
   if (segs_.empty()) return;
   double total = 0.0;
@@ -95,54 +86,6 @@ void SegmentGrid::for_each_in_box(const Eigen::AlignedBox2d& box, const std::fun
         f(s);
       }
     }
-}
-
-SegmentGrid::Nearest SegmentGrid::nearest(const Point2& p, double max_distance,
-                                          const std::function<bool(const Segment2&)>& accept) const {
-  Nearest best;
-  if (segs_.empty()) return best;
-  // Distance from p to the grid bounds: rings of cells closer than that hold nothing.
-  const Eigen::Vector2d lo = bounds_.min(), hi = bounds_.max();
-  const double dx = std::max({lo.x() - p.x(), 0.0, p.x() - hi.x()});
-  const double dy = std::max({lo.y() - p.y(), 0.0, p.y() - hi.y()});
-  const double to_bounds = std::hypot(dx, dy);
-  if (to_bounds > max_distance) return best;
-  // Expanding square rings of cells around p's (clamped) cell; stop when the ring is farther than the best hit.
-  const int pi = std::clamp(static_cast<int>(std::floor((p.x() - lo.x()) / cell_)), 0, nx_ - 1);
-  const int pj = std::clamp(static_cast<int>(std::floor((p.y() - lo.y()) / cell_)), 0, ny_ - 1);
-  if (++epoch_ == 0) {
-    std::fill(stamp_.begin(), stamp_.end(), 0);
-    epoch_ = 1;
-  }
-  const int max_ring = std::max(nx_, ny_);
-  for (int ring = 0; ring <= max_ring; ++ring) {
-    // Any point in a cell of ring `ring` is at least (ring - 1) * cell_ away from p (p may sit off its cell).
-    const double ring_min = to_bounds + std::max(0, ring - 1) * cell_;
-    if (ring_min > std::min(best.distance, max_distance)) break;
-    for (int j = pj - ring; j <= pj + ring; ++j) {
-      if (j < 0 || j >= ny_) continue;
-      const bool edge_row = (j == pj - ring || j == pj + ring);
-      for (int i = pi - ring; i <= pi + ring; i += (edge_row ? 1 : 2 * ring)) {
-        if (i >= 0 && i < nx_) {
-          const int c = j * nx_ + i;
-          for (int k = start_[c]; k < start_[c + 1]; ++k) {
-            const int s = items_[k];
-            if (stamp_[s] == epoch_) continue;
-            stamp_[s] = epoch_;
-            if (accept && !accept(segs_[s])) continue;
-            const Point2 q = closest_on_segment(segs_[s].a, segs_[s].b, p);
-            const double d = (q - p).norm();
-            if (d < best.distance) {
-              best = {d, s, q};
-            }
-          }
-        }
-        if (ring == 0) break;
-      }
-    }
-  }
-  if (best.distance > max_distance) return Nearest{};
-  return best;
 }
 
 static std::string fmt_point(const Point2& p) {
@@ -265,11 +208,12 @@ void simplify_ring(Ring2& ring, std::vector<int>& labels, double tolerance, std:
   if (labels.size() != ring.size()) labels.assign(ring.size(), kBridgeEdge);
   if (payload && payload->size() != ring.size()) payload->assign(ring.size(), -1);
   // Passes that drop non-adjacent vertices, so every kept vertex is followed by at most one dropped one and the
-  // merged edge simply takes the dropped vertex's outgoing label.
-  for (bool changed = true; changed && ring.size() > 3;) {
-    changed = false;
+  // merged edge simply takes the dropped vertex's outgoing label. Each pass compacts the arrays in place (a straight
+  // run of m vertices takes log2(m) passes; LoS rings bridge runs of dozens of rays).
+  std::vector<char> drop;
+  while (ring.size() > 3) {
     const size_t n = ring.size();
-    std::vector<char> drop(n, 0);
+    drop.assign(n, 0);
     size_t dropped = 0;
     for (size_t i = 0; i < n && n - dropped > 3; ++i) {
       const size_t ip = (i + n - 1) % n, in = (i + 1) % n;
@@ -288,18 +232,22 @@ void simplify_ring(Ring2& ring, std::vector<int>& labels, double tolerance, std:
       }
     }
     if (!dropped) break;
-    changed = true;
-    Ring2 r;
-    std::vector<int> l, pl;
+    // The kept vertex before a dropped one takes the dropped vertex's label; vertex 0's label is read last (by the
+    // vertex before it, when 0 is dropped), after slot 0 may have been overwritten, so keep it aside.
+    const int label0 = labels[0];
+    size_t w = 0;
     for (size_t i = 0; i < n; ++i) {
       if (drop[i]) continue;
-      r.push_back(ring[i]);
-      l.push_back(drop[(i + 1) % n] ? labels[(i + 1) % n] : labels[i]);
-      if (payload) pl.push_back((*payload)[i]);
+      const size_t in = (i + 1) % n;
+      const int label = drop[in] ? (in == 0 ? label0 : labels[in]) : labels[i];
+      ring[w] = ring[i];
+      labels[w] = label;
+      if (payload) (*payload)[w] = (*payload)[i];
+      ++w;
     }
-    ring.swap(r);
-    labels.swap(l);
-    if (payload) payload->swap(pl);
+    ring.resize(w);
+    labels.resize(w);
+    if (payload) payload->resize(w);
   }
 }
 

@@ -2,6 +2,8 @@
 // Internal helpers shared by the boundary-detection methods (not installed, not part of the public API).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 #include <functional>
 #include <limits>
 #include <string>
@@ -24,7 +26,13 @@ struct Segment2 {
 std::vector<Segment2> slice_segments(const PlaneSlice& slice);
 
 // Closest point on segment [a, b] to p and its parameter in [0, 1].
-Point2 closest_on_segment(const Point2& a, const Point2& b, const Point2& p, double* param = nullptr);
+inline Point2 closest_on_segment(const Point2& a, const Point2& b, const Point2& p, double* param = nullptr) {
+  const Point2 d = b - a;
+  const double l2 = d.squaredNorm();
+  const double t = l2 > 0 ? std::clamp((p - a).dot(d) / l2, 0.0, 1.0) : 0.0;
+  if (param) *param = t;
+  return a + t * d;
+}
 
 // Uniform grid over segments for nearest-segment and box queries: the cost of a query grows with the segments near
 // the point, not with all segments (sections of real scenes hold thousands of segments).
@@ -41,9 +49,13 @@ class SegmentGrid {
     int segment = -1;
     Point2 point = Point2::Zero();
   };
-  // Nearest segment to p accepted by `accept` (all when empty), searched out to `max_distance`.
-  Nearest nearest(const Point2& p, double max_distance = std::numeric_limits<double>::infinity(),
-                  const std::function<bool(const Segment2&)>& accept = {}) const;
+  // Nearest segment to p accepted by `accept(const Segment2&)`, searched out to `max_distance`. A template, not a
+  // std::function: GC asks this for every disk sample, and an indirect call per candidate segment was a third of it.
+  template <class Accept>
+  Nearest nearest(const Point2& p, double max_distance, Accept&& accept) const;
+  Nearest nearest(const Point2& p, double max_distance = std::numeric_limits<double>::infinity()) const {
+    return nearest(p, max_distance, [](const Segment2&) { return true; });
+  }
   // Calls f(segment index) once for every segment whose bounding box may overlap `box`.
   void for_each_in_box(const Eigen::AlignedBox2d& box, const std::function<void(int)>& f) const;
 
@@ -58,6 +70,67 @@ class SegmentGrid {
   mutable std::vector<int> stamp_;  // de-duplication in box queries (queries are single-threaded per grid)
   mutable int epoch_ = 0;
 };
+
+template <class Accept>
+SegmentGrid::Nearest SegmentGrid::nearest(const Point2& p, double max_distance, Accept&& accept) const {
+  Nearest best;
+  if (segs_.empty()) return best;
+  // Distance from p to the grid bounds: rings of cells closer than that hold nothing.
+  const Eigen::Vector2d lo = bounds_.min(), hi = bounds_.max();
+  const double dx = std::max({lo.x() - p.x(), 0.0, p.x() - hi.x()});
+  const double dy = std::max({lo.y() - p.y(), 0.0, p.y() - hi.y()});
+  const double to_bounds = std::hypot(dx, dy);
+  if (to_bounds > max_distance) return best;
+  // Expanding square rings of cells around p's (clamped) cell; stop when the ring is farther than the best hit.
+  const int pi = std::clamp(static_cast<int>(std::floor((p.x() - lo.x()) / cell_)), 0, nx_ - 1);
+  const int pj = std::clamp(static_cast<int>(std::floor((p.y() - lo.y()) / cell_)), 0, ny_ - 1);
+  if (++epoch_ == 0) {
+    std::fill(stamp_.begin(), stamp_.end(), 0);
+    epoch_ = 1;
+  }
+  // Squared distances in the scan; the square root is taken only when the best hit improves.
+  double best_d2 = std::numeric_limits<double>::infinity();
+  // Inside the grid, ring r >= 1 lies beyond the square of rings < r, at least (r - 1) * cell_ plus p's clearance
+  // to its own cell's sides away; outside, (r - 1) * cell_ plus the distance to the grid (p may sit off its cell).
+  double margin = to_bounds;
+  if (to_bounds == 0.0) {
+    const double fx = p.x() - (lo.x() + pi * cell_), fy = p.y() - (lo.y() + pj * cell_);
+    margin = std::max(0.0, std::min({fx, cell_ - fx, fy, cell_ - fy}));
+  }
+  const int max_ring = std::max(nx_, ny_);
+  for (int ring = 0; ring <= max_ring; ++ring) {
+    const double ring_min = ring == 0 ? 0.0 : margin + (ring - 1) * cell_;
+    if (ring_min > std::min(best.distance, max_distance)) break;
+    for (int j = pj - ring; j <= pj + ring; ++j) {
+      if (j < 0 || j >= ny_) continue;
+      const bool edge_row = (j == pj - ring || j == pj + ring);
+      for (int i = pi - ring; i <= pi + ring; i += (edge_row ? 1 : 2 * ring)) {
+        if (i >= 0 && i < nx_) {
+          const int c = j * nx_ + i;
+          for (int k = start_[c]; k < start_[c + 1]; ++k) {
+            const int s = items_[k];
+            if (stamp_[s] == epoch_) continue;
+            stamp_[s] = epoch_;
+            const Segment2& sg = segs_[s];
+            if (!accept(sg)) continue;
+            const Point2 d = sg.b - sg.a;
+            const double l2 = d.squaredNorm();
+            const double t = l2 > 0 ? std::clamp((p - sg.a).dot(d) / l2, 0.0, 1.0) : 0.0;
+            const Point2 q = sg.a + t * d;
+            const double d2 = (q - p).squaredNorm();
+            if (d2 < best_d2) {
+              best_d2 = d2;
+              best = {std::sqrt(d2), s, q};
+            }
+          }
+        }
+        if (ring == 0) break;
+      }
+    }
+  }
+  if (best.distance > max_distance) return Nearest{};
+  return best;
+}
 
 // Throws InputError when the seed, the window or the slice hold non-finite values or sizes out of range.
 void validate_slice(const PlaneSlice& slice, const std::string& method);

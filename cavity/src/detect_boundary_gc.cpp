@@ -26,32 +26,67 @@ struct Disk {
   int parent;  // the disk whose border spawned it, -1 for a seed
 };
 
-// Uniform grid of disk ids over the window's bounding box, for "is this point inside some disk" queries.
+// Uniform grid over the window's bounding box for "is this point inside some disk" queries. A cell that lies wholly
+// inside a disk is flagged full and answers at once; a disk is listed only in the cells its border crosses, so
+// adding a disk costs its perimeter in cells, not its area (the first disks of a plane span thousands of cells).
+// The lists are singly linked through one array: no allocation per cell.
 class DiskIndex {
  public:
   DiskIndex(const Eigen::AlignedBox2d& box, double cell) : box_(box), cell_(cell) {
     nx_ = std::max(1, static_cast<int>(std::ceil(box.sizes().x() / cell)));
     ny_ = std::max(1, static_cast<int>(std::ceil(box.sizes().y() / cell)));
-    cells_.resize(static_cast<size_t>(nx_) * ny_);
+    head_.assign(static_cast<size_t>(nx_) * ny_, -1);
+    full_.assign(static_cast<size_t>(nx_) * ny_, 0);
   }
   void add(int id, const Disk& d) {
+    const double rr = shrunk(d.r);
+    const double rr2 = rr * rr;
+    // Cell corners carry the rounding of box_.min() + i * cell_ against the floor() in cell_of(): judge "wholly
+    // inside" and "misses" with a margin, so either can only err towards listing the disk.
+    const double margin = 1e-9 * (cell_ + std::abs(box_.min().x()) + std::abs(box_.min().y()) + d.r);
     int i0, j0, i1, j1;
     range(d.c - Point2(d.r, d.r), d.c + Point2(d.r, d.r), i0, j0, i1, j1);
-    for (int j = j0; j <= j1; ++j)
-      for (int i = i0; i <= i1; ++i) cells_[j * nx_ + i].push_back(id);
+    for (int j = j0; j <= j1; ++j) {
+      const double y0 = box_.min().y() + j * cell_ - margin, y1 = box_.min().y() + (j + 1) * cell_ + margin;
+      const double ny = std::max({y0 - d.c.y(), 0.0, d.c.y() - y1});
+      const double fy = std::max(std::abs(y0 - d.c.y()), std::abs(y1 - d.c.y()));
+      for (int i = i0; i <= i1; ++i) {
+        const int c = j * nx_ + i;
+        if (full_[c]) continue;
+        const double x0 = box_.min().x() + i * cell_ - margin, x1 = box_.min().x() + (i + 1) * cell_ + margin;
+        const double nxd = std::max({x0 - d.c.x(), 0.0, d.c.x() - x1});
+        if (nxd * nxd + ny * ny >= rr2) continue;  // the closed cell misses the open disk
+        const double fx = std::max(std::abs(x0 - d.c.x()), std::abs(x1 - d.c.x()));
+        if (fx * fx + fy * fy < rr2) {
+          full_[c] = 1;  // every corner inside: the convex disk holds the whole cell
+          continue;
+        }
+        next_.push_back(head_[c]);
+        item_.push_back(id);
+        head_[c] = static_cast<int>(item_.size()) - 1;
+      }
+    }
   }
   bool covered(const Point2& p, const std::vector<Disk>& disks) const {
-    int i0, j0, i1, j1;
-    range(p, p, i0, j0, i1, j1);
-    for (int id : cells_[j0 * nx_ + i0]) {
-      const Disk& d = disks[id];
-      const double rr = d.r * (1.0 - 1e-9);
+    // Disks lie inside the window, so a point outside its box is in none of them.
+    if (!box_.contains(p)) return false;
+    const int c = cell_of(p);
+    if (full_[c]) return true;
+    for (int k = head_[c]; k >= 0; k = next_[k]) {
+      const Disk& d = disks[item_[k]];
+      const double rr = shrunk(d.r);
       if ((p - d.c).squaredNorm() < rr * rr) return true;
     }
     return false;
   }
 
  private:
+  static double shrunk(double r) { return r * (1.0 - 1e-9); }
+  int cell_of(const Point2& p) const {
+    int i0, j0, i1, j1;
+    range(p, p, i0, j0, i1, j1);
+    return j0 * nx_ + i0;
+  }
   void range(const Point2& lo, const Point2& hi, int& i0, int& j0, int& i1, int& j1) const {
     auto ci = [&](double x) { return std::clamp(static_cast<int>(std::floor((x - box_.min().x()) / cell_)), 0, nx_ - 1); };
     auto cj = [&](double y) { return std::clamp(static_cast<int>(std::floor((y - box_.min().y()) / cell_)), 0, ny_ - 1); };
@@ -63,7 +98,8 @@ class DiskIndex {
   Eigen::AlignedBox2d box_;
   double cell_;
   int nx_, ny_;
-  std::vector<std::vector<int>> cells_;
+  std::vector<int> head_, next_, item_;  // per cell the newest listed disk; per listing the next one and the disk
+  std::vector<char> full_;
 };
 
 struct Growth {
@@ -86,19 +122,31 @@ std::vector<Ring2> trace_union(const std::vector<Disk>& disks, const std::vector
   const int ny = static_cast<int>(std::ceil((box.sizes().y() + 4 * h) / h));
   const int NX = nx + 1, NY = ny + 1;
   std::vector<double> f(static_cast<size_t>(NX) * NY, -1e300);
+  // f is 1-Lipschitz (a max of distance functions), so a node above sqrt(2) * h has no neighbour in its cells on the
+  // other side of zero: it never takes part in the interpolation or the saddle decision, and once a node is that
+  // deep inside, later disks need not be evaluated there. Nodes that matter still get the exact max over all disks.
+  const double deep = 1.5 * h;
   for (const Disk& d : disks) {
     if (!alive[d.region]) continue;
     const double e = d.r + 2 * h;
-    const int i0 = std::max(0, static_cast<int>(std::floor((d.c.x() - e - o.x()) / h)));
-    const int i1 = std::min(nx, static_cast<int>(std::ceil((d.c.x() + e - o.x()) / h)));
     const int j0 = std::max(0, static_cast<int>(std::floor((d.c.y() - e - o.y()) / h)));
     const int j1 = std::min(ny, static_cast<int>(std::ceil((d.c.y() + e - o.y()) / h)));
     for (int j = j0; j <= j1; ++j) {
       const double dy = o.y() + j * h - d.c.y();
+      if (std::abs(dy) > e) continue;
+      // Nodes of this row within distance e of the centre (the disk plus the 2h band the old box loop covered).
+      const double half = std::sqrt(e * e - dy * dy);
+      const int i0 = std::max(0, static_cast<int>(std::floor((d.c.x() - half - o.x()) / h)));
+      const int i1 = std::min(nx, static_cast<int>(std::ceil((d.c.x() + half - o.x()) / h)));
       double* row = &f[static_cast<size_t>(j) * NX];
       for (int i = i0; i <= i1; ++i) {
+        if (row[i] > deep) continue;
+        const double reach = d.r - row[i];  // the disk raises the node iff its distance to c is below this
+        if (reach <= 0) continue;
         const double dx = o.x() + i * h - d.c.x();
-        const double v = d.r - std::sqrt(dx * dx + dy * dy);
+        const double q = dx * dx + dy * dy;
+        if (q >= reach * reach) continue;
+        const double v = d.r - std::sqrt(q);
         if (v > row[i]) row[i] = v;
       }
     }
@@ -188,6 +236,11 @@ Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const Gc
   std::vector<Disk> disks;
   DiskIndex index(wbox, std::max(rmin, 2.0 * win.radius / 256.0));
   const int K = opt.samples_per_disk;
+  std::vector<Point2> directions(2 * static_cast<size_t>(K));  // unit sample directions, phase 0 then phase 1/2
+  for (int k = 0; k < 2 * K; ++k) {
+    const double a = 2.0 * std::numbers::pi * ((k % K) + (k < K ? 0.0 : 0.5)) / K;
+    directions[k] = Point2(std::cos(a), std::sin(a));
+  }
 
   auto grow = [&](const Point2& p0, double r0, int region) {
     Growth g;
@@ -220,10 +273,9 @@ Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const Gc
       const int id = queue.front();
       queue.pop_front();
       parent = id;
-      const double phase = (id % 2) ? 0.5 : 0.0;  // staggered samples between neighbouring disks
+      const Point2* dirs = &directions[(id % 2) * K];  // staggered samples between neighbouring disks
       for (int k = 0; k < K; ++k) {
-        const double a = 2.0 * std::numbers::pi * (k + phase) / K;
-        Point2 b = d.c + d.r * Point2(std::cos(a), std::sin(a));
+        Point2 b = d.c + d.r * dirs[k];
         if (index.covered(b, disks)) continue;
         const auto nn = grid.nearest(b);
         double rb = nn.distance;
@@ -392,11 +444,14 @@ Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const Gc
     Ring2 ring;
     std::vector<int> labels, origin;  // origin: the raw contour vertex each vertex comes from
   };
-  auto build_ring = [&](const Ring2& raw, const std::vector<char>& allow) {
+  // `snaps`: each raw vertex's nearest boundary point within snap distance, found once per ring (a ring is rebuilt
+  // every time a vertex is unsnapped).
+  auto build_ring = [&](const Ring2& raw, const std::vector<SegmentGrid::Nearest>& snaps,
+                        const std::vector<char>& allow) {
     Ring2 r = raw;
     std::vector<int> on(r.size(), -1), near(r.size(), -1);
     for (size_t i = 0; i < r.size(); ++i) {
-      const auto nn = grid.nearest(raw[i], snap);
+      const SegmentGrid::Nearest& nn = snaps[i];
       if (nn.segment < 0) continue;
       near[i] = nn.segment;
       if (allow[i]) {
@@ -419,10 +474,12 @@ Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const Gc
       int seg;
     };
     Built out;
+    std::vector<Pt> pts;
+    std::vector<int> lab;
     for (size_t i = 0; i < r.size(); ++i) {
       const size_t j = (i + 1) % r.size();
-      std::vector<Pt> pts{{r[i], on[i]}, {r[j], on[j]}};
-      std::vector<int> lab{l[i]};
+      pts.assign({{r[i], on[i]}, {r[j], on[j]}});
+      lab.assign({l[i]});
       for (int pass = 0; pass < 2 && on[i] >= 0 && on[j] >= 0; ++pass) {
         const auto bk = std::find(lab.begin(), lab.end(), kBridgeEdge);
         if (bk == lab.end()) break;
@@ -461,14 +518,18 @@ Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const Gc
   std::vector<char> fallback(nr, 0);
   std::vector<double> raw_sign(nr);
   std::vector<std::vector<double>> disp(nr);  // how far snapping moves each raw vertex (0: not snapped)
+  std::vector<std::vector<SegmentGrid::Nearest>> snaps(nr);
   double coord = 1.0;
   for (int k = 0; k < nr; ++k) {
     allow[k].assign(rings[k].size(), 1);
-    built[k] = build_ring(rings[k], allow[k]);
-    raw_sign[k] = signed_area(rings[k]) > 0 ? 1.0 : -1.0;
+    snaps[k].resize(rings[k].size());
     disp[k].assign(rings[k].size(), 0.0);
-    for (size_t i = 0; i < rings[k].size(); ++i)
-      if (const auto nn = grid.nearest(rings[k][i], snap); nn.segment >= 0) disp[k][i] = std::max(nn.distance, 1e-300);
+    for (size_t i = 0; i < rings[k].size(); ++i) {
+      snaps[k][i] = grid.nearest(rings[k][i], snap);
+      if (snaps[k][i].segment >= 0) disp[k][i] = std::max(snaps[k][i].distance, 1e-300);
+    }
+    built[k] = build_ring(rings[k], snaps[k], allow[k]);
+    raw_sign[k] = signed_area(rings[k]) > 0 ? 1.0 : -1.0;
     for (const Point2& p : rings[k]) coord = std::max(coord, p.cwiseAbs().maxCoeff());
   }
   // Far above the rounding error of the coordinates, far below the grid step: no conflict at this tolerance means
@@ -541,7 +602,7 @@ Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const Gc
       for (int k : bad_rings) all_fallback(k);
       if (!changed) break;
       for (int k = 0; k < nr; ++k)
-        if (fallback[k]) built[k] = build_ring(rings[k], allow[k]);
+        if (fallback[k]) built[k] = build_ring(rings[k], snaps[k], allow[k]);
       continue;
     }
     std::vector<char> dirty(nr, 0);
@@ -614,7 +675,7 @@ Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const Gc
     bool any = false;
     for (int k = 0; k < nr; ++k)
       if (dirty[k]) {
-        built[k] = build_ring(rings[k], allow[k]);
+        built[k] = build_ring(rings[k], snaps[k], allow[k]);
         any = true;
       }
     // Nothing left to unsnap at this level where the conflicts are: escalate at once (remaining spikes stay).

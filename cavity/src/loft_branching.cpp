@@ -13,6 +13,8 @@
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/labels.hpp>
 
+#include <vtrecon/geom/intersection_area.hpp>
+
 #include "loft_cgal2d.hpp"
 #include "loft_common.hpp"
 
@@ -98,11 +100,12 @@ bool inside(const PolygonWithHoles2& p, const Point2& q) { return contains(p, q)
 
 // Overlap of two polygons for correspondence. Consecutive sections of one tube overlap almost entirely; when each
 // centroid lies inside the other polygon the smaller area stands in for the overlap (it only ranks links), which
-// spares the exact boolean for most pairs. Partial overlaps (branch openings) are computed exactly.
+// spares the overlap computation for most pairs. Partial overlaps (branch openings) are computed
+// (intersection_area, to rounding).
 double overlap_estimate(const PolygonWithHoles2& a, double area_a, const PolygonWithHoles2& b) {
   const double area_b = area(b);
   if (inside(b, vtrecon::centroid(a)) && inside(a, vtrecon::centroid(b))) return std::min(area_a, area_b);
-  return detail::overlap_area(a, b);
+  return intersection_area(a, b);
 }
 
 // Convex polygon `cell` clipped by the half-plane n.x <= c.

@@ -1,4 +1,4 @@
-// The CGAL 2D side of the lofts: constrained Delaunay caps and exact polygon overlaps.
+// The CGAL 2D side of the lofts: constrained Delaunay caps and exact clipping to convex cells.
 #include "loft_cgal2d.hpp"
 
 #include <CGAL/Boolean_set_operations_2.h>
@@ -114,30 +114,6 @@ std::vector<std::array<int, 3>> triangulate_rings(const std::vector<Ring2>& ring
     tris.push_back({f->vertex(0)->info() - 1, f->vertex(1)->info() - 1, f->vertex(2)->info() - 1});
   }
   return tris;
-}
-
-double overlap_area(const PolygonWithHoles2& a, const PolygonWithHoles2& b) {
-  auto build = [](const PolygonWithHoles2& p, CGAL::Polygon_with_holes_2<Epeck>& out) {
-    CGAL::Polygon_2<Epeck> outer = to_epeck(p.outer, true);
-    if (!usable(outer)) return false;
-    out = CGAL::Polygon_with_holes_2<Epeck>(outer);
-    for (const Ring2& h : p.holes) {
-      CGAL::Polygon_2<Epeck> hole = to_epeck(h, false);
-      if (usable(hole)) out.add_hole(hole);
-    }
-    return true;
-  };
-  CGAL::Polygon_with_holes_2<Epeck> pa, pb;
-  if (!build(a, pa) || !build(b, pb)) return 0.0;
-  std::vector<CGAL::Polygon_with_holes_2<Epeck>> parts;
-  CGAL::intersection(pa, pb, std::back_inserter(parts));
-  double total = 0.0;
-  for (const auto& p : parts) {
-    double s = CGAL::to_double(p.outer_boundary().area());
-    for (auto h = p.holes_begin(); h != p.holes_end(); ++h) s += CGAL::to_double(h->area());  // holes are CW
-    total += s;
-  }
-  return total;
 }
 
 std::vector<Ring2> clip_ring_to_convex(const Ring2& ring, const Ring2& cell) {

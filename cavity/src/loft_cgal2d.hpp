@@ -15,9 +15,6 @@ namespace vtrecon::detail {
 // (a CDT would need new vertices there).
 std::vector<std::array<int, 3>> triangulate_rings(const std::vector<Ring2>& rings, const std::string& context);
 
-// Area of the intersection of two polygons with holes (exact predicates and constructions).
-double overlap_area(const PolygonWithHoles2& a, const PolygonWithHoles2& b);
-
 // The parts of the simple polygon `ring` inside the convex polygon `cell` (both any orientation), as
 // counter-clockwise outer rings (the intersection of two simply connected regions has no holes).
 std::vector<Ring2> clip_ring_to_convex(const Ring2& ring, const Ring2& cell);

@@ -11,6 +11,8 @@
 #include <vtrecon/mesh/self_intersections.hpp>
 
 #include "boundary_common.hpp"
+#include <vtrecon/geom/intersection_area.hpp>
+
 #include "loft_cgal2d.hpp"
 
 namespace vtrecon {
@@ -46,10 +48,10 @@ std::vector<Outline> outlines(const Section& s, const Plane& into) {
 bool inside(const PolygonWithHoles2& p, const Point2& q) { return contains(p, q); }
 
 // Consecutive sections of one tube overlap almost entirely: when each centroid lies inside the other polygon the
-// smaller area stands in for the overlap (as in the branching loft), otherwise the exact boolean decides.
+// smaller area stands in for the overlap (as in the branching loft), otherwise intersection_area decides.
 double overlap(const Outline& a, const Outline& b) {
   if (inside(b.shape, centroid(a.shape)) && inside(a.shape, centroid(b.shape))) return std::min(a.area, b.area);
-  return detail::overlap_area(a.shape, b.shape);
+  return intersection_area(a.shape, b.shape);
 }
 
 // Largest distance from a vertex of `from` to the boundary of `to` (all rings).
@@ -82,16 +84,12 @@ SlabChange compare(const Section& A, const Section& B, double frac, bool want_st
   SlabChange c;
   const std::vector<Outline> a = outlines(A, A.plane), b = outlines(B, A.plane);
   std::vector<int> deg_a(a.size(), 0), deg_b(b.size(), 0), partner_a(a.size(), -1);
-  try {
-    for (size_t i = 0; i < a.size(); ++i)
-      for (size_t j = 0; j < b.size(); ++j) {
-        if (!a[i].box.intersects(b[j].box)) continue;
-        const double ov = overlap(a[i], b[j]);
-        if (ov > 0 && ov > frac * std::min(a[i].area, b[j].area)) ++deg_a[i], ++deg_b[j], partner_a[i] = static_cast<int>(j);
-      }
-  } catch (const Error&) {
-    return c;  // contours the exact boolean rejects: the loft reports them; nothing to localise here
-  }
+  for (size_t i = 0; i < a.size(); ++i)
+    for (size_t j = 0; j < b.size(); ++j) {
+      if (!a[i].box.intersects(b[j].box)) continue;
+      const double ov = overlap(a[i], b[j]);
+      if (ov > 0 && ov > frac * std::min(a[i].area, b[j].area)) ++deg_a[i], ++deg_b[j], partner_a[i] = static_cast<int>(j);
+    }
   const bool one_to_one = std::all_of(deg_a.begin(), deg_a.end(), [](int d) { return d == 1; }) &&
                           std::all_of(deg_b.begin(), deg_b.end(), [](int d) { return d == 1; });
   if (!one_to_one) {

@@ -1,17 +1,103 @@
-// The only CGAL translation unit of mesh/ checks: exact predicates (Epick) + box intersection.
+// The only CGAL translation unit of mesh/ checks: exact predicates (Epick) on the face pairs whose bounding boxes
+// overlap, found with a uniform grid.
 #include <vtrecon/mesh/self_intersections.hpp>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/box_intersection_d.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 
 namespace vtrecon {
 
 namespace {
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using P = K::Point_3;
-using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 3, int, CGAL::Box_intersection_d::ID_EXPLICIT>;
+
+struct Box {
+  std::array<double, 3> lo, hi;
+  int face;
+};
+
+// Calls test(a, b) once for every pair of boxes that overlap (closed boxes, touching counts). A surface's boxes are
+// small and local, so a uniform grid of cells about the size of a typical box holds a handful per cell; a pair is
+// tested only in the cell holding the low corner of the boxes' intersection, which both boxes reach, so exactly
+// once. This replaced CGAL::box_self_intersection_d (the same pairs; check_mesh on the 33.7k-face reconstructed
+// phantom went from 46 ms to 34.5 ms), whose streaming segment tree suits few large boxes.
+template <class Test>
+void for_each_overlapping_pair(const std::vector<Box>& boxes, Test&& test) {
+  const int n = static_cast<int>(boxes.size());
+  if (n < 2) return;
+  std::array<double, 3> lo = boxes[0].lo, hi = boxes[0].hi;
+  std::vector<double> extent(n);
+  for (int k = 0; k < n; ++k) {
+    double e = 0.0;
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], boxes[k].lo[a]);
+      hi[a] = std::max(hi[a], boxes[k].hi[a]);
+      e = std::max(e, boxes[k].hi[a] - boxes[k].lo[a]);
+    }
+    extent[k] = e;
+  }
+  // Cells the size of the median box extent (1x ran faster than 1.5x or 3x), coarsened until there are at most ~4 cells per box.
+  std::nth_element(extent.begin(), extent.begin() + n / 2, extent.end());
+  double cell = std::max(1.0 * extent[n / 2], 1e-300);
+  std::array<long, 3> dim{};
+  for (;;) {
+    double cells = 1.0;
+    for (int a = 0; a < 3; ++a) {
+      dim[a] = std::max(1L, static_cast<long>(std::ceil((hi[a] - lo[a]) / cell)));
+      cells *= static_cast<double>(dim[a]);
+    }
+    if (cells <= 4.0 * n + 64) break;
+    cell *= 1.5;
+  }
+  auto index = [&](int a, double x) {
+    return std::clamp(static_cast<long>(std::floor((x - lo[a]) / cell)), 0L, dim[a] - 1);
+  };
+  auto cell_id = [&](long i, long j, long k) { return (k * dim[1] + j) * dim[0] + i; };
+  const long ncell = dim[0] * dim[1] * dim[2];
+  // Per box its range of cells. The cell of the low corner of two boxes' intersection is the per-axis max of their
+  // low cells (index() is monotone), so the once-per-pair rule needs no floating-point work in the pair loop.
+  std::vector<std::array<int, 6>> range(n);
+  for (int b = 0; b < n; ++b)
+    for (int a = 0; a < 3; ++a) {
+      range[b][a] = static_cast<int>(index(a, boxes[b].lo[a]));
+      range[b][3 + a] = static_cast<int>(index(a, boxes[b].hi[a]));
+    }
+  std::vector<int> start(static_cast<size_t>(ncell) + 1, 0);
+  auto each_cell = [&](int b, auto&& f) {
+    const std::array<int, 6>& r = range[b];
+    for (long k = r[2]; k <= r[5]; ++k)
+      for (long j = r[1]; j <= r[4]; ++j)
+        for (long i = r[0]; i <= r[3]; ++i) f(cell_id(i, j, k));
+  };
+  for (int b = 0; b < n; ++b) each_cell(b, [&](long c) { ++start[c + 1]; });
+  for (long c = 0; c < ncell; ++c) start[c + 1] += start[c];
+  std::vector<int> items(static_cast<size_t>(start[ncell]));
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (int b = 0; b < n; ++b) each_cell(b, [&](long c) { items[fill[c]++] = b; });
+  }
+  for (long k = 0; k < dim[2]; ++k)
+    for (long j = 0; j < dim[1]; ++j)
+      for (long i = 0; i < dim[0]; ++i) {
+        const long c = cell_id(i, j, k);
+        for (int p = start[c]; p < start[c + 1]; ++p) {
+          const Box& x = boxes[items[p]];
+          const std::array<int, 6>& rx = range[items[p]];
+          for (int q = p + 1; q < start[c + 1]; ++q) {
+            const std::array<int, 6>& ry = range[items[q]];
+            if (std::max(rx[0], ry[0]) != i || std::max(rx[1], ry[1]) != j || std::max(rx[2], ry[2]) != k) continue;
+            const Box& y = boxes[items[q]];
+            if (x.lo[0] <= y.hi[0] && y.lo[0] <= x.hi[0] && x.lo[1] <= y.hi[1] && y.lo[1] <= x.hi[1] &&
+                x.lo[2] <= y.hi[2] && y.lo[2] <= x.hi[2])
+              test(x.face, y.face);
+          }
+        }
+      }
+}
+
 }  // namespace
 
 std::vector<std::pair<int, int>> find_self_intersections(const TriMesh& mesh, const std::vector<char>* skip) {
@@ -26,12 +112,17 @@ std::vector<std::pair<int, int>> find_self_intersections(const TriMesh& mesh, co
     const int a = mesh.F(f, 0), b = mesh.F(f, 1), c = mesh.F(f, 2);
     if (a == b || b == c || a == c) continue;
     if (CGAL::collinear(pts[a], pts[b], pts[c])) continue;
-    boxes.emplace_back(pts[a].bbox() + pts[b].bbox() + pts[c].bbox(), static_cast<int>(f));
+    Box bx{{mesh.V(a, 0), mesh.V(a, 1), mesh.V(a, 2)}, {mesh.V(a, 0), mesh.V(a, 1), mesh.V(a, 2)}, static_cast<int>(f)};
+    for (int v : {b, c})
+      for (int k = 0; k < 3; ++k) {
+        bx.lo[k] = std::min(bx.lo[k], mesh.V(v, k));
+        bx.hi[k] = std::max(bx.hi[k], mesh.V(v, k));
+      }
+    boxes.push_back(bx);
   }
 
   std::vector<std::pair<int, int>> out;
-  auto test = [&](const Box& bx, const Box& by) {
-    const int f = bx.info(), g = by.info();
+  auto test = [&](int f, int g) {
     const int hv[3] = {mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2)};
     const int gv[3] = {mesh.F(g, 0), mesh.F(g, 1), mesh.F(g, 2)};
     int shared = 0, si[3], sj[3];
@@ -63,11 +154,7 @@ std::vector<std::pair<int, int>> find_self_intersections(const TriMesh& mesh, co
     }
     if (hit) out.emplace_back(std::min(f, g), std::max(f, g));
   };
-  // Below `cutoff` boxes the streaming algorithm scans pairs directly instead of recursing. The default (10) suits
-  // few large boxes; a cavity's thousands of small, local triangle boxes run fastest around 1000 (check_mesh on the
-  // 33.7k-face reconstructed phantom: 63 ms at 10, 46 ms at 1000, 63 ms at 5000). The pairs found are the same.
-  constexpr std::ptrdiff_t cutoff = 1000;
-  CGAL::box_self_intersection_d<CGAL::Sequential_tag>(boxes.begin(), boxes.end(), test, cutoff);
+  for_each_overlapping_pair(boxes, test);
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;

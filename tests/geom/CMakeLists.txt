@@ -2,4 +2,5 @@ vtrecon_add_test(test_geom
   SOURCES
     test_embree_scene.cpp
     test_slice_mesh.cpp
+    test_intersection_area.cpp
   LIBS vtrecon_geom)

@@ -2,6 +2,10 @@
 vtrecon_add_test(test_mesh
   SOURCES test_io.cpp test_check.cpp test_fem.cpp test_scene.cpp
   LIBS vtrecon_mesh)
+# The self-intersection broad phase against brute force with CGAL's exact predicates.
+vtrecon_add_test(test_self_intersections
+  SOURCES test_self_intersections.cpp
+  LIBS vtrecon_mesh CGAL::CGAL)
 # Volume meshing (Mesh_3), tet quality, exports read back by gmsh and meshio, `vtrecon quality`.
 vtrecon_add_test(test_volume
   SOURCES test_volume_mesh.cpp test_volume_quality.cpp test_volume_export.cpp
