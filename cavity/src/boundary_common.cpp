@@ -207,17 +207,28 @@ std::vector<SectionPolygon> assemble_polygons(std::vector<Ring2> rings, std::vec
 void simplify_ring(Ring2& ring, std::vector<int>& labels, double tolerance, std::vector<int>* payload) {
   if (labels.size() != ring.size()) labels.assign(ring.size(), kBridgeEdge);
   if (payload && payload->size() != ring.size()) payload->assign(ring.size(), -1);
+  const int n0 = static_cast<int>(ring.size());
+  if (n0 <= 3) return;
   // Passes that drop non-adjacent vertices, so every kept vertex is followed by at most one dropped one and the
-  // merged edge simply takes the dropped vertex's outgoing label. Each pass compacts the arrays in place (a straight
-  // run of m vertices takes log2(m) passes; LoS rings bridge runs of dozens of rays).
-  std::vector<char> drop;
-  while (ring.size() > 3) {
-    const size_t n = ring.size();
-    drop.assign(n, 0);
-    size_t dropped = 0;
-    for (size_t i = 0; i < n && n - dropped > 3; ++i) {
-      const size_t ip = (i + n - 1) % n, in = (i + 1) % n;
-      if (drop[ip] || (i == n - 1 && drop[0])) continue;
+  // merged edge simply takes the dropped vertex's outgoing label. A vertex's verdict depends only on itself, its
+  // two neighbours and their labels, so after the first pass only the neighbours of dropped vertices are looked at
+  // again (a straight run of m vertices takes log2(m) passes; LoS rings bridge runs of dozens of rays). The ring is
+  // a linked list over the original indices; the order of evaluation within a pass is that of the full scan.
+  std::vector<int> prev(n0), next(n0);
+  for (int i = 0; i < n0; ++i) {
+    prev[i] = (i + n0 - 1) % n0;
+    next[i] = (i + 1) % n0;
+  }
+  std::vector<char> alive(n0, 1), drop(n0, 0), queued(n0, 0);
+  std::vector<int> todo(n0), dropped;
+  for (int i = 0; i < n0; ++i) todo[i] = i;
+  int n = n0, first = 0, last = n0 - 1;  // the alive vertices with the lowest and highest index
+  while (n > 3 && !todo.empty()) {
+    dropped.clear();
+    for (const int i : todo) {
+      if (n - static_cast<int>(dropped.size()) <= 3) break;
+      const int ip = prev[i], in = next[i];
+      if (drop[ip] || (i == last && drop[first])) continue;
       const Point2 d1 = ring[i] - ring[ip], d2 = ring[in] - ring[i];
       const bool dup = d1.norm() <= tolerance;
       const Point2 chord = ring[in] - ring[ip];
@@ -228,27 +239,43 @@ void simplify_ring(Ring2& ring, std::vector<int>& labels, double tolerance, std:
       const bool spike = cl <= tolerance;  // p -> q -> p: a zero-width antenna left by snapping
       if (dup || straight || spike) {
         drop[i] = 1;
-        ++dropped;
+        dropped.push_back(i);
       }
     }
-    if (!dropped) break;
-    // The kept vertex before a dropped one takes the dropped vertex's label; vertex 0's label is read last (by the
-    // vertex before it, when 0 is dropped), after slot 0 may have been overwritten, so keep it aside.
-    const int label0 = labels[0];
-    size_t w = 0;
-    for (size_t i = 0; i < n; ++i) {
-      if (drop[i]) continue;
-      const size_t in = (i + 1) % n;
-      const int label = drop[in] ? (in == 0 ? label0 : labels[in]) : labels[i];
-      ring[w] = ring[i];
-      labels[w] = label;
-      if (payload) (*payload)[w] = (*payload)[i];
-      ++w;
+    if (dropped.empty()) break;
+    todo.clear();
+    for (const int i : dropped) {
+      const int ip = prev[i], in = next[i];
+      labels[ip] = labels[i];
+      next[ip] = in;
+      prev[in] = ip;
+      alive[i] = 0;
+      drop[i] = 0;
+      --n;
+      for (const int k : {ip, in})
+        if (!queued[k]) {
+          queued[k] = 1;
+          todo.push_back(k);
+        }
     }
-    ring.resize(w);
-    labels.resize(w);
-    if (payload) payload->resize(w);
+    while (!alive[first]) ++first;
+    while (!alive[last]) --last;
+    std::sort(todo.begin(), todo.end());
+    todo.erase(std::remove_if(todo.begin(), todo.end(), [&](int k) { return !alive[k]; }), todo.end());
+    for (const int k : todo) queued[k] = 0;
+    for (const int i : dropped) queued[i] = 0;
   }
+  int w = 0;
+  for (int i = 0; i < n0; ++i) {
+    if (!alive[i]) continue;
+    ring[w] = ring[i];
+    labels[w] = labels[i];
+    if (payload) (*payload)[w] = (*payload)[i];
+    ++w;
+  }
+  ring.resize(w);
+  labels.resize(w);
+  if (payload) payload->resize(w);
 }
 
 namespace {
