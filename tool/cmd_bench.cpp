@@ -88,7 +88,7 @@ int run(const Options& opt) {
                opt.runs);
 
   // The BVH is rebuilt every run: its build is a stage of a frame (sequences refit instead, not measured here).
-  std::vector<double> bvh, grid, slicing, boundary, loft, certify, total;
+  std::vector<double> bvh, grid, slicing, boundary, refine, loft, certify, total;
   FrameResult last;
   std::optional<EmbreeScene> scene_bvh;
   for (int i = 0; i < opt.runs; ++i) {
@@ -101,6 +101,7 @@ int run(const Options& opt) {
     grid.push_back(last.times.grid);
     slicing.push_back(last.times.slicing);
     boundary.push_back(last.times.boundary);
+    refine.push_back(last.times.refine);
     loft.push_back(last.times.loft);
     certify.push_back(last.times.certify);
     total.push_back(last.times.total + bvh_s);
@@ -127,9 +128,9 @@ int run(const Options& opt) {
     for (size_t i = 0; i < total.size(); ++i) v.push_back(total[i] - bvh[i]);
     return v;
   }());
-  nlohmann::json stages = {{"bvh", median(bvh)},       {"grid", median(grid)}, {"slicing", median(slicing)},
-                           {"boundary", median(boundary)}, {"loft", median(loft)}, {"certify", median(certify)},
-                           {"total", total_med},        {"total_after_bvh", after_bvh}};
+  nlohmann::json stages = {{"bvh", median(bvh)},           {"grid", median(grid)},     {"slicing", median(slicing)},
+                           {"boundary", median(boundary)}, {"refine", median(refine)}, {"loft", median(loft)},
+                           {"certify", median(certify)},   {"total", total_med},       {"total_after_bvh", after_bvh}};
   nlohmann::json ratios_load = nlohmann::json::object(), ratios_rays = nlohmann::json::object();
   for (auto it = stages.begin(); it != stages.end(); ++it) {
     const double v = it.value().get<double>();
@@ -172,7 +173,7 @@ int run(const Options& opt) {
                                               : std::string("NOT certified"))
             << '\n';
   std::cout << "  stage            time [ms]   x load floor   x ray floor\n";
-  for (const char* k : {"bvh", "grid", "slicing", "boundary", "loft", "certify", "total", "total_after_bvh"}) {
+  for (const char* k : {"bvh", "grid", "slicing", "boundary", "refine", "loft", "certify", "total", "total_after_bvh"}) {
     const double v = stages[k].get<double>();
     std::cout << "  " << std::left << std::setw(16) << k << std::right << std::setw(10) << std::setprecision(2)
               << 1e3 * v << std::setw(15) << std::setprecision(3) << ratios_load[k].get<double>() << std::setw(14)

@@ -110,7 +110,7 @@ int run(const Options& opt) {
       {"warnings", r.warnings},
       {"loft", r.loft_diagnostics},
       {"times_s", {{"bvh", r.times.bvh}, {"grid", r.times.grid}, {"slicing", r.times.slicing},
-                   {"boundary", r.times.boundary}, {"loft", r.times.loft}, {"certify", r.times.certify},
+                   {"boundary", r.times.boundary}, {"refine", r.times.refine}, {"loft", r.times.loft}, {"certify", r.times.certify},
                    {"total", r.times.total + r.times.bvh}}},
   };
   if (r.midline)

@@ -333,8 +333,11 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
             PlaneSlice slice;
             return process(plane, slice);
           };
+          const double detection_before = r.times.slicing + r.times.boundary;
           RefineSectionsResult refined = refine_sections(run, detect_between, ro);
-          t0 = Clock::now();  // the inserted planes' slicing and detection are counted in those stages
+          // The inserted planes' slicing and detection are counted in those stages, the rest is refinement.
+          r.times.refine += since(t0) - (r.times.slicing + r.times.boundary - detection_before);
+          t0 = Clock::now();
           // Certified inside: planes on which the loft folds are dropped again.
           RefinedLoftResult rl = loft_refined_sections(refined, bo);
           st.surface = std::move(rl.loft.mesh);

@@ -68,7 +68,7 @@ TEST(ToolBench, LosTubeReportIsConsistent) {
   EXPECT_GT(rays.at("hits").get<double>(), 0.95 * rays.at("rays").get<double>());
   EXPECT_GT(rays.at("rays_per_s").get<double>(), 0.0);
   const json& t = j.at("median_stage_times_s");
-  for (const char* k : {"bvh", "grid", "slicing", "boundary", "loft", "certify", "total", "total_after_bvh"})
+  for (const char* k : {"bvh", "grid", "slicing", "boundary", "refine", "loft", "certify", "total", "total_after_bvh"})
     EXPECT_GE(t.at(k).get<double>(), 0.0) << k;
   EXPECT_GT(t.at("bvh").get<double>(), 0.0);
   EXPECT_GE(t.at("total").get<double>(), t.at("total_after_bvh").get<double>());

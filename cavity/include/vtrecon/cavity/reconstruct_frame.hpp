@@ -93,7 +93,9 @@ std::string loft_method_name(LoftMethod m);          // "none", "tube", "branchi
 std::string grid_kind_name(GridKind g);              // "midline", "semi_polar", "auto_midline"
 
 struct StageTimes {
-  double bvh = 0, grid = 0, slicing = 0, boundary = 0, loft = 0, certify = 0, total = 0;  // seconds
+  // seconds. `refine`: refine_sections' own work (comparing neighbouring sections, checking inserted planes); the
+  // slicing and detection of the planes it inserts are counted in `slicing` and `boundary`.
+  double bvh = 0, grid = 0, slicing = 0, boundary = 0, refine = 0, loft = 0, certify = 0, total = 0;
 };
 
 // One run of >= 2 consecutive reconstructed planes, lofted and certified as its own closed surface.
