@@ -34,9 +34,18 @@ Section detect_boundary_los(const EmbreeScene& scene, const Plane& plane, const 
   const Eigen::Vector3d origin = plane.to_3d(view);
   std::vector<Ray> rays(n);
   std::vector<Point2> dir2(n);
-  for (int i = 0; i < n; ++i) {
+  // With n a multiple of 4 the other quadrants are the first one turned by exact quarter turns: a quarter of the
+  // sin/cos calls (they were ~4 % of a LoS frame), directions within an ulp of cos/sin of their own angles.
+  const int q = n % 4 == 0 ? n / 4 : n;
+  for (int i = 0; i < q; ++i) {
     const double a = 2.0 * std::numbers::pi * i / n;
     dir2[i] = Point2(std::cos(a), std::sin(a));
+  }
+  for (int i = q; i < n; ++i) {
+    const Point2& d = dir2[i - q];
+    dir2[i] = Point2(-d.y(), d.x());
+  }
+  for (int i = 0; i < n; ++i) {
     rays[i].origin = origin;
     rays[i].direction = dir2[i].x() * plane.u + dir2[i].y() * plane.v;
     rays[i].t_near = 0.0;
