@@ -4,6 +4,8 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -102,29 +104,64 @@ void for_each_overlapping_pair(const std::vector<Box>& boxes, Test&& test) {
 
 std::vector<std::pair<int, int>> find_self_intersections(const TriMesh& mesh, const std::vector<char>* skip) {
   const Eigen::Index nf = mesh.F.rows();
+  // Contiguous copies: TriMesh's matrices are column-major, so a vertex's or a face's three numbers lie in three
+  // places in memory, and the pair tests read them at random.
   std::vector<P> pts(static_cast<size_t>(mesh.V.rows()));
-  for (Eigen::Index i = 0; i < mesh.V.rows(); ++i) pts[i] = P(mesh.V(i, 0), mesh.V(i, 1), mesh.V(i, 2));
+  std::vector<Eigen::Vector3d> xyz(static_cast<size_t>(mesh.V.rows()));
+  for (Eigen::Index i = 0; i < mesh.V.rows(); ++i) {
+    xyz[i] = mesh.V.row(i).transpose();
+    pts[i] = P(xyz[i].x(), xyz[i].y(), xyz[i].z());
+  }
+  std::vector<std::array<int, 3>> tri(static_cast<size_t>(nf));
+  for (Eigen::Index f = 0; f < nf; ++f) tri[f] = {mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2)};
 
   std::vector<Box> boxes;
   boxes.reserve(static_cast<size_t>(nf));
   for (Eigen::Index f = 0; f < nf; ++f) {
     if (skip && (*skip)[f]) continue;
-    const int a = mesh.F(f, 0), b = mesh.F(f, 1), c = mesh.F(f, 2);
+    const auto [a, b, c] = tri[f];
     if (a == b || b == c || a == c) continue;
     if (CGAL::collinear(pts[a], pts[b], pts[c])) continue;
-    Box bx{{mesh.V(a, 0), mesh.V(a, 1), mesh.V(a, 2)}, {mesh.V(a, 0), mesh.V(a, 1), mesh.V(a, 2)}, static_cast<int>(f)};
+    Box bx{{xyz[a].x(), xyz[a].y(), xyz[a].z()}, {xyz[a].x(), xyz[a].y(), xyz[a].z()}, static_cast<int>(f)};
     for (int v : {b, c})
       for (int k = 0; k < 3; ++k) {
-        bx.lo[k] = std::min(bx.lo[k], mesh.V(v, k));
-        bx.hi[k] = std::max(bx.hi[k], mesh.V(v, k));
+        bx.lo[k] = std::min(bx.lo[k], xyz[v][k]);
+        bx.hi[k] = std::max(bx.hi[k], xyz[v][k]);
       }
     boxes.push_back(bx);
   }
 
+  // Per face its plane in double precision, for a filter in front of the exact predicates: most pairs whose boxes
+  // overlap are neighbours sharing a vertex, or faces side by side, and one face lies clearly on one side of the
+  // other's plane. side() returns +1 / -1 only when the sign of orientation(a, b, c, p) is certain (a forward error
+  // bound of the double evaluation, 15x above the worst case), else 0 and the exact predicate decides, so the pairs
+  // found are exactly those of the exact tests alone.
+  struct FacePlane {
+    Eigen::Vector3d a, n;
+    double scale = 0;  // max |b - a| coordinate * max |c - a| coordinate
+  };
+  std::vector<FacePlane> plane(static_cast<size_t>(nf));
+  for (const Box& bx : boxes) {
+    const int f = bx.face;
+    const Eigen::Vector3d& a = xyz[tri[f][0]];
+    const Eigen::Vector3d e = xyz[tri[f][1]] - a, g = xyz[tri[f][2]] - a;
+    plane[f] = {a, e.cross(g), e.cwiseAbs().maxCoeff() * g.cwiseAbs().maxCoeff()};
+  }
+  auto side = [&](int f, int v) {
+    const FacePlane& fp = plane[f];
+    const Eigen::Vector3d q = xyz[v] - fp.a;
+    const double s = fp.n.dot(q), bound = 1e-13 * fp.scale * q.cwiseAbs().maxCoeff();
+    return s > bound ? 1 : s < -bound ? -1 : 0;
+  };
+  auto clear_of = [&](int f, int v, int w) {  // edge v-w strictly on one side of f's plane
+    const int sv = side(f, v);
+    return sv != 0 && side(f, w) == sv;
+  };
+
   std::vector<std::pair<int, int>> out;
   auto test = [&](int f, int g) {
-    const int hv[3] = {mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2)};
-    const int gv[3] = {mesh.F(g, 0), mesh.F(g, 1), mesh.F(g, 2)};
+    const std::array<int, 3>& hv = tri[f];
+    const std::array<int, 3>& gv = tri[g];
     int shared = 0, si[3], sj[3];
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j)
@@ -139,16 +176,25 @@ std::vector<std::pair<int, int>> find_self_intersections(const TriMesh& mesh, co
     } else if (shared == 2) {
       // A shared edge intersects only when the two faces fold onto each other (coplanar, same side).
       const int ho = 3 - si[0] - si[1], go = 3 - sj[0] - sj[1];
+      if (side(f, gv[go]) != 0) return;  // g's far vertex off f's plane: not coplanar
       const P &e0 = pts[hv[si[0]]], &e1 = pts[hv[si[1]]], &ph = pts[hv[ho]], &pg = pts[gv[go]];
       hit = CGAL::coplanar(e0, e1, ph, pg) && CGAL::coplanar_orientation(e0, e1, ph, pg) == CGAL::POSITIVE;
     } else if (shared == 1) {
       // A shared vertex: they intersect when the edge opposite it in one face meets the other face.
       const int i = si[0], j = sj[0];
+      const bool s2_clear = clear_of(f, gv[(j + 1) % 3], gv[(j + 2) % 3]);
+      const bool s1_clear = clear_of(g, hv[(i + 1) % 3], hv[(i + 2) % 3]);
+      if (s1_clear && s2_clear) return;
       const K::Triangle_3 t1(pts[hv[0]], pts[hv[1]], pts[hv[2]]), t2(pts[gv[0]], pts[gv[1]], pts[gv[2]]);
       const K::Segment_3 s1(pts[hv[(i + 1) % 3]], pts[hv[(i + 2) % 3]]);
       const K::Segment_3 s2(pts[gv[(j + 1) % 3]], pts[gv[(j + 2) % 3]]);
-      hit = CGAL::do_intersect(t1, s2) || CGAL::do_intersect(t2, s1);
+      hit = (!s2_clear && CGAL::do_intersect(t1, s2)) || (!s1_clear && CGAL::do_intersect(t2, s1));
     } else {
+      // Disjoint faces: one wholly on one side of the other's plane cannot meet it.
+      const int sg = side(f, gv[0]);
+      if (sg != 0 && side(f, gv[1]) == sg && side(f, gv[2]) == sg) return;
+      const int sh = side(g, hv[0]);
+      if (sh != 0 && side(g, hv[1]) == sh && side(g, hv[2]) == sh) return;
       hit = CGAL::do_intersect(K::Triangle_3(pts[hv[0]], pts[hv[1]], pts[hv[2]]),
                                K::Triangle_3(pts[gv[0]], pts[gv[1]], pts[gv[2]]));
     }
