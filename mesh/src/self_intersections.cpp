@@ -25,7 +25,8 @@ struct Box {
 // small and local, so a uniform grid of cells about the size of a typical box holds a handful per cell; a pair is
 // tested only in the cell holding the low corner of the boxes' intersection, which both boxes reach, so exactly
 // once. This replaced CGAL::box_self_intersection_d (the same pairs; check_mesh on the 33.7k-face reconstructed
-// phantom went from 46 ms to 34.5 ms), whose streaming segment tree suits few large boxes.
+// phantom went from 46 ms to 34.5 ms, 31 ms with the plane filter below), whose streaming segment tree suits few
+// large boxes.
 template <class Test>
 void for_each_overlapping_pair(const std::vector<Box>& boxes, Test&& test) {
   const int n = static_cast<int>(boxes.size());
