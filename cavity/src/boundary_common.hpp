@@ -56,6 +56,8 @@ class SegmentGrid {
   Nearest nearest(const Point2& p, double max_distance = std::numeric_limits<double>::infinity()) const {
     return nearest(p, max_distance, [](const Segment2&) { return true; });
   }
+  // Whether some segment lies within `radius` of p (a nearest query that stops at the first such segment).
+  bool any_within(const Point2& p, double radius) const;
   // Calls f(segment index) once for every segment whose bounding box may overlap `box`.
   void for_each_in_box(const Eigen::AlignedBox2d& box, const std::function<void(int)>& f) const;
 

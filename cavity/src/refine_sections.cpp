@@ -66,8 +66,10 @@ double directed_distance(const PolygonWithHoles2& from, const PolygonWithHoles2&
   if (segs.empty()) return 0.0;
   const detail::SegmentGrid grid(std::move(segs));
   double worst = 0.0;
+  // Only a vertex farther than the worst so far can raise it: most are ruled out by the first wall point within it.
   auto scan = [&](const Ring2& r) {
-    for (const Point2& p : r) worst = std::max(worst, grid.nearest(p).distance);
+    for (const Point2& p : r)
+      if (!(worst > 0 && grid.any_within(p, worst))) worst = std::max(worst, grid.nearest(p).distance);
   };
   scan(from.outer);
   for (const Ring2& h : from.holes) scan(h);
