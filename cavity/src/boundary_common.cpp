@@ -88,38 +88,6 @@ void SegmentGrid::for_each_in_box(const Eigen::AlignedBox2d& box, const std::fun
     }
 }
 
-bool SegmentGrid::any_within(const Point2& p, double radius) const {
-  if (segs_.empty() || !(radius >= 0)) return false;
-  const Eigen::Vector2d lo = bounds_.min(), hi = bounds_.max();
-  const double dx = std::max({lo.x() - p.x(), 0.0, p.x() - hi.x()});
-  const double dy = std::max({lo.y() - p.y(), 0.0, p.y() - hi.y()});
-  const double to_bounds = std::hypot(dx, dy);
-  if (to_bounds > radius) return false;
-  const int pi = std::clamp(static_cast<int>(std::floor((p.x() - lo.x()) / cell_)), 0, nx_ - 1);
-  const int pj = std::clamp(static_cast<int>(std::floor((p.y() - lo.y()) / cell_)), 0, ny_ - 1);
-  const double r2 = radius * radius;
-  // Rings of cells as in nearest(), without de-duplication: a segment met twice is simply tested twice.
-  const int max_ring = std::max(nx_, ny_);
-  for (int ring = 0; ring <= max_ring; ++ring) {
-    if (to_bounds + std::max(0, ring - 1) * cell_ > radius) break;
-    for (int j = pj - ring; j <= pj + ring; ++j) {
-      if (j < 0 || j >= ny_) continue;
-      const bool edge_row = (j == pj - ring || j == pj + ring);
-      for (int i = pi - ring; i <= pi + ring; i += (edge_row ? 1 : 2 * ring)) {
-        if (i >= 0 && i < nx_) {
-          const int c = j * nx_ + i;
-          for (int k = start_[c]; k < start_[c + 1]; ++k) {
-            const Segment2& sg = segs_[items_[k]];
-            if ((closest_on_segment(sg.a, sg.b, p) - p).squaredNorm() <= r2) return true;
-          }
-        }
-        if (ring == 0) break;
-      }
-    }
-  }
-  return false;
-}
-
 static std::string fmt_point(const Point2& p) {
   std::ostringstream s;
   s << "(" << p.x() << ", " << p.y() << ")";

@@ -62,6 +62,10 @@ class SegmentGrid {
   void for_each_in_box(const Eigen::AlignedBox2d& box, const std::function<void(int)>& f) const;
 
  private:
+  // Visits the segments (visit(index, closest point to p); false stops) in rings of cells around p, out to the
+  // distance limit() returns (it may shrink as the visit goes on).
+  template <class Limit, class Visit>
+  void walk_rings(const Point2& p, Limit&& limit, Visit&& visit) const;
   void cell_range(const Eigen::AlignedBox2d& box, int& i0, int& j0, int& i1, int& j1) const;
   std::vector<Segment2> segs_;
   Eigen::AlignedBox2d bounds_;
@@ -73,25 +77,22 @@ class SegmentGrid {
   mutable int epoch_ = 0;
 };
 
-template <class Accept>
-SegmentGrid::Nearest SegmentGrid::nearest(const Point2& p, double max_distance, Accept&& accept) const {
-  Nearest best;
-  if (segs_.empty()) return best;
+template <class Limit, class Visit>
+void SegmentGrid::walk_rings(const Point2& p, Limit&& limit, Visit&& visit) const {
+  if (segs_.empty()) return;
   // Distance from p to the grid bounds: rings of cells closer than that hold nothing.
   const Eigen::Vector2d lo = bounds_.min(), hi = bounds_.max();
   const double dx = std::max({lo.x() - p.x(), 0.0, p.x() - hi.x()});
   const double dy = std::max({lo.y() - p.y(), 0.0, p.y() - hi.y()});
   const double to_bounds = std::hypot(dx, dy);
-  if (to_bounds > max_distance) return best;
-  // Expanding square rings of cells around p's (clamped) cell; stop when the ring is farther than the best hit.
+  if (to_bounds > limit()) return;
+  // Expanding square rings of cells around p's (clamped) cell; stop when the ring is beyond the limit.
   const int pi = std::clamp(static_cast<int>(std::floor((p.x() - lo.x()) / cell_)), 0, nx_ - 1);
   const int pj = std::clamp(static_cast<int>(std::floor((p.y() - lo.y()) / cell_)), 0, ny_ - 1);
   if (++epoch_ == 0) {
     std::fill(stamp_.begin(), stamp_.end(), 0);
     epoch_ = 1;
   }
-  // Squared distances in the scan; the square root is taken only when the best hit improves.
-  double best_d2 = std::numeric_limits<double>::infinity();
   // Inside the grid, ring r >= 1 lies beyond the square of rings < r, at least (r - 1) * cell_ plus p's clearance
   // to its own cell's sides away; outside, (r - 1) * cell_ plus the distance to the grid (p may sit off its cell).
   double margin = to_bounds;
@@ -102,7 +103,7 @@ SegmentGrid::Nearest SegmentGrid::nearest(const Point2& p, double max_distance, 
   const int max_ring = std::max(nx_, ny_);
   for (int ring = 0; ring <= max_ring; ++ring) {
     const double ring_min = ring == 0 ? 0.0 : margin + (ring - 1) * cell_;
-    if (ring_min > std::min(best.distance, max_distance)) break;
+    if (ring_min > limit()) return;
     for (int j = pj - ring; j <= pj + ring; ++j) {
       if (j < 0 || j >= ny_) continue;
       const bool edge_row = (j == pj - ring || j == pj + ring);
@@ -114,24 +115,48 @@ SegmentGrid::Nearest SegmentGrid::nearest(const Point2& p, double max_distance, 
             if (stamp_[s] == epoch_) continue;
             stamp_[s] = epoch_;
             const Segment2& sg = segs_[s];
-            if (!accept(sg)) continue;
             const Point2 d = sg.b - sg.a;
             const double l2 = d.squaredNorm();
             const double t = l2 > 0 ? std::clamp((p - sg.a).dot(d) / l2, 0.0, 1.0) : 0.0;
-            const Point2 q = sg.a + t * d;
-            const double d2 = (q - p).squaredNorm();
-            if (d2 < best_d2) {
-              best_d2 = d2;
-              best = {std::sqrt(d2), s, q};
-            }
+            if (!visit(s, Point2(sg.a + t * d))) return;
           }
         }
         if (ring == 0) break;
       }
     }
   }
+}
+
+template <class Accept>
+SegmentGrid::Nearest SegmentGrid::nearest(const Point2& p, double max_distance, Accept&& accept) const {
+  Nearest best;
+  // Squared distances in the scan; the square root is taken only when the best hit improves.
+  double best_d2 = std::numeric_limits<double>::infinity();
+  walk_rings(
+      p, [&] { return std::min(best.distance, max_distance); },
+      [&](int s, const Point2& q) {
+        if (!accept(segs_[s])) return true;
+        const double d2 = (q - p).squaredNorm();
+        if (d2 < best_d2) {
+          best_d2 = d2;
+          best = {std::sqrt(d2), s, q};
+        }
+        return true;
+      });
   if (best.distance > max_distance) return Nearest{};
   return best;
+}
+
+inline bool SegmentGrid::any_within(const Point2& p, double radius) const {
+  bool found = false;
+  const double r2 = radius * radius;
+  walk_rings(
+      p, [&] { return radius; },
+      [&](int, const Point2& q) {
+        found = (q - p).squaredNorm() <= r2;
+        return !found;
+      });
+  return found;
 }
 
 // Throws InputError when the seed, the window or the slice hold non-finite values or sizes out of range.
