@@ -97,9 +97,20 @@ MeshCheck check_mesh(const TriMesh& mesh, const CheckOptions& options) {
       if (a == b) continue;  // a collapsed corner has no edge; the face is counted as degenerate
       he.push_back({std::min(a, b), std::max(a, b), f, a < b});
     }
-  std::sort(he.begin(), he.end(), [](const HalfEdge& x, const HalfEdge& y) {
-    return x.lo != y.lo ? x.lo < y.lo : x.hi != y.hi ? x.hi < y.hi : x.face < y.face;
-  });
+  // Ordered by (lo, hi, face): bucketed by lo in face order (a counting sort), then each vertex's few half-edges
+  // sorted stably by hi. The same order as one comparison sort of all of them, in linear time.
+  {
+    std::vector<int> start(static_cast<size_t>(nv) + 1, 0);
+    for (const HalfEdge& h : he) ++start[static_cast<size_t>(h.lo) + 1];
+    for (int v = 0; v < nv; ++v) start[v + 1] += start[v];
+    std::vector<HalfEdge> sorted(he.size());
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (const HalfEdge& h : he) sorted[static_cast<size_t>(fill[h.lo]++)] = h;
+    for (int v = 0; v < nv; ++v)
+      std::stable_sort(sorted.begin() + start[v], sorted.begin() + start[v + 1],
+                       [](const HalfEdge& x, const HalfEdge& y) { return x.hi < y.hi; });
+    he.swap(sorted);
+  }
   // Corner c = 3 f + k; corners of one vertex joined across shared edges form its fans.
   UnionFind fans(static_cast<size_t>(nf) * 3);
   auto corner = [&](int f, int v) {
@@ -172,12 +183,12 @@ MeshCheck check_mesh(const TriMesh& mesh, const CheckOptions& options) {
       ++r.degenerate_faces;
       continue;
     }
-    double amin = 180.0;
-    for (int k = 0; k < 3; ++k) {
-      const Eigen::Vector3d u = e[k], w = -e[(k + 2) % 3];  // the two edges leaving corner k
-      amin = std::min(amin, std::atan2(u.cross(w).norm(), u.dot(w)) * 180.0 / M_PI);
-    }
-    min_angles.push_back(amin);
+    // The smallest angle lies opposite the shortest edge (law of sines): one atan2 per face, not three. Edge e[s]
+    // is opposite corner (s + 2) % 3, whose two edges are e[k] and -e[(k + 2) % 3].
+    const int s = l[0] <= l[1] ? (l[0] <= l[2] ? 0 : 2) : (l[1] <= l[2] ? 1 : 2);
+    const int k = (s + 2) % 3;
+    const Eigen::Vector3d u = e[k], w = -e[(k + 2) % 3];
+    min_angles.push_back(std::atan2(u.cross(w).norm(), u.dot(w)) * 180.0 / M_PI);
     aspects.push_back(lmax * (l[0] + l[1] + l[2]) / (2.0 * std::sqrt(3.0) * cross));
   }
   r.volume = volume6 / 6.0;
