@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
+
+#include <vtrecon/error.hpp>
 
 namespace vtrecon {
 namespace {
@@ -63,6 +66,10 @@ class EdgeSet {
   void add(const Ring2& r, bool outer) {
     const int n = static_cast<int>(r.size());
     if (n < 3) return;
+    for (int i = 0; i < n; ++i)
+      if (!r[i].allFinite())
+        throw InputError("intersection_area: " + std::string(outer ? "outer ring" : "hole") + " vertex " +
+                         std::to_string(i) + " is not finite; expected finite coordinates (mm)");
     const bool flip = (signed_area(r) > 0) != outer;
     for (int i = 0; i < n; ++i) {
       const Point2& a = r[i];

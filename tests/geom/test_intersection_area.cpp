@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <limits>
+#include <vtrecon/error.hpp>
 #include <vtrecon/geom/intersection_area.hpp>
 
 using namespace vtrecon;
@@ -92,4 +94,11 @@ TEST(IntersectionArea, RandomStarsMatchAFineGridCount) {
     EXPECT_NEAR(exact, est, 0.5 * 80 * 0.012) << "trial " << trial;
     EXPECT_NEAR(intersection_area(b, a), exact, 1e-9 * exact);
   }
+}
+
+TEST(IntersectionArea, NonFiniteVertexIsAnInputError) {
+  auto bad = poly(rect(0, 0, 1, 1));
+  bad.outer[2].x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(intersection_area(bad, poly(rect(0, 0, 1, 1))), InputError);
+  EXPECT_THROW(intersection_area(poly(rect(0, 0, 1, 1)), bad), InputError);
 }

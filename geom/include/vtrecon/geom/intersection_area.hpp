@@ -10,7 +10,7 @@ namespace vtrecon {
 // be simple and the holes inside their outer ring. Cost O((n + m) log(n + m) + k) for k edge crossings, against an
 // exact boolean that first checks simplicity and then builds the overlay. Accurate to rounding for rings in general
 // position; where boundaries overlap along a stretch (shared collinear edges) that stretch is counted from a's side
-// only when both run the same way, as the exact result would.
+// only when both run the same way, as the exact result would. Throws InputError for a non-finite vertex.
 double intersection_area(const PolygonWithHoles2& a, const PolygonWithHoles2& b);
 
 }  // namespace vtrecon
