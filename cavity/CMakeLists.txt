@@ -3,6 +3,7 @@ add_library(vtrecon_cavity
   src/section.cpp
   src/slicing_grid.cpp
   src/estimate_midline.cpp
+  src/estimate_symmetry_plane.cpp
   src/loft_cgal2d.cpp
   src/loft_tube.cpp
   src/loft_branching.cpp
@@ -18,11 +19,14 @@ add_library(vtrecon_cavity
   src/detect_boundary_cf.cpp
   src/detect_boundary_gc.cpp
   src/detect_boundary_los.cpp
+  src/detect_boundary_sealed.cpp
+  src/validate_landmarks.cpp
   src/reconstruct_frame.cpp
   src/reconstruct_sequence.cpp
   src/reconstruct_options.cpp
   src/section_json.cpp
   src/compare_sections.cpp
+  src/compare_near_walls.cpp
 )
 target_include_directories(vtrecon_cavity PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vtrecon_cavity PUBLIC vtrecon_mesh PRIVATE CGAL::CGAL TBB::tbb)

@@ -12,6 +12,7 @@
 #include "progress.hpp"
 #include <vtrecon/cavity/compare_sections.hpp>
 #include <vtrecon/cavity/compare_surfaces.hpp>
+#include <vtrecon/cavity/compare_near_walls.hpp>
 #include <vtrecon/cavity/find_stretches.hpp>
 #include <map>
 #include <fstream>
@@ -120,11 +121,25 @@ int run(const Options& opt) {
   for (int i : r.leaked_planes) {
     const Section& s = r.sections[i];
     leaks.push_back({{"plane", i}, {"s_mm", s.s}, {"message", s.diagnostics.message},
+                     {"passage_width_mm", s.diagnostics.leak_width},
                      {"leak_point_3d_mm", {s.plane.to_3d(s.diagnostics.leak_point).x(),
                                            s.plane.to_3d(s.diagnostics.leak_point).y(),
                                            s.plane.to_3d(s.diagnostics.leak_point).z()}}});
   }
   report["leaks"] = leaks;
+  {
+    // How much of the wall lies on articulators and how much was invented (bridges and seals): per plane, by
+    // boundary length; for the surface, by area (wall / (wall + bridge)).
+    nlohmann::json per_plane = nlohmann::json::array();
+    int seals = 0;
+    for (const Section& s : r.sections) {
+      seals += static_cast<int>(s.diagnostics.seals.size());
+      per_plane.push_back({{"plane", s.index}, {"s_mm", s.s}, {"wall_fraction", wall_fraction(s)},
+                           {"seals", s.diagnostics.seals.size()}, {"leaked", s.polygons.empty()}});
+    }
+    report["walls"] = {{"per_plane", per_plane}, {"seals", seals}};
+    if (r.surface.num_faces() > 0) report["walls"]["surface"] = to_json(wall_fractions(r.surface));
+  }
 
   // Ground truth: --truth MESH, or the scene's reconstruction.ground_truth (a phantom's ground_truth.json).
   std::optional<TriMesh> truth;
@@ -342,6 +357,14 @@ int run(const Options& opt) {
   if (opt.json) std::cout << report.dump(1) << '\n';
   spdlog::info("{} planes, {} leaked, {:.3f} s; results in {}", r.sections.size(), r.leaked_planes.size(),
                r.times.total + r.times.bvh, fs::absolute(out).string());
+  // A plane the method could not close (a passage wider than seal.max_bridge_mm, or no region): the outputs are
+  // written, each leak is in report.json "leaks" with where and how wide, and the run is not a success.
+  if (!r.leaked_planes.empty()) {
+    const Section& s = r.sections[r.leaked_planes.front()];
+    spdlog::error("{} plane(s) leaked; first: plane {} (s = {:.1f} mm), passage {:.1f} mm wide: {}",
+                  r.leaked_planes.size(), s.index, s.s, s.diagnostics.leak_width, s.diagnostics.message);
+    exit_code = 1;
+  }
   return exit_code;
 }
 

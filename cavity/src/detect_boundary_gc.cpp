@@ -105,6 +105,9 @@ class DiskIndex {
 struct Growth {
   bool leaked = false;
   Point2 leak_point = Point2::Zero();
+  std::vector<Point2> path;    // seed .. escaping disk
+  std::vector<double> radius;  // their radii
+  double narrowest = 0.0;
 };
 
 // Marching squares on the signed distance to the union of disks (positive inside); rings have the inside on their
@@ -205,7 +208,22 @@ std::vector<Ring2> trace_union(const std::vector<Disk>& disks, const std::vector
 
 }  // namespace
 
+namespace {
+Section detect_gc(const PlaneSlice& slice, const Point2& seed, const GcOptions& opt, const EmbreeScene* scene);
+}
+
 Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const GcOptions& opt) {
+  return detect_gc(slice, seed, opt, nullptr);
+}
+
+Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const GcOptions& opt,
+                           const EmbreeScene& scene) {
+  return detect_gc(slice, seed, opt, opt.clearance_3d ? &scene : nullptr);
+}
+
+namespace {
+
+Section detect_gc(const PlaneSlice& slice, const Point2& seed, const GcOptions& opt, const EmbreeScene* scene) {
   const auto t0 = std::chrono::steady_clock::now();
   detail::validate_slice(slice, "GC");
   detail::validate_point(seed, "seed", "GC");
@@ -242,11 +260,16 @@ Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const Gc
     directions[k] = Point2(std::cos(a), std::sin(a));
   }
 
+  // A disk centre in 3D: at least r_min from every articulator surface (GcOptions::clearance_3d).
+  auto free_in_3d = [&](const Point2& c) {
+    return !scene || !(scene->closest_point(slice.plane.to_3d(c), rmin).distance < rmin);
+  };
   auto grow = [&](const Point2& p0, double r0, int region) {
     Growth g;
     std::deque<int> queue;
     int parent = -1;
     auto add = [&](const Point2& c, double r) {
+      if (!free_in_3d(c)) return true;  // inside a seam: no disk, but growth goes on elsewhere
       if (static_cast<int>(disks.size()) >= opt.max_disks)
         throw RunError("GC: more than max_disks = " + std::to_string(opt.max_disks) +
                        " disks in one plane; r_min = " + std::to_string(rmin) + " mm is too small for the window");
@@ -255,11 +278,19 @@ Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const Gc
         g.leaked = true;
         g.leak_point = c;
         double narrowest = r;
-        for (int k = parent; k >= 0; k = disks[k].parent)
+        g.path = {c};
+        g.radius = {r};
+        for (int k = parent; k >= 0; k = disks[k].parent) {
+          g.path.push_back(disks[k].c);
+          g.radius.push_back(disks[k].r);
           if (disks[k].r < narrowest) {
             narrowest = disks[k].r;
             g.leak_point = disks[k].c;
           }
+        }
+        std::reverse(g.path.begin(), g.path.end());
+        std::reverse(g.radius.begin(), g.radius.end());
+        g.narrowest = narrowest;
         return false;
       }
       disks.push_back({c, r, region, parent});
@@ -301,11 +332,18 @@ Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const Gc
     throw RunError("GC: no disk of radius r_min = " + std::to_string(rmin) + " mm fits at the seed " +
                    detail::point_text(seed) + ": its free radius is " + std::to_string(nn_seed.distance) +
                    " mm (nearest: articulator " + std::to_string(segs[nn_seed.segment].articulator) + ")");
+  if (!free_in_3d(seed))
+    throw RunError("GC: no disk of radius r_min = " + std::to_string(rmin) + " mm fits at the seed " +
+                   detail::point_text(seed) + " in 3D: an articulator surface is closer than r_min (the seed lies "
+                   "in a seam or slit)");
   const Growth main = grow(seed, nn_seed.distance, 0);
   std::vector<char> alive{1};
   if (main.leaked) {
     sec.diagnostics.leaked = true;
     sec.diagnostics.leak_point = main.leak_point;
+    sec.diagnostics.leak_path = main.path;
+    sec.diagnostics.leak_path_radius = main.radius;
+    sec.diagnostics.leak_width = 2.0 * main.narrowest;
     sec.diagnostics.message =
         segs.empty() ? "GC: the plane cuts no articulator: the seed's disk reaches the window border"
                      : "GC: the region grown from the seed reaches the window border through a passage wider "
@@ -707,5 +745,7 @@ Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const Gc
   sec.diagnostics.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sec;
 }
+
+}  // namespace
 
 }  // namespace vtrecon

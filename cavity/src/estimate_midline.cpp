@@ -121,6 +121,53 @@ struct Fan {
         return true;
       }
     }
+    // Open fan through gaps in the walls (real models: no lateral pharynx wall, teeth apart): close every run of
+    // escaped rays by the chord between the hits on either side, as leak sealing does, and take the area centroid
+    // of that star polygon, so the centre is that of the sealed section and does not slide towards the walls seen.
+    // Only when the escaped rays span at most half the fan and each run less than a half turn.
+    if (n >= K / 2 && n >= 3 && opt.bridge_open_fans) {
+      std::vector<double> tb = t;
+      bool ok = true;
+      for (int k = 0; k < K && ok; ++k) {
+        if (tb[k] >= 0 || t[(k + K - 1) % K] < 0) continue;  // start of an escaped run only
+        int b = k, len = 0;
+        while (t[b] < 0) {
+          b = (b + 1) % K;
+          ++len;
+        }
+        if (2 * len >= K) {
+          ok = false;
+          break;
+        }
+        const int a = (k + K - 1) % K;
+        const Eigen::Vector2d A(t[a] * ct[a], t[a] * st[a]), B(t[b] * ct[b], t[b] * st[b]), e = B - A;
+        for (int m = 0, r = k; m < len; ++m, r = (r + 1) % K) {
+          const Eigen::Vector2d d(ct[r], st[r]);
+          const double den = d.x() * e.y() - d.y() * e.x();
+          const double sr = std::abs(den) > 1e-15 ? (A.x() * e.y() - A.y() * e.x()) / den : -1.0;
+          if (!(sr > 0)) {
+            ok = false;
+            break;
+          }
+          tb[r] = sr;
+        }
+      }
+      if (ok) {
+        double a2 = 0.0;
+        Eigen::Vector2d m = Eigen::Vector2d::Zero();
+        for (int k = 0; k < K; ++k) {
+          const int k1 = (k + 1) % K;
+          const Eigen::Vector2d p0(tb[k] * ct[k], tb[k] * st[k]), p1(tb[k1] * ct[k1], tb[k1] * st[k1]);
+          const double cr = p0.x() * p1.y() - p1.x() * p0.y();
+          a2 += cr;
+          m += cr * (p0 + p1);
+        }
+        if (a2 > 1e-12) {
+          c = m / (3.0 * a2);
+          return true;
+        }
+      }
+    }
     // Open fan (the view point is outside the lumen, or the section opens): the mean of the hits pulls the point
     // towards the walls it sees, which brings a point outside a tube back into it.
     if (n < 3) return false;
@@ -136,7 +183,8 @@ struct Fan {
 // lips. Each step stays in the lumen because it is short against the tract's width, so the guess follows the bend
 // where the straight glottis-lips chord runs through tissue. Returns an empty polyline when the march does not
 // reach the lips (then the chord is used).
-std::vector<Eigen::Vector3d> track(Fan& fan, const Landmarks& lm, const MidlineEstimateOptions& opt, int& steps) {
+std::vector<Eigen::Vector3d> track(Fan& fan, const Landmarks& lm, const MidlineEstimateOptions& opt, int& steps,
+                                   const SectionCentre& centre, const std::optional<Eigen::Vector3d>& sym) {
   const double h = opt.spacing;
   const Eigen::Vector3d G = lm.glottis, L = lm.lips;
   std::vector<Eigen::Vector3d> line = {G};
@@ -156,11 +204,19 @@ std::vector<Eigen::Vector3d> track(Fan& fan, const Landmarks& lm, const MidlineE
     }
     Plane pl = Plane::from_normal(p + h * dir, dir, u);
     u = pl.u;
-    fan.cast({pl});
     Eigen::Vector2d c;
     bool enclosed;
     Eigen::Vector3d next = pl.origin;
-    if (fan.centre(0, c, enclosed)) next += c.x() * pl.u + c.y() * pl.v;
+    // Seeded from the previous point's projection: the section of the lumen the march is in, not the nearest one.
+    std::optional<Eigen::Vector2d> sc;
+    if (centre) sc = centre(pl, pl.to_2d(p));
+    if (sc) {
+      next += sc->x() * pl.u + sc->y() * pl.v;
+    } else {
+      fan.cast({pl});
+      if (fan.centre(0, c, enclosed)) next += c.x() * pl.u + c.y() * pl.v;
+    }
+    if (sym) next -= (next - lm.glottis).dot(*sym) * *sym;  // stay in the mid-sagittal plane
     const Eigen::Vector3d step = next - p;
     if (step.norm() < 1e-9) return {};
     line.push_back(next);
@@ -180,6 +236,11 @@ std::vector<Eigen::Vector3d> track(Fan& fan, const Landmarks& lm, const MidlineE
 }  // namespace
 
 MidlineEstimate estimate_midline(const EmbreeScene& scene, const Landmarks& lm, const MidlineEstimateOptions& opt) {
+  return estimate_midline(scene, lm, opt, SectionCentre{});
+}
+
+MidlineEstimate estimate_midline(const EmbreeScene& scene, const Landmarks& lm, const MidlineEstimateOptions& opt,
+                                 const SectionCentre& section_centre) {
   const auto t0 = std::chrono::steady_clock::now();
   if (!(opt.spacing > 0.0) || !std::isfinite(opt.spacing)) throw InputError("estimate_midline: spacing must be > 0 mm");
   if (opt.rays < 8) throw InputError("estimate_midline: rays must be >= 8, got " + std::to_string(opt.rays));
@@ -215,9 +276,21 @@ MidlineEstimate estimate_midline(const EmbreeScene& scene, const Landmarks& lm, 
   }
 
   MidlineEstimate out;
+  std::optional<Eigen::Vector3d> sym;
+  if (opt.symmetric) {
+    const SymmetryPlane sp = estimate_symmetry_plane(scene, lm);
+    if (sp.mean_error <= opt.symmetric_max_error) {
+      out.symmetry = sp;
+      sym = sp.normal;
+      for (Eigen::Vector3d& p : poly) p -= (p - lm.glottis).dot(*sym) * *sym;
+    } else {
+      out.message += "the scene is not mirror-symmetric (mean mirror distance " + std::to_string(sp.mean_error) +
+                     " mm > symmetric_max_error_mm): the midline is not kept in a mid-sagittal plane. ";
+    }
+  }
   Fan fan(scene, opt);
   if (poly.size() == 2) {
-    std::vector<Eigen::Vector3d> guess = track(fan, lm, opt, out.tracking_steps);
+    std::vector<Eigen::Vector3d> guess = track(fan, lm, opt, out.tracking_steps, section_centre, sym);
     if (guess.size() >= 3) poly = std::move(guess);
     else out.message = "the march from the glottis did not reach the lips; started from the straight line. ";
   }
@@ -233,16 +306,26 @@ MidlineEstimate estimate_midline(const EmbreeScene& scene, const Landmarks& lm, 
     fan.cast(planes);
     std::vector<Eigen::Vector3d> disp(N, Eigen::Vector3d::Zero());
     int unenclosed = 0, seeing = 0;
+    double residual = 0.0;
     for (int i = 1; i + 1 < N; ++i) {
       Eigen::Vector2d c;
-      bool enclosed;
+      bool enclosed = true;
       const Plane& pl = planes[i - 1];
-      if (fan.centre(static_cast<size_t>(i - 1), c, enclosed)) {
+      std::optional<Eigen::Vector2d> sc;
+      if (section_centre) sc = section_centre(pl, Eigen::Vector2d::Zero());
+      if (sc) {
+        ++seeing;
+        disp[i] = sc->x() * pl.u + sc->y() * pl.v;
+        out.used_sections = true;
+      } else if (fan.centre(static_cast<size_t>(i - 1), c, enclosed)) {
         ++seeing;
         disp[i] = c.x() * pl.u + c.y() * pl.v;
       }
       if (!enclosed) ++unenclosed;
+      if (sym) disp[i] -= disp[i].dot(*sym) * *sym;
+      residual = std::max(residual, disp[i].norm());
     }
+    out.residual = residual;
     if (seeing == 0 && it == 1)
       throw RunError("estimate_midline: no plane along the line from landmarks.glottis " + str(lm.glottis) +
                      " to landmarks.lips " + str(lm.lips) + " sees any articulator within max_radius " +
@@ -255,8 +338,11 @@ MidlineEstimate estimate_midline(const EmbreeScene& scene, const Landmarks& lm, 
       disp.swap(sm);
     }
     double change = 0.0;
+    const double relax = opt.damping_after > 0 && it > opt.damping_after
+                             ? opt.relaxation * std::pow(opt.damping, it - opt.damping_after)
+                             : opt.relaxation;
     for (int i = 1; i + 1 < N; ++i) {
-      Eigen::Vector3d d = opt.relaxation * disp[i];
+      Eigen::Vector3d d = relax * disp[i];
       // Large jumps (a section centre far off, e.g. a plane through the bend that sees the whole oral cavity) are
       // taken in steps: moving a point by more than about a spacing at once lets neighbours overtake each other.
       if (d.norm() > opt.max_move) d *= opt.max_move / d.norm();

@@ -7,8 +7,8 @@
 
 namespace vtrecon {
 
-std::vector<PlaneRun> find_stretches(std::span<const Section> sections, int min_planes) {
-  std::vector<PlaneRun> runs;
+std::vector<PlaneRun> find_stretches(std::span<const Section> sections, int min_planes, int max_skipped) {
+  std::vector<PlaneRun> raw;
   const int n = static_cast<int>(sections.size());
   for (int i = 0; i < n;) {
     if (sections[i].polygons.empty()) {
@@ -17,8 +17,18 @@ std::vector<PlaneRun> find_stretches(std::span<const Section> sections, int min_
     }
     int j = i;
     while (j < n && !sections[j].polygons.empty()) ++j;
-    if (j - i >= std::max(1, min_planes)) runs.push_back({i, j - 1});
+    raw.push_back({i, j - 1});
     i = j;
+  }
+  std::vector<PlaneRun> merged;
+  for (const PlaneRun& r : raw)
+    if (!merged.empty() && r.first - merged.back().last - 1 <= std::max(0, max_skipped)) merged.back().last = r.last;
+    else merged.push_back(r);
+  std::vector<PlaneRun> runs;
+  for (const PlaneRun& r : merged) {
+    int planes = 0;
+    for (int i = r.first; i <= r.last; ++i) planes += sections[i].polygons.empty() ? 0 : 1;
+    if (planes >= std::max(1, min_planes)) runs.push_back(r);
   }
   return runs;
 }

@@ -7,6 +7,7 @@
 #include <set>
 #include <vtrecon/cavity/drop_touching_polygons.hpp>
 #include <vtrecon/cavity/find_stretches.hpp>
+#include <vtrecon/cavity/validate_landmarks.hpp>
 #include <vtrecon/error.hpp>
 #include <vtrecon/geom/slice_mesh.hpp>
 
@@ -76,8 +77,46 @@ const SectionPolygon* main_polygon(const Section& s) {
   return best;
 }
 
-Section detect(const ReconstructOptions& o, const EmbreeScene& bvh, const PlaneSlice& slice, const Point2& seed) {
-  const BoundaryWindow window{seed, o.window_radius, false};
+// The first candidate that is not inside tissue; when all are (a grid line that cuts through the tongue, say), the
+// nearest free point around the first candidate, searched on rings of growing radius, so the neighbour's region is
+// still what seeds the plane.
+std::optional<Point2> find_free_seed(const PlaneSlice& slice, const std::vector<Point2>& candidates,
+                                     const ReconstructOptions& o) {
+  // A candidate in a thin slit (clearance under seed_min_clearance, e.g. where the tongue nearly touches the
+  // palate) would grow the region along the slit: the freest point nearby is taken instead, so the plane is seeded
+  // in the body of the lumen the neighbour's centroid points at.
+  const double comfortable = std::max(2.0 * o.gc.r_min, o.seed_min_clearance);  // used when > 0
+  for (const Point2& c : candidates) {
+    if (inside_material(slice, c)) continue;
+    if (o.seed_min_clearance <= 0 || clearance(slice, c) >= comfortable) return c;
+    Point2 best = c;
+    double best_clear = clearance(slice, c);
+    const double step = std::max(0.25, 0.5 * o.gc.r_min);
+    for (double y = -o.seed_min_clearance * 2; y <= o.seed_min_clearance * 2; y += step)
+      for (double x = -o.seed_min_clearance * 2; x <= o.seed_min_clearance * 2; x += step) {
+        const Point2 p = c + Point2(x, y);
+        const double cl = clearance(slice, p);
+        if (cl > best_clear && !inside_material(slice, p)) {
+          best = p;
+          best_clear = cl;
+        }
+      }
+    if (best_clear >= 2.0 * o.gc.r_min) return best;
+  }
+  for (double rad = 0.5; rad <= o.seed_search_radius; rad += 0.5) {
+    const int steps = std::max(8, static_cast<int>(std::ceil(2 * M_PI * rad / 0.5)));
+    for (int k = 0; k < steps; ++k) {
+      const double a = 2 * M_PI * k / steps;
+      const Point2 p = candidates.front() + rad * Point2(std::cos(a), std::sin(a));
+      if (clearance(slice, p) >= 2.0 * o.gc.r_min && !inside_material(slice, p)) return p;
+    }
+  }
+  return std::nullopt;
+}
+
+Section detect(const ReconstructOptions& o, const EmbreeScene& bvh, const PlaneSlice& slice, const Point2& seed,
+               const std::vector<SealHint>& hints, double window_radius) {
+  const BoundaryWindow window{seed, window_radius, false};
   switch (o.method) {
     case BoundaryMethod::gb: {
       GbOptions g = o.gb;
@@ -98,9 +137,26 @@ Section detect(const ReconstructOptions& o, const EmbreeScene& bvh, const PlaneS
     default: {
       GcOptions g = o.gc;
       g.window = window;
-      return detect_boundary_gc(slice, seed, g);
+      return detect_boundary_sealed(slice, seed, bvh, g, o.seal, hints);
     }
   }
+}
+
+// The centroid of the main polygon of the sealed GC section in `plane` seeded at `seed` (for the midline estimate:
+// side regions are not grown, they do not move the centre of the tract).
+std::optional<Eigen::Vector2d> sealed_section_centre(const ReconstructOptions& o, const EmbreeScene& bvh,
+                                                     const Plane& plane, const Point2& seed0) {
+  const PlaneSlice slice = slice_scene(bvh, plane).slice;
+  const std::optional<Point2> seed = find_free_seed(slice, {seed0}, o);
+  if (!seed) return std::nullopt;
+  ReconstructOptions c = o;
+  c.gc.find_enclosed = false;
+  try {
+    const Section s = detect(c, bvh, slice, *seed, {}, o.window_radius);
+    if (const SectionPolygon* mp = main_polygon(s)) return mp->centroid;
+  } catch (const Error&) {
+  }
+  return std::nullopt;
 }
 
 // Planes along a midline at the spacing, or exactly o.planes of them evenly spaced.
@@ -134,8 +190,13 @@ SlicingGrid build_grid(const Scene& scene, const EmbreeScene& bvh, const Reconst
     }
     case GridKind::auto_midline: {
       MidlineEstimateOptions mo = o.midline_estimate;
-      mo.spacing = o.spacing;
-      r.midline = estimate_midline(bvh, lm, mo);
+      mo.spacing = std::max(o.spacing, o.midline_spacing);
+      if (o.midline_from_sections && o.method == BoundaryMethod::gc)
+        r.midline = estimate_midline(bvh, lm, mo, [&](const Plane& plane, const Eigen::Vector2d& seed) {
+          return sealed_section_centre(o, bvh, plane, seed);
+        });
+      else
+        r.midline = estimate_midline(bvh, lm, mo);
       if (!r.midline->converged) r.warnings.push_back("midline estimate did not converge: " + r.midline->message);
       return midline_planes(trim_polyline(r.midline->midline, o.end_inset, o.end_inset), o);
     }
@@ -167,6 +228,7 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
   if (!(o.window_radius > 0) || !std::isfinite(o.window_radius))
     throw InputError("reconstruction: window_radius_mm must be a positive number");
   if (scene.articulators.empty()) throw InputError(scene.source.string() + ": the scene has no articulators");
+  validate_landmarks(scene, bvh);
   const auto t_total = Clock::now();
   FrameResult r;
 
@@ -182,39 +244,20 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
   r.slices.resize(n);
   r.sections.resize(n);
   std::optional<Eigen::Vector3d> previous_centroid;
+  std::vector<SealHint> previous_seals;  // the seals of the plane before, in 3D: the virtual wall goes on
   // Slices the plane, seeds it from the neighbour (when free there) or the midline point, detects the boundary.
-  auto process = [&](const Plane& plane, PlaneSlice& slice) {
+  auto process = [&](const Plane& plane, PlaneSlice& slice, double window_radius) {
     auto t = Clock::now();
     slice = slice_scene(bvh, plane).slice;
     r.times.slicing += since(t);
     std::vector<Point2> candidates;
     if (previous_centroid) candidates.push_back(plane.to_2d(*previous_centroid));
     candidates.push_back(Point2::Zero());
-    Point2 seed = candidates.back();
-    bool found = false;
-    for (const Point2& c : candidates)
-      if (!inside_material(slice, c)) {
-        seed = c;
-        found = true;
-        break;
-      }
-    // Both inside tissue (a grid line that cuts through the tongue, say): the nearest free point around the first
-    // candidate, searched on rings of growing radius, so the neighbour's region is still what seeds this plane.
-    for (double rad = 0.5; !found && rad <= o.seed_search_radius; rad += 0.5) {
-      const int steps = std::max(8, static_cast<int>(std::ceil(2 * M_PI * rad / 0.5)));
-      for (int k = 0; k < steps && !found; ++k) {
-        const double a = 2 * M_PI * k / steps;
-        const Point2 p = candidates.front() + rad * Point2(std::cos(a), std::sin(a));
-        if (clearance(slice, p) >= 2.0 * o.gc.r_min && !inside_material(slice, p)) {
-          seed = p;
-          found = true;
-        }
-      }
-    }
+    const Point2 seed = find_free_seed(slice, candidates, o).value_or(candidates.back());
     t = Clock::now();
     Section s;
     try {
-      s = detect(o, bvh, slice, seed);
+      s = detect(o, bvh, slice, seed, previous_seals, window_radius);
     } catch (const RunError& e) {
       s = Section{};
       s.diagnostics.method = boundary_method_name(o.method);
@@ -233,14 +276,14 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
   };
   for (size_t i = 0; i < n; ++i) {
     const GridPlane& gp = r.grid.planes[i];
-    Section s = process(gp.plane, r.slices[i]);
+    Section s = process(gp.plane, r.slices[i], o.window_radius);
     s.s = gp.s;
     for (size_t k = 0; s.polygons.empty() && k < o.leak_retry_shifts.size(); ++k) {
       const double shift = o.leak_retry_shifts[k] * o.spacing;
       Plane moved = gp.plane;
       moved.origin += shift * moved.normal;
       PlaneSlice moved_slice;
-      Section retry = process(moved, moved_slice);
+      Section retry = process(moved, moved_slice, o.window_radius);
       if (!retry.polygons.empty()) {
         r.warnings.push_back("plane " + std::to_string(i) + " (s = " + std::to_string(gp.s) + " mm) leaked: " +
                              s.diagnostics.message + "; moved by " + std::to_string(shift) + " mm along its normal");
@@ -256,9 +299,55 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
     } else if (const SectionPolygon* mp = main_polygon(s)) {
       previous_centroid = s.plane.to_3d(mp->centroid);
     }
+    previous_seals.clear();
+    for (const GapBridge& g : s.diagnostics.seals) previous_seals.push_back({s.plane.to_3d(g.a), s.plane.to_3d(g.b)});
     r.sections[i] = std::move(s);
     if (progress) progress(0.9 * double(i + 1) / double(n));
   }
+
+  // A section far larger than both neighbours with the same number of polygons (no branch opening or closing to
+  // explain it) has run into air beside the tract that does not reach the window (a vestibule behind the teeth,
+  // the space between articulators' outer faces). It is detected again with the window shrunk to what the
+  // neighbours span around its seed, so that air now reaches the window and is sealed off at its passage; the new
+  // section is kept when it is enclosed and smaller, and the plane is named in a warning either way.
+  if (o.area_jump_ratio > 0)
+    for (size_t i = 1; i + 1 < n; ++i) {
+      Section& b = r.sections[i];
+      const Section& a = r.sections[i - 1];
+      const Section& c = r.sections[i + 1];
+      if (b.polygons.empty() || a.polygons.empty() || c.polygons.empty()) continue;
+      if (!(b.area > o.area_jump_ratio * std::max(a.area, c.area))) continue;
+      if (b.polygons.size() != a.polygons.size() && b.polygons.size() != c.polygons.size()) continue;
+      double extent = 0;
+      for (const Section* nb : {&a, &c})
+        for (const SectionPolygon& p : nb->polygons)
+          for (const Point2& q : p.shape.outer)
+            extent = std::max(extent, (b.plane.to_2d(nb->plane.to_3d(q)) - b.seed).norm());
+      const double radius = std::min(o.window_radius, o.area_jump_window_factor * extent);
+      previous_centroid.reset();
+      if (const SectionPolygon* mp = main_polygon(a)) previous_centroid = a.plane.to_3d(mp->centroid);
+      previous_seals.clear();
+      for (const GapBridge& g : a.diagnostics.seals) previous_seals.push_back({a.plane.to_3d(g.a), a.plane.to_3d(g.b)});
+      PlaneSlice slice;
+      Section again = process(b.plane, slice, radius);
+      std::string what = "plane " + std::to_string(i) + " (s = " + std::to_string(b.s) + " mm): area " +
+                         std::to_string(b.area) + " mm^2 is more than " + std::to_string(o.area_jump_ratio) +
+                         " times its neighbours' (" + std::to_string(a.area) + ", " + std::to_string(c.area) +
+                         "); re-examined in a window of " + std::to_string(radius) + " mm: ";
+      if (!again.polygons.empty() && again.area < b.area) {
+        what += "area " + std::to_string(again.area) + " mm^2 with " + std::to_string(again.diagnostics.seals.size()) +
+                " seal(s), kept";
+        again.s = b.s;
+        again.index = b.index;
+        b = std::move(again);
+        r.slices[i] = std::move(slice);
+        r.reexamined_planes.push_back(static_cast<int>(i));
+      } else {
+        what += again.polygons.empty() ? "it leaks there (" + again.diagnostics.message + "), the first section kept"
+                                       : "no smaller region, the first section kept";
+      }
+      r.warnings.push_back(what);
+    }
 
   // Planes must not cross inside the cavity: every section lies behind the next plane and in front of the previous
   // one. Checked on the detected sections themselves (check_grid only knows a radius around the midline).
@@ -287,7 +376,7 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
   // Every run of >= 2 consecutive reconstructed planes is lofted and certified on its own (a stretch): on real data
   // planes leak here and there, and a leak must cost only the planes that leaked. A lone plane between two leaks
   // cannot be lofted and is left out.
-  const std::vector<PlaneRun> runs = find_stretches(r.sections, 2);
+  const std::vector<PlaneRun> runs = find_stretches(r.sections, 2, o.max_skipped_planes);
   if (std::all_of(r.sections.begin(), r.sections.end(), [](const Section& s) { return s.polygons.empty(); }))
     throw RunError("reconstruction: no plane could be reconstructed (" + std::to_string(n) +
                    " planes; first reason: " + r.sections.front().diagnostics.message + ")");
@@ -311,7 +400,11 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
     st.last_plane = pr.last;
     st.s_begin = r.sections[pr.first].s;
     st.s_end = r.sections[pr.last].s;
-    const std::span<const Section> run(r.sections.data() + pr.first, static_cast<size_t>(pr.size()));
+    // The run's reconstructed sections; leaked planes inside it (at most max_skipped_planes in a row) are skipped.
+    std::vector<Section> kept_sections;
+    for (int i = pr.first; i <= pr.last; ++i)
+      if (!r.sections[i].polygons.empty()) kept_sections.push_back(r.sections[i]);
+    const std::span<const Section> run(kept_sections);
     t0 = Clock::now();
     // The sections are our own data: a loft that rejects them is a failed run, reported, not bad user input.
     try {
@@ -330,8 +423,11 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
           // Seeded like the grid's planes: from the main polygon of the section before it.
           auto detect_between = [&](const Plane& plane, const Section& before) {
             if (const SectionPolygon* mp = main_polygon(before)) previous_centroid = before.plane.to_3d(mp->centroid);
+            previous_seals.clear();
+            for (const GapBridge& g : before.diagnostics.seals)
+              previous_seals.push_back({before.plane.to_3d(g.a), before.plane.to_3d(g.b)});
             PlaneSlice slice;
-            return process(plane, slice);
+            return process(plane, slice, o.window_radius);
           };
           const double detection_before = r.times.slicing + r.times.boundary;
           RefineSectionsResult refined = refine_sections(run, detect_between, ro);

@@ -123,11 +123,15 @@ ReconstructOptions reconstruct_options_from_json(const nlohmann::json& j, const 
   f.number("spacing_mm", o.spacing, true);
   f.integer("planes", o.planes, 0);
   f.number("end_inset_mm", o.end_inset);
+  f.integer("max_skipped_planes", o.max_skipped_planes, 0);
+  f.number("area_jump_ratio", o.area_jump_ratio);
+  f.number("area_jump_window_factor", o.area_jump_window_factor, true);
   f.choice<BoundaryMethod>("method", o.method,
                            {{"GC", BoundaryMethod::gc}, {"LoS", BoundaryMethod::los}, {"CF", BoundaryMethod::cf},
                             {"GB", BoundaryMethod::gb}});
   f.number("window_radius_mm", o.window_radius, true);
   f.number("seed_search_radius_mm", o.seed_search_radius);
+  f.number("seed_min_clearance_mm", o.seed_min_clearance);
   f.number("min_polygon_gap_mm", o.min_polygon_gap);
   if (o.min_polygon_gap < 0)
     throw InputError(where + ": /reconstruction/min_polygon_gap_mm: expected a number >= 0, found " +
@@ -147,6 +151,17 @@ ReconstructOptions reconstruct_options_from_json(const nlohmann::json& j, const 
     g.number("snap_factor", o.gc.snap_factor, true);
     g.boolean("find_enclosed", o.gc.find_enclosed);
     g.number("enclosed_max_distance_mm", o.gc.enclosed_max_distance, true);
+    g.boolean("clearance_3d", o.gc.clearance_3d);
+  }
+  if (const auto* x = f.object("seal")) {
+    Fields g(*x, where, f.path("seal"));
+    g.boolean("enabled", o.seal.enabled);
+    g.number("max_bridge_mm", o.seal.max_bridge, true);
+    g.integer("max_seals", o.seal.max_seals, 0);
+    g.integer("view_rays", o.seal.view.rays, 8);
+    g.number("view_jump_abs_mm", o.seal.view.jump_abs, true);
+    g.number("view_jump_rel", o.seal.view.jump_rel, true);
+    g.number("hint_snap_mm", o.seal.hint_snap);
   }
   if (const auto* x = f.object("los")) {
     Fields g(*x, where, f.path("los"));
@@ -200,6 +215,12 @@ ReconstructOptions reconstruct_options_from_json(const nlohmann::json& j, const 
     g.number("max_radius_mm", o.midline_estimate.max_radius, true);
     g.integer("max_iterations", o.midline_estimate.max_iterations, 1);
     g.number("tolerance_mm", o.midline_estimate.tolerance, true);
+    g.boolean("from_sections", o.midline_from_sections);
+    g.number("spacing_mm", o.midline_spacing, true);
+    g.integer("damping_after", o.midline_estimate.damping_after, 0);
+    g.number("damping", o.midline_estimate.damping, true);
+    g.boolean("symmetric", o.midline_estimate.symmetric);
+    g.number("symmetric_max_error_mm", o.midline_estimate.symmetric_max_error, true);
   }
   return o;
 }
@@ -218,9 +239,13 @@ nlohmann::json to_json(const ReconstructOptions& o) {
       {"spacing_mm", o.spacing},
       {"planes", o.planes},
       {"end_inset_mm", o.end_inset},
+      {"max_skipped_planes", o.max_skipped_planes},
+      {"area_jump_ratio", o.area_jump_ratio},
+      {"area_jump_window_factor", o.area_jump_window_factor},
       {"method", boundary_method_name(o.method)},
       {"window_radius_mm", o.window_radius},
       {"seed_search_radius_mm", o.seed_search_radius},
+      {"seed_min_clearance_mm", o.seed_min_clearance},
       {"min_polygon_gap_mm", o.min_polygon_gap},
       {"loft", loft_method_name(o.loft)},
       {"ground_truth", o.ground_truth},
@@ -231,7 +256,16 @@ nlohmann::json to_json(const ReconstructOptions& o) {
         {"grid_step_mm", o.gc.grid_step},
         {"snap_factor", o.gc.snap_factor},
         {"find_enclosed", o.gc.find_enclosed},
-        {"enclosed_max_distance_mm", o.gc.enclosed_max_distance}}},
+        {"enclosed_max_distance_mm", o.gc.enclosed_max_distance},
+        {"clearance_3d", o.gc.clearance_3d}}},
+      {"seal",
+       {{"enabled", o.seal.enabled},
+        {"max_bridge_mm", o.seal.max_bridge},
+        {"max_seals", o.seal.max_seals},
+        {"view_rays", o.seal.view.rays},
+        {"view_jump_abs_mm", o.seal.view.jump_abs},
+        {"view_jump_rel", o.seal.view.jump_rel},
+        {"hint_snap_mm", o.seal.hint_snap}}},
       {"los",
        {{"rays", o.los.rays},
         {"max_distance_mm", o.los.max_distance},
@@ -266,7 +300,13 @@ nlohmann::json to_json(const ReconstructOptions& o) {
        {{"rays", o.midline_estimate.rays},
         {"max_radius_mm", o.midline_estimate.max_radius},
         {"max_iterations", o.midline_estimate.max_iterations},
-        {"tolerance_mm", o.midline_estimate.tolerance}}},
+        {"tolerance_mm", o.midline_estimate.tolerance},
+        {"from_sections", o.midline_from_sections},
+        {"spacing_mm", o.midline_spacing},
+        {"damping_after", o.midline_estimate.damping_after},
+        {"damping", o.midline_estimate.damping},
+        {"symmetric", o.midline_estimate.symmetric},
+        {"symmetric_max_error_mm", o.midline_estimate.symmetric_max_error}}},
   };
 }
 

@@ -73,6 +73,14 @@ nlohmann::json to_json(const Section& s, const std::vector<std::string>& names) 
                        {"b_mm", v2(b.b)},
                        {"between", {label_name(b.articulator_a, names), label_name(b.articulator_b, names)}},
                        {"width_mm", b.width}});
+  nlohmann::json seals = nlohmann::json::array();
+  for (const GapBridge& b : s.diagnostics.seals)
+    seals.push_back({{"a_mm", v2(b.a)},
+                     {"b_mm", v2(b.b)},
+                     {"a_3d_mm", v3(s.plane.to_3d(b.a))},
+                     {"b_3d_mm", v3(s.plane.to_3d(b.b))},
+                     {"between", {label_name(b.articulator_a, names), label_name(b.articulator_b, names)}},
+                     {"width_mm", b.width}});
   const SectionDiagnostics& d = s.diagnostics;
   return {{"index", s.index},
           {"s_mm", s.s},
@@ -80,11 +88,14 @@ nlohmann::json to_json(const Section& s, const std::vector<std::string>& names) 
                      {"v", v3(s.plane.v)}}},
           {"seed_mm", v2(s.seed)},
           {"area_mm2", s.area},
+          {"wall_fraction", wall_fraction(s)},
           {"polygons", polys},
           {"diagnostics",
            {{"method", d.method},
             {"bridges", bridges},
+            {"seals", seals},
             {"leaked", d.leaked},
+            {"leak_width_mm", d.leak_width},
             {"leak_point_mm", v2(d.leak_point)},
             {"leak_point_3d_mm", v3(s.plane.to_3d(d.leak_point))},
             {"message", d.message},

@@ -431,6 +431,80 @@ std::vector<EmbreeScene::TriangleRef> EmbreeScene::triangles_near_plane(const Ei
   return out;
 }
 
+namespace {
+
+// Closest point of triangle (a, b, c) to p (Ericson, Real-Time Collision Detection, 5.1.5: Voronoi regions).
+Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                    const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + (d1 / (d1 - d3)) * ab;
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + (d2 / (d2 - d6)) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+  const double den = va + vb + vc;
+  if (!(std::abs(den) > 0)) return a;  // degenerate triangle: its vertices and edges were tested above
+  return a + (vb / den) * ab + (vc / den) * ac;
+}
+
+double box_distance2(const Eigen::Vector3d& p, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  const Eigen::Vector3d d = (lo - p).cwiseMax(p - hi).cwiseMax(0.0);
+  return d.squaredNorm();
+}
+
+}  // namespace
+
+EmbreeScene::ClosestPoint EmbreeScene::closest_point(const Eigen::Vector3d& p, double max_distance) const {
+  const Impl& m = *impl_;
+  if (!finite3(p)) throw InputError("EmbreeScene::closest_point: the query point must be finite");
+  ClosestPoint best;
+  if (m.nodes.empty()) return best;
+  double best2 = max_distance < std::numeric_limits<double>::infinity() ? max_distance * max_distance
+                                                                         : std::numeric_limits<double>::infinity();
+  // Depth-first, nearer child first, pruning boxes farther than the best so far.
+  int stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const BvhNode& n = m.nodes[stack[--top]];
+    if (box_distance2(p, n.lo, n.hi) > best2) continue;
+    if (n.count > 0) {
+      for (int k = 0; k < n.count; ++k) {
+        const TriangleRef& t = m.items[n.first + k];
+        const int* f = m.geoms[t.geometry].F.data() + 3 * static_cast<size_t>(t.primitive);
+        const Eigen::Vector3d q = closest_on_triangle(p, m.vertex(t.geometry, f[0]), m.vertex(t.geometry, f[1]),
+                                                      m.vertex(t.geometry, f[2]));
+        const double d2 = (q - p).squaredNorm();
+        if (d2 < best2 || (d2 == best2 && best.geometry < 0)) {
+          best2 = d2;
+          best = {std::sqrt(d2), t.geometry, t.primitive, q};
+        }
+      }
+      continue;
+    }
+    const int left = static_cast<int>(&n - m.nodes.data()) + 1, right = n.right;
+    const double dl = box_distance2(p, m.nodes[left].lo, m.nodes[left].hi);
+    const double dr = box_distance2(p, m.nodes[right].lo, m.nodes[right].hi);
+    if (dl <= dr) {
+      if (dr <= best2) stack[top++] = right;
+      if (dl <= best2) stack[top++] = left;
+    } else {
+      if (dl <= best2) stack[top++] = left;
+      if (dr <= best2) stack[top++] = right;
+    }
+  }
+  return best;
+}
+
 Eigen::AlignedBox3d EmbreeScene::bounds() const {
   Eigen::AlignedBox3d box;
   const Impl& m = *impl_;

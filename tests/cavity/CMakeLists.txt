@@ -12,11 +12,13 @@ vtrecon_add_test(test_boundary
     test_boundary_gc.cpp
     test_boundary_los.cpp
     test_boundary_robust.cpp
+    test_boundary_sealed.cpp
   LIBS vtrecon_cavity vtrecon_biomech)
 
 vtrecon_add_test(test_slicing
   SOURCES
     test_slicing.cpp
+    test_validate_landmarks.cpp
   LIBS vtrecon_cavity)
 
 # Separate executable: needs the phantom generator (biomech), so a change there cannot block test_boundary.

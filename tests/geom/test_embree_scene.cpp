@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <limits>
 #include <random>
 #include <vtrecon/error.hpp>
 #include <vtrecon/geom/embree_scene.hpp>
@@ -213,4 +215,70 @@ TEST(EmbreeScene, BadInputIsRejectedWithAMessage) {
   EmbreeScene empty(std::span<const MeshView>{});
   EXPECT_FALSE(empty.intersect(Ray{}).hit());
   EXPECT_TRUE(empty.triangles_near_plane({0, 0, 1}, 0).empty());
+}
+
+namespace {
+
+// Distance from p to triangle (a, b, c), written independently of the library: the plane when p projects inside
+// (barycentric coordinates all >= 0), else the nearest of the three edges.
+double brute_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                               const Eigen::Vector3d& c) {
+  auto seg = [&](const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
+    const Eigen::Vector3d d = v - u;
+    const double t = std::clamp((p - u).dot(d) / d.squaredNorm(), 0.0, 1.0);
+    return (u + t * d - p).norm();
+  };
+  double best = std::min({seg(a, b), seg(b, c), seg(c, a)});
+  const Eigen::Vector3d n = (b - a).cross(c - a);
+  const Eigen::Vector3d q = p - n.dot(p - a) / n.squaredNorm() * n;
+  const double w0 = (b - q).cross(c - q).dot(n), w1 = (c - q).cross(a - q).dot(n), w2 = (a - q).cross(b - q).dot(n);
+  if (w0 >= 0 && w1 >= 0 && w2 >= 0) best = std::min(best, (q - p).norm());
+  return best;
+}
+
+}  // namespace
+
+TEST(EmbreeScene, ClosestPointMatchesBruteForce) {
+  // Two geometries of random triangles; random query points around them, with and without a search radius.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(-10, 10);
+  std::vector<std::vector<double>> V(2);
+  std::vector<std::vector<int>> F(2);
+  for (int g = 0; g < 2; ++g)
+    for (int t = 0; t < 150; ++t) {
+      const Eigen::Vector3d c(U(rng), U(rng), U(rng));
+      for (int k = 0; k < 3; ++k) {
+        V[g].insert(V[g].end(), {c.x() + 0.3 * U(rng), c.y() + 0.3 * U(rng), c.z() + 0.3 * U(rng)});
+        F[g].push_back(static_cast<int>(V[g].size() / 3) - 1);
+      }
+    }
+  std::vector<MeshView> views;
+  for (int g = 0; g < 2; ++g)
+    views.push_back({V[g].data(), static_cast<int>(V[g].size() / 3), F[g].data(), static_cast<int>(F[g].size() / 3)});
+  const EmbreeScene scene(views);
+  for (int q = 0; q < 300; ++q) {
+    const Eigen::Vector3d p(1.3 * U(rng), 1.3 * U(rng), 1.3 * U(rng));
+    double best = std::numeric_limits<double>::infinity();
+    int best_g = -1;
+    for (int g = 0; g < 2; ++g)
+      for (size_t t = 0; t < F[g].size() / 3; ++t) {
+        auto v = [&](int k) {
+          const int i = F[g][3 * t + k];
+          return Eigen::Vector3d(V[g][3 * i], V[g][3 * i + 1], V[g][3 * i + 2]);
+        };
+        const double d = brute_triangle_distance(p, v(0), v(1), v(2));
+        if (d < best) {
+          best = d;
+          best_g = g;
+        }
+      }
+    const auto c = scene.closest_point(p);
+    ASSERT_NEAR(c.distance, best, 1e-9) << "query " << q;
+    EXPECT_NEAR((c.point - p).norm(), c.distance, 1e-12);
+    if (std::abs(c.distance - best) < 1e-12) EXPECT_GE(c.geometry, 0);
+    (void)best_g;
+    // With a radius below the answer nothing is found; above it, the same answer.
+    EXPECT_EQ(scene.closest_point(p, 0.5 * best).geometry, -1);
+    EXPECT_NEAR(scene.closest_point(p, 2.0 * best + 1e-9).distance, best, 1e-9);
+  }
 }

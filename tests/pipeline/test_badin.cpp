@@ -1,18 +1,24 @@
-// Issue 5's real-data criterion on the ArtiSynth Badin meshes (../shared/meshes/artisynth-badin/, scene
-// meshes/artisynth_badin/scene.json): every stretch of consecutive reconstructed planes is lofted and certified on
-// its own, and each is measured against the model's own airway (airway_reference.obj, an open tube: distances from
-// the stretch's walls to the reference cropped to the stretch's s range and back) and against the watertight lumen
-// (volumes by the same planes). The bounds are the figures measured on 2026-12-13 plus a margin; docs/reconstruct.md
-// ("Real data: ArtiSynth Badin") explains them. They are loose where the data have no wall (open lateral pharynx,
-// no cheeks): the test guards the behaviour, not an accuracy the data cannot give.
+// Issue 15's real-data criterion on the ArtiSynth Badin meshes (../shared/meshes/artisynth-badin/, scene
+// meshes/artisynth_badin/scene.json) run as a new user would: only the glottis and lip landmarks, grid
+// "auto_midline", default options. One certified surface from the glottis to the lips; per-plane areas and the
+// volume by sections against the watertight lumen (airway_reference_lumen.obj) cut by the same planes; distances to
+// the model's own airway wall (airway_reference.obj) where an articulator is within 1.5 mm of it. Targets from the
+// issue; the figures measured are in docs/reconstruct.md ("Real data: ArtiSynth Badin").
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
 
 #include "test_paths.hpp"
+#include <vtrecon/cavity/compare_near_walls.hpp>
 #include <vtrecon/cavity/compare_sections.hpp>
 #include <vtrecon/cavity/find_stretches.hpp>
 #include <vtrecon/cavity/reconstruct_frame.hpp>
+#include <vtrecon/geom/slice_mesh.hpp>
 #include <vtrecon/mesh/io.hpp>
 #include <vtrecon/mesh/scene_io.hpp>
 
@@ -24,19 +30,61 @@ struct Badin {
   Scene scene;
   ReconstructOptions options;
   FrameResult result;
+  SectionsComparison vs_lumen;
 };
 
-const Badin& badin() {
-  static const Badin b = [] {
-    Badin x;
-    const auto file = test::source_dir() / "meshes" / "artisynth_badin" / "scene.json";
-    x.scene = load_scene(file);
-    x.options = reconstruct_options_from_json(x.scene.reconstruction, file.string());
-    EmbreeScene bvh = build_scene_bvh(x.scene);
-    x.result = reconstruct_frame(x.scene, bvh, x.options);
-    return x;
-  }();
+std::filesystem::path badin_file() { return test::source_dir() / "meshes" / "artisynth_badin" / "scene.json"; }
+
+// hand_midline false: the scene's midline is removed and the grid is auto_midline (the issue's setting).
+Badin run_badin(bool hand_midline) {
+  Badin x;
+  x.scene = load_scene(badin_file());
+  x.options = reconstruct_options_from_json(x.scene.reconstruction, badin_file().string());
+  if (!hand_midline) {
+    x.scene.landmarks.midline.clear();
+    x.options.grid = GridKind::auto_midline;
+  }
+  EmbreeScene bvh = build_scene_bvh(x.scene);
+  x.result = reconstruct_frame(x.scene, bvh, x.options);
+  const TriMesh lumen = load_mesh(test::shared_dir() / "meshes" / "artisynth-badin" / "airway_reference_lumen.obj");
+  CompareSectionsOptions co;
+  co.window_radius = x.options.window_radius;
+  x.vs_lumen = compare_sections(x.result.sections, lumen, co);
+  return x;
+}
+
+const Badin& badin_auto() {
+  static const Badin b = run_badin(false);
   return b;
+}
+
+double quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[std::min(v.size() - 1, static_cast<size_t>(std::floor(q * (v.size() - 1) + 0.5)))];
+}
+
+struct AreaFigures {
+  int compared = 0;
+  double median = 0, p90 = 0, volume_ratio = 0;
+};
+
+// Over planes where the lumen has air: |area error| median and p90, and the volume by sections ratio.
+AreaFigures area_figures(const Badin& b) {
+  AreaFigures f;
+  std::vector<double> err, s, a, t;
+  for (size_t i = 0; i < b.vs_lumen.sections.size(); ++i) {
+    const SectionTruth& st = b.vs_lumen.sections[i];
+    if (!(st.truth_area > 0)) continue;
+    err.push_back(std::abs(st.area - st.truth_area) / st.truth_area);
+    s.push_back(b.result.sections[i].s);
+    a.push_back(st.area);
+    t.push_back(st.truth_area);
+  }
+  f.compared = static_cast<int>(err.size());
+  f.median = quantile(err, 0.5);
+  f.p90 = quantile(err, 0.9);
+  if (s.size() >= 2) f.volume_ratio = volume_by_sections(s, a) / volume_by_sections(s, t);
+  return f;
 }
 
 int reconstructed_planes(const FrameResult& r) {
@@ -61,89 +109,113 @@ TEST(Badin, FindStretchesSplitsAtLeakedPlanes) {
   EXPECT_DOUBLE_EQ(volume_by_sections(std::vector<double>{0, 2, 4}, std::vector<double>{10, 20, 10}), 60.0);
 }
 
-TEST(Badin, EveryStretchCertifiedAndPlanesDoNotDrop) {
+TEST(Badin, AutoMidlineConvergesFromTheTwoLandmarks) {
   VTRECON_REQUIRE_SHARED();
-  const FrameResult& r = badin().result;
-  ASSERT_EQ(r.sections.size(), 87u);
-  // Measured: 24 of 87 planes reconstructed (lower pharynx and larynx 1..10, velopharynx 41..45, oral 64..67,
-  // 80, 82..85); the rest leak through the open lateral pharynx or the window.
-  EXPECT_GE(reconstructed_planes(r), 24);
-  // Measured: 4 stretches (planes 1..10, 41..45, 64..67, 82..84 after trimming plane 85), all certified.
-  ASSERT_GE(r.stretches.size(), 4u);
-  int planes_in_stretches = 0;
-  for (const Stretch& st : r.stretches) {
-    EXPECT_TRUE(st.certified()) << "planes " << st.first_plane << ".." << st.last_plane << ": " << st.loft_error;
-    ASSERT_TRUE(st.certification.has_value());
-    EXPECT_TRUE(st.certification->check.closed);
-    EXPECT_TRUE(st.certification->check.outward);
-    EXPECT_EQ(st.certification->check.self_intersections, 0);
-    EXPECT_GT(st.certification->check.volume, 0.0);
-    EXPECT_LT(st.s_begin, st.s_end);
-    planes_in_stretches += st.last_plane - st.first_plane + 1;
-  }
-  EXPECT_GE(planes_in_stretches, 22);
-  ASSERT_GE(r.longest_stretch, 0);
-  EXPECT_EQ(r.surface.num_faces(), r.stretches[r.longest_stretch].surface.num_faces());
-  EXPECT_EQ(r.stretches[r.longest_stretch].first_plane, 1);
-  EXPECT_EQ(r.stretches[r.longest_stretch].last_plane, 10);
+  const FrameResult& r = badin_auto().result;
+  ASSERT_TRUE(r.midline.has_value());
+  std::cout << "[badin] midline: " << r.midline->iterations << " iterations, converged " << r.midline->converged
+            << ", last change " << (r.midline->change.empty() ? -1.0 : r.midline->change.back()) << " mm, "
+            << r.midline->message << "\n";
+  if (r.midline->symmetry)
+    std::cout << "[badin] symmetry plane normal " << r.midline->symmetry->normal.transpose() << ", mean mirror error "
+              << r.midline->symmetry->mean_error << " mm\n";
+  for (size_t i = 0; i < r.midline->midline.size(); i += 4)
+    std::cout << "[badin]   midline " << i << ": " << r.midline->midline[i].transpose() << "\n";
+  EXPECT_TRUE(r.midline->converged) << r.midline->message;
+  EXPECT_TRUE(r.crossing_sections.empty()) << r.crossing_sections.size() << " crossing plane pairs";
 }
 
-TEST(Badin, StretchDistancesToTheAirwayReference) {
+TEST(Badin, PlanesReconstructIntoOneCertifiedSurface) {
   VTRECON_REQUIRE_SHARED();
-  const Badin& b = badin();
+  const FrameResult& r = badin_auto().result;
+  const int n = static_cast<int>(r.sections.size());
+  const int ok = reconstructed_planes(r);
+  int seals = 0;
+  for (const Section& s : r.sections) seals += static_cast<int>(s.diagnostics.seals.size());
+  std::cout << "[badin] " << ok << " of " << n << " planes reconstructed, " << seals << " seals, "
+            << r.stretches.size() << " stretch(es)\n";
+  for (const Section& s : r.sections)
+    if (s.polygons.empty()) std::cout << "[badin]   plane " << s.index << " s " << s.s << ": " << s.diagnostics.message << "\n";
+  EXPECT_GE(ok, static_cast<int>(std::ceil(0.95 * n)));
+  // Every plane without polygons says why.
+  for (const Section& s : r.sections)
+    if (s.polygons.empty()) EXPECT_FALSE(s.diagnostics.message.empty()) << "plane " << s.index;
+  ASSERT_EQ(r.stretches.size(), 1u);
+  const Stretch& st = r.stretches.front();
+  EXPECT_TRUE(st.certified()) << st.loft_error;
+  EXPECT_EQ(st.first_plane, 0);
+  EXPECT_EQ(st.last_plane, n - 1);
+  ASSERT_TRUE(r.certification.has_value());
+  EXPECT_TRUE(r.certification->certified());
+}
+
+TEST(Badin, AreasAndVolumeAgainstTheLumen) {
+  VTRECON_REQUIRE_SHARED();
+  const AreaFigures f = area_figures(badin_auto());
+  std::cout << "[badin] vs lumen over " << f.compared << " planes: |area error| median " << f.median << ", p90 "
+            << f.p90 << ", volume by sections ratio " << f.volume_ratio << "\n";
+  for (size_t i = 0; i < badin_auto().vs_lumen.sections.size(); ++i) {
+    const SectionTruth& st = badin_auto().vs_lumen.sections[i];
+    std::cout << "[badin]   plane " << i << " s " << st.s << " area " << st.area << " lumen " << st.truth_area
+              << " seals " << badin_auto().result.sections[i].diagnostics.seals.size() << "\n";
+  }
+  EXPECT_GE(f.compared, 40);
+  EXPECT_LE(f.median, 0.15);
+  EXPECT_LE(f.p90, 0.50);
+  EXPECT_GE(f.volume_ratio, 0.8);
+  EXPECT_LE(f.volume_ratio, 1.2);
+}
+
+TEST(Badin, WallsWhereTheModelHasThem) {
+  VTRECON_REQUIRE_SHARED();
+  const Badin& b = badin_auto();
+  ASSERT_GT(b.result.surface.num_faces(), 0);
   const TriMesh reference = load_mesh(test::shared_dir() / "meshes" / "artisynth-badin" / "airway_reference.obj");
-  // Measured (mean / p95, mm): stretch -> reference, reference in range -> stretch.
-  //   0 (s 2..20, larynx; reference only above z = 40.6)  4.18 / 11.3,  3.80 / 11.7
-  //   1 (s 82..89)                                        4.46 / 10.0,  0.90 /  2.9
-  //   2 (s 129..134, oral)                                9.92 / 24.9,  0.45 /  1.35
-  //   3 (s 164..168, front of the mouth)                 13.9  / 32.4,  8.02 / 18.5
-  const double max_to_ref_mean[] = {5.0, 5.5, 12.0, 17.0}, max_to_ref_p95[] = {14.0, 12.5, 30.0, 40.0};
-  const double max_from_ref_mean[] = {4.6, 1.2, 0.7, 10.0}, max_from_ref_p95[] = {14.0, 3.6, 1.8, 22.0};
-  ASSERT_GE(b.result.stretches.size(), 4u);
-  for (size_t k = 0; k < 4; ++k) {
-    const Stretch& st = b.result.stretches[k];
-    ASSERT_TRUE(st.certified());
-    const StretchComparison c = compare_stretch(st.surface, reference, b.result.sections,
-                                                {st.first_plane, st.last_plane}, b.options.window_radius);
-    EXPECT_GT(c.reference_faces_in_range, 200) << "stretch " << k;
-    EXPECT_LT(c.stretch_to_reference.mean, max_to_ref_mean[k]) << "stretch " << k;
-    EXPECT_LT(c.stretch_to_reference.p95, max_to_ref_p95[k]) << "stretch " << k;
-    EXPECT_LT(c.reference_to_stretch.mean, max_from_ref_mean[k]) << "stretch " << k;
-    EXPECT_LT(c.reference_to_stretch.p95, max_from_ref_p95[k]) << "stretch " << k;
-  }
+  const EmbreeScene bvh = build_scene_bvh(b.scene);
+  const NearWallComparison c = compare_near_walls(b.result.surface, reference, bvh);
+  const WallFractions w = wall_fractions(b.result.surface);
+  std::cout << "[badin] reference wall within 1.5 mm of an articulator: " << c.reference_fraction_near
+            << "; -> reconstruction mean " << c.reference_to_reconstruction.mean << " p95 "
+            << c.reference_to_reconstruction.p95 << " mm; reconstruction (near) -> reference mean "
+            << c.reconstruction_to_reference.mean << " p95 " << c.reconstruction_to_reference.p95
+            << " mm; wall fraction " << w.wall_fraction << "\n";
+  EXPECT_LE(c.reference_to_reconstruction.mean, 0.5);
+  EXPECT_LE(c.reference_to_reconstruction.p95, 2.0);
+  EXPECT_GT(w.wall_fraction, 0.3);
+  EXPECT_LT(w.wall_fraction, 1.0);
 }
 
-TEST(Badin, StretchVolumesAgainstTheLumen) {
+// Development aid (skipped unless VTRECON_DUMP_SECTIONS names a folder): each plane's cut, region and seals as JSON.
+TEST(Badin, DumpSections) {
+  const char* dir = std::getenv("VTRECON_DUMP_SECTIONS");
+  if (!dir) GTEST_SKIP() << "set VTRECON_DUMP_SECTIONS=DIR to write the sections";
   VTRECON_REQUIRE_SHARED();
-  const Badin& b = badin();
+  const Badin& b = badin_auto();
   const TriMesh lumen = load_mesh(test::shared_dir() / "meshes" / "artisynth-badin" / "airway_reference_lumen.obj");
-  CompareSectionsOptions co;
-  co.window_radius = b.options.window_radius;
-  const SectionsComparison sc = compare_sections(b.result.sections, lumen, co);
-  ASSERT_EQ(sc.sections.size(), b.result.sections.size());
-  // Measured: the three planes of stretch 0 above the lumen's cut (s 16..20 mm) agree within 20 %: 76 / 83,
-  // 125 / 154, 202 / 213 mm^2 (reconstruction / lumen).
-  for (int i = 8; i <= 10; ++i) {
-    ASSERT_GT(sc.sections[i].truth_area, 0.0);
-    EXPECT_NEAR(b.result.sections[i].area / sc.sections[i].truth_area, 1.0, 0.25) << "plane " << i;
-  }
-  // Volumes by the same planes (trapezoids over s), measured (reconstruction / lumen, mm^3): 1463 / 782,
-  // 2856 / 883, 2192 / 797, 1900 / 165 -- far too large where the data lack the lateral walls. Bounds guard
-  // against that getting worse and against the stretch surfaces drifting from their own sections.
-  const double max_ratio[] = {2.2, 3.9, 3.3, 14.0};
-  for (size_t k = 0; k < 4; ++k) {
-    const Stretch& st = b.result.stretches[k];
-    std::vector<double> s, a, t;
-    for (int i = st.first_plane; i <= st.last_plane; ++i) {
-      s.push_back(b.result.sections[i].s);
-      a.push_back(b.result.sections[i].area);
-      t.push_back(sc.sections[i].truth_area);
+  const MeshView lv{lumen.V.data(), lumen.num_vertices(), lumen.F.data(), lumen.num_faces()};
+  for (size_t i = 0; i < b.result.sections.size(); ++i) {
+    const Section& s = b.result.sections[i];
+
+    nlohmann::json j;
+    j["area"] = s.area;
+    j["lumen"] = b.vs_lumen.sections[i].truth_area;
+    j["seed"] = {s.seed.x(), s.seed.y()};
+    for (const SlicePolyline& c : b.result.slices[i].chains) {
+      nlohmann::json pts = nlohmann::json::array();
+      for (const Point2& p : c.points) pts.push_back({p.x(), p.y()});
+      j["chains"].push_back({{"a", c.articulator}, {"closed", c.closed}, {"p", pts}});
     }
-    const double v = volume_by_sections(s, a), vt = volume_by_sections(s, t);
-    ASSERT_GT(vt, 0.0) << "stretch " << k;
-    EXPECT_LT(v / vt, max_ratio[k]) << "stretch " << k;
-    EXPECT_GT(v / vt, 1.0) << "stretch " << k;
-    // The lofted surface encloses about what its sections say (ends are flat caps, so within 20 %).
-    EXPECT_NEAR(st.certification->check.volume / v, 1.0, 0.2) << "stretch " << k;
+    for (const SectionPolygon& p : s.polygons) {
+      nlohmann::json pts = nlohmann::json::array();
+      for (const Point2& q : p.shape.outer) pts.push_back({q.x(), q.y()});
+      j["polys"].push_back(pts);
+    }
+    for (const GapBridge& g : s.diagnostics.seals) j["seals"].push_back({g.a.x(), g.a.y(), g.b.x(), g.b.y()});
+    for (const SlicePolyline& c : slice_mesh(lv, s.plane, 99).slice.chains) {
+      nlohmann::json pts = nlohmann::json::array();
+      for (const Point2& p : c.points) pts.push_back({p.x(), p.y()});
+      j["lumen_chains"].push_back(pts);
+    }
+    std::ofstream(std::string(dir) + "/plane_" + std::to_string(i) + ".json") << j.dump();
   }
 }

@@ -24,8 +24,16 @@ std::vector<std::filesystem::path> write_standard_pictures(const Scene& scene, c
     write_png(renderer.render(in, c, o.render).image, p);
     written.push_back(p);
   };
-  // Every view of the scene uses the scene's bounds, so the cavity-alone view lines up with the others.
-  const Eigen::AlignedBox3d box = scene_bounds(scene, cavity);
+  // Every view uses one box, so the cavity-alone view lines up with the others. With a cavity: the cavity and the
+  // landmarks plus a margin, not the whole scene -- a full head model would frame the skull and leave the tract a
+  // sliver; articulators beyond the box are cut off by the view, the rest are drawn see-through.
+  Eigen::AlignedBox3d box = scene_bounds(scene, cavity);
+  if (cavity && cavity->num_faces() > 0) {
+    Eigen::AlignedBox3d tract = scene_bounds(Scene{}, cavity);
+    tract.extend(scene.landmarks.glottis).extend(scene.landmarks.lips);
+    const Eigen::Vector3d margin = Eigen::Vector3d::Constant(o.tract_margin_mm);
+    box = Eigen::AlignedBox3d(tract.min() - margin, tract.max() + margin).intersection(box);
+  }
   SceneStyle with;
   with.articulator_opacity = cavity ? o.articulator_opacity : 1.0;
   const RenderInput all = scene_render_input(scene, cavity, {}, {}, with);

@@ -13,6 +13,7 @@
 // edges cross or touch (or leave a spike sharper than 15 degrees) keeps its traced position; a ring that cannot be
 // made simple that way keeps its whole traced contour, and diagnostics.message says so.
 #include <vtrecon/cavity/detect_boundary_gb.hpp>
+#include <vtrecon/geom/embree_scene.hpp>
 
 namespace vtrecon {
 
@@ -30,6 +31,12 @@ struct GcOptions {
   // With find_enclosed: enclosed regions farther than this (mm, gap between disks) from the seed's region are air
   // outside the tract (between outer faces of articulators) and are dropped.
   double enclosed_max_distance = 5.0;
+  // With a 3D scene given: a disk centre must also have a 3D clearance (distance to the nearest articulator
+  // surface, EmbreeScene::closest_point) of at least r_min. A seam of width w that the plane crosses at angle a looks
+  // w / sin(a) wide in the cut; in 3D it stays w, so seams narrower than 2 * r_min are never entered, whatever the
+  // angle, and a plane lying inside a slit is not flooded through it. The disk keeps its in-plane radius, so the
+  // contour still reaches the cut where the walls are. Off: in-plane clearance only (the thesis' GC).
+  bool clearance_3d = true;
 };
 
 // Throws InputError for non-finite input, a seed outside the window or options out of range; RunError when the seed
@@ -37,5 +44,10 @@ struct GcOptions {
 // a Section without polygons, with diagnostics.leaked, leak_point and message set. A plane that cuts no articulator
 // leaks at once.
 Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const GcOptions& options = {});
+// The same with 3D clearances against `scene` (see GcOptions::clearance_3d); `scene` must hold the articulators
+// whose cut `slice` is (geometry id == articulator index). Chains with an articulator index beyond the scene's
+// geometries (virtual walls, e.g. the seals of detect_boundary_sealed) are walls in the plane only.
+Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const GcOptions& options,
+                           const EmbreeScene& scene);
 
 }  // namespace vtrecon

@@ -14,8 +14,13 @@
 // The displacement field is smoothed along the midline before it is applied: one bad section cannot kink the line,
 // and smoothing displacements rather than positions does not shrink the line's curvature.
 #include <Eigen/Core>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include <vtrecon/cavity/estimate_symmetry_plane.hpp>
+#include <vtrecon/geom/plane.hpp>
 
 #include <vtrecon/geom/embree_scene.hpp>
 #include <vtrecon/mesh/scene.hpp>
@@ -33,6 +38,21 @@ struct MidlineEstimateOptions {
   double max_move = 1.0;       // mm: the largest move of one point per iteration
   bool skip_back_faces = true; // see the header comment
   double bounds_margin = 5.0;  // mm: landmarks farther than this outside the scene's bounds are an input error
+  // Fans with escaped rays (walls missing in the data) are closed by the chord across each escaped run before the
+  // centroid is taken (see centre() in estimate_midline.cpp); off: the mean of the hits, as for a point outside.
+  bool bridge_open_fans = true;
+  // From iteration damping_after on, the relaxation shrinks by `damping` per iteration (a damped fixed-point
+  // iteration): on real data a section's centre can flip between two nearby values as a seal or a side region
+  // comes and goes, and the undamped iteration then cycles at that amplitude for ever. 0: no damping.
+  int damping_after = 15;
+  double damping = 0.8;
+  // Bilateral symmetry: heads are mirror-symmetric about the mid-sagittal plane, and the tract's midline lies in it.
+  // The plane through the glottis and lip landmarks that makes the articulators most mirror-symmetric is found
+  // (estimate_symmetry_plane below) and the midline is kept in it, so the estimate cannot wander round the tongue
+  // through the lateral channels a model without cheeks leaves open. Only when the scene is that symmetric:
+  // mean mirror distance at most symmetric_max_error_mm; otherwise the midline moves freely (and the report says so).
+  bool symmetric = true;
+  double symmetric_max_error = 2.0;  // mm
 };
 
 struct MidlineEstimate {
@@ -45,12 +65,25 @@ struct MidlineEstimate {
   int tracking_steps = 0;                // steps of the first-guess march (0 when landmarks.midline was given)
   double seconds = 0.0;
   std::string message;                   // why it did not converge, when it did not
+  // Last iteration: the largest distance between a midline point and the centre of its section (mm), before
+  // smoothing. What "centred" means after the damping has stopped the iteration.
+  double residual = 0.0;
+  bool used_sections = false;            // centres from a SectionCentre callback, not ray fans
+  std::optional<SymmetryPlane> symmetry;  // when the midline was kept in the mid-sagittal plane
 };
+
+// The centre of the air section in `plane` seen from `seed` (plane coordinates), e.g. the centroid of the section a
+// boundary method finds there; nullopt when there is none. Lets the estimate centre on the same sections the
+// reconstruction will use (sealed GC on real models) instead of on ray fans.
+using SectionCentre = std::function<std::optional<Eigen::Vector2d>(const Plane& plane, const Eigen::Vector2d& seed)>;
 
 // Throws InputError for non-finite or coincident landmarks, landmarks outside the scene's bounds (by more than
 // bounds_margin; the message names the landmark and the bounds), an empty scene, or options out of range; RunError
 // when no interior plane sees any articulator (nothing to centre on).
 MidlineEstimate estimate_midline(const EmbreeScene& scene, const Landmarks& landmarks,
                                  const MidlineEstimateOptions& options = {});
+// The same with section centres from `centre` (when it returns nullopt for a plane, the ray fan is used there).
+MidlineEstimate estimate_midline(const EmbreeScene& scene, const Landmarks& landmarks,
+                                 const MidlineEstimateOptions& options, const SectionCentre& centre);
 
 }  // namespace vtrecon

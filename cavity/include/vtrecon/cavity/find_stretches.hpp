@@ -19,8 +19,10 @@ struct PlaneRun {
   int size() const { return last - first + 1; }
 };
 
-// Maximal runs of consecutive sections that have polygons, with at least `min_planes` planes, in grid order.
-std::vector<PlaneRun> find_stretches(std::span<const Section> sections, int min_planes = 2);
+// Maximal runs of consecutive sections that have polygons, with at least `min_planes` planes, in grid order. Runs
+// separated by at most `max_skipped` consecutive empty sections are one run (the loft then joins the sections on
+// either side of the skipped planes directly): a lone leaked plane need not cut the tract in two.
+std::vector<PlaneRun> find_stretches(std::span<const Section> sections, int min_planes = 2, int max_skipped = 0);
 
 // The faces of `reference` whose centroid belongs to planes first..last of `sections`: the nearest section
 // (by distance to its plane, among sections whose plane origin is within `radius` mm of the centroid) is one of

@@ -16,6 +16,7 @@
 #include <vtrecon/cavity/detect_boundary_cf.hpp>
 #include <vtrecon/cavity/detect_boundary_gb.hpp>
 #include <vtrecon/cavity/detect_boundary_gc.hpp>
+#include <vtrecon/cavity/detect_boundary_sealed.hpp>
 #include <vtrecon/cavity/detect_boundary_los.hpp>
 #include <vtrecon/cavity/estimate_midline.hpp>
 #include <vtrecon/cavity/loft_branching.hpp>
@@ -48,12 +49,32 @@ struct ReconstructOptions {
   // these fractions of the spacing, in order; the first that does not leak is kept (Section::s and the plane say
   // where it ended up, and a warning names it). Empty: no retries.
   std::vector<double> leak_retry_shifts = {0.25, -0.25, 0.45, -0.45};
+  // A plane that still leaks after sealing and retries is left out of the loft, which joins its neighbours
+  // directly, when no more than this many consecutive planes leaked (2: at 2 mm spacing the loft spans at most 6 mm,
+  // about the tract's radius, so the surface does not cut corners at the bend); more, and the tract is lofted in
+  // stretches. The skipped planes stay listed in leaked_planes with their reasons.
+  int max_skipped_planes = 2;
+  // A section whose area exceeds this many times both neighbours', with no change in its polygon count, is detected
+  // again in a window of area_jump_window_factor times the neighbours' extent around its seed (see reconstruct_frame.cpp).
+  // 2: a tract section doubles over one 2 mm step only where a branch opens, which changes the polygon count. 0: off.
+  double area_jump_ratio = 2.0;
+  double area_jump_window_factor = 1.5;
   SemiPolarGridOptions semi_polar;
   MidlineEstimateOptions midline_estimate;
+  // auto_midline with GC: centre the midline on the sealed GC sections themselves (the sections the reconstruction
+  // uses), not on ray fans, which on real models see through the missing walls. Planes every
+  // max(spacing, midline_spacing) mm during the estimate (4: half the tract's narrowest width, and a quarter of the
+  // cost of 2 mm); the grid is then laid at `spacing` along the converged line.
+  bool midline_from_sections = true;
+  double midline_spacing = 4.0;
 
   BoundaryMethod method = BoundaryMethod::gc;
   // When both seed candidates lie inside tissue, the nearest free point within this radius (mm) of the first one.
   double seed_search_radius = 15.0;
+  // mm: a seed candidate with less clearance than max(this, 2 r_min) (a thin slit) is moved to the freest point
+  // within twice this distance of it (reconstruct_frame.cpp, find_free_seed). 0 (default): off, any candidate outside
+  // tissue is taken; on Badin 2 mm lost more planes than it gained (79 vs 83 of 88).
+  double seed_min_clearance = 0.0;
   double window_radius = 40.0;  // mm: the region of interest around the seed; a region reaching it has leaked
   // > 0: a side polygon closer than this (mm) to another polygon of its section is dropped
   // (drop_touching_polygons.hpp), with a warning: on the Badin larynx such a pair leaves a non-manifold edge in the
@@ -67,6 +88,9 @@ struct ReconstructOptions {
     g.find_enclosed = true;  // side cavities that are separate in a plane (piriform fossae) are part of the tract
     return g;
   }();
+  // GC only: a plane whose region escapes to the window is closed at the passage it escaped by, up to
+  // seal.max_bridge wide (detect_boundary_sealed.hpp), seeded by the seals of the plane before it.
+  SealOptions seal;
 
   LoftMethod loft = LoftMethod::branching;
   TubeLoftOptions tube;
@@ -131,6 +155,7 @@ struct FrameResult {
   nlohmann::json loft_diagnostics = nlohmann::json::object();
   std::string loft_error;           // why the loft could not be built (then `surface` is empty)
   std::vector<int> shifted_planes;  // planes moved by a leak retry
+  std::vector<int> reexamined_planes;  // planes detected again after an unexplained area jump (and replaced)
   std::vector<std::string> warnings;
   StageTimes times;
 };

@@ -19,11 +19,20 @@ struct GapBridge {
 struct SectionDiagnostics {
   std::string method;                 // "GB", "CF", "LoS", "GC"
   std::vector<GapBridge> bridges;
+  // Virtual walls closing passages wider than the method's own gap scale (detect_boundary_sealed.hpp); their edges
+  // are bridges too. articulator_a / _b: the articulators at the seal's ends (-1: another seal or none).
+  std::vector<GapBridge> seals;
   bool leaked = false;                // the region reached the window (GB/CF) or rays escaped unbridgeable (LoS)
   Point2 leak_point = Point2::Zero(); // where it leaked, plane coordinates
   std::string message;                // human-readable explanation when something went wrong
   int rays_cast = 0, rays_bridged = 0;
   int disks = 0;                      // GC: disks kept
+  // GC, when leaked: the chain of disks by which the region escaped, from the seed to the disk that reached the
+  // window (centres, plane coordinates, and their free radii, mm). leak_width: twice the narrowest of those radii,
+  // the width of the passage it escaped by (mm; 0 when unknown).
+  std::vector<Point2> leak_path;
+  std::vector<double> leak_path_radius;
+  double leak_width = 0.0;
   double seconds = 0.0;
 };
 
@@ -46,5 +55,9 @@ struct Section {
 
 // Fills area, perimeter and centroid of every polygon and the section total from the shapes.
 void update_measures(Section& section);
+
+// The fraction of the section's boundary length (outer rings and holes) that lies on articulators, i.e. is not a
+// bridge or a seal (kBridgeEdge); 0 for a section without polygons.
+double wall_fraction(const Section& section);
 
 }  // namespace vtrecon

@@ -81,6 +81,19 @@ class EmbreeScene {
   };
   std::vector<TriangleRef> triangles_near_plane(const Eigen::Vector3d& normal, double offset) const;
 
+  // The closest point of any articulator surface to p, in 3D: gap widths and clearances measured in the cut of a
+  // plane overstate a seam the plane crosses obliquely (a 0.5 mm seam cut at 10 degrees looks 2.9 mm wide), the 3D
+  // distance does not. Exact in double precision (branch and bound over the same BVH as triangles_near_plane, not
+  // Embree's float rtcPointQuery, so a clearance test against r_min is not blurred by float rounding), thread-safe.
+  // Nothing within max_distance: distance = inf, geometry = -1.
+  struct ClosestPoint {
+    double distance = std::numeric_limits<double>::infinity();
+    int geometry = -1, primitive = -1;
+    Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  };
+  ClosestPoint closest_point(const Eigen::Vector3d& p,
+                             double max_distance = std::numeric_limits<double>::infinity()) const;
+
   Eigen::AlignedBox3d bounds() const;
 
  private:

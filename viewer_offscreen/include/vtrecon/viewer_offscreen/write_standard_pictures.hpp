@@ -17,6 +17,8 @@ struct StandardPicturesOptions {
   double articulator_opacity = 0.35;    // articulators around the cavity
   int tile_width = 300, tile_height = 300;  // contact sheet tiles
   const AreaCurve* reference = nullptr;     // ground-truth area function, drawn dashed when given
+  // mm around the cavity and the landmarks that the 3D views frame (a cavity inside a whole head stays visible).
+  double tract_margin_mm = 15.0;
 };
 
 // Writes into `dir` (created if missing): lateral.png, frontal.png, cavity_lateral.png, cavity_oblique.png (when a

@@ -1,0 +1,62 @@
+#pragma once
+// GC with leak sealing, for real head models (missing walls, wide gaps, outside air through slits).
+//
+// GC alone closes gaps narrower than 2 * r_min. Real models leave passages of 1-20 mm open: no lateral pharynx
+// wall, teeth 8 mm apart, the skull base 5 mm from the pharynx sheet. When the region grown from the seed escapes
+// to the window, this closes the passage it escaped by with a straight virtual wall (a seal) and grows again, until
+// the region is enclosed or the passage is wider than max_bridge. Which passage: the escape route is GC's chain of
+// disks from the seed to the window, and the seal is the first candidate chord that route crosses, walking out from
+// the seed, of
+//   1. the seals of the neighbouring plane, projected into this plane and put back on the walls (the virtual wall
+//      continues along the tract: a bridge on plane k seeds plane k +- 1);
+//   2. the chords the seed sees across gaps: a line-of-sight fan from the seed (detect_boundary_los) marks where
+//      its rays escape past a wall end or jump to a far wall, and the chord between the last wall points on either
+//      side is how a missing wall is closed from one plane (DESIGN.md 11: the chord floor);
+// and, when the route crosses none, 3. the route's bottleneck: the narrowest disk on it, sealed by the chord from
+// its nearest wall point to the nearest wall point on the opposite side. Walls stay walls where they exist: the
+// final GC at the fine r_min snaps to them, and only the seals' edges are labelled kBridgeEdge.
+//
+// Deterministic (no randomness, no dependence on earlier calls) and a pure function of its arguments.
+#include <vector>
+
+#include <vtrecon/cavity/detect_boundary_gc.hpp>
+#include <vtrecon/cavity/detect_boundary_los.hpp>
+#include <vtrecon/cavity/section.hpp>
+#include <vtrecon/geom/embree_scene.hpp>
+
+namespace vtrecon {
+
+struct SealOptions {
+  bool enabled = true;
+  // mm: the widest passage closed by a seal. 20 mm: wider than the widest missing-wall chord of real models we
+  // know (Badin's lateral pharynx, 14 mm from the pharynx sheet to the tongue; 8 mm between the teeth) and still
+  // less than the tract's own width at the lips (~25-40 mm), where the mouth opening is the outlet, not a leak.
+  double max_bridge = 20.0;
+  // Per plane: the most seals tried before the plane is reported as leaking (a budget: each costs one GC run).
+  int max_seals = 12;
+  // The line-of-sight fan that finds the chords the seed sees (rays, jump thresholds). Its max_distance is the
+  // window radius; max_bridge_angle_deg is ignored (every escaped run is a candidate chord, max_bridge judges it).
+  LosOptions view = [] {
+    LosOptions l;
+    l.rays = 720;
+    l.max_gap = 0.0;
+    return l;
+  }();
+  // mm: a neighbouring plane's seal end is put back on the nearest wall within this distance (hint 1).
+  double hint_snap = 3.0;
+};
+
+// A seal of a neighbouring plane, in 3D (mm).
+struct SealHint {
+  Eigen::Vector3d a = Eigen::Vector3d::Zero(), b = Eigen::Vector3d::Zero();
+};
+
+// Returns the GC section of the sealed region. diagnostics.seals lists the seals used (plane coordinates; their
+// edges carry kBridgeEdge and they are also in diagnostics.bridges); a plane that still leaks has no polygons and
+// diagnostics.leaked, leak_point, leak_width (the passage's width) and message say where and how wide. Throws as
+// detect_boundary_gc does.
+Section detect_boundary_sealed(const PlaneSlice& slice, const Point2& seed, const EmbreeScene& scene,
+                               const GcOptions& gc, const SealOptions& options = {},
+                               const std::vector<SealHint>& hints = {});
+
+}  // namespace vtrecon

@@ -1,0 +1,221 @@
+#include <vtrecon/cavity/detect_boundary_sealed.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
+
+#include <vtrecon/error.hpp>
+
+#include "boundary_common.hpp"
+#include "boundary_gb_core.hpp"
+
+namespace vtrecon {
+namespace {
+
+using detail::Segment2;
+using detail::SegmentGrid;
+
+struct Chord {
+  Point2 a, b;
+  int articulator_a = -1, articulator_b = -1;
+  const char* source = "";
+};
+
+// Parameter along the route (segment index + fraction) where it first crosses chord [a, b], or nullopt.
+std::optional<double> first_crossing(const std::vector<Point2>& route, const Point2& a, const Point2& b) {
+  auto cross = [](const Point2& u, const Point2& v) { return u.x() * v.y() - u.y() * v.x(); };
+  const Point2 e = b - a;
+  for (size_t i = 0; i + 1 < route.size(); ++i) {
+    const Point2 p = route[i], d = route[i + 1] - route[i];
+    const double den = cross(d, e);
+    if (std::abs(den) < 1e-15) continue;
+    const Point2 w = a - p;
+    const double t = cross(w, e) / den, u = cross(w, d) / den;
+    if (t >= 0 && t <= 1 && u >= 0 && u <= 1) return double(i) + t;
+  }
+  return std::nullopt;
+}
+
+// Nearest wall point to p on the side opposite to direction `away` (half-plane (x - p).away <= 0), within `range`.
+SegmentGrid::Nearest nearest_opposite(const SegmentGrid& grid, const Point2& p, const Point2& away, double range) {
+  SegmentGrid::Nearest best;
+  const Eigen::AlignedBox2d box(p - Point2(range, range), p + Point2(range, range));
+  grid.for_each_in_box(box, [&](int s) {
+    const Segment2& sg = grid.segments()[s];
+    // Clip the segment to the half-plane, then take the closest point of the clipped part.
+    const double fa = (sg.a - p).dot(away), fb = (sg.b - p).dot(away);
+    if (fa > 0 && fb > 0) return;
+    Point2 a = sg.a, b = sg.b;
+    if (fa > 0) a = sg.a + (fa / (fa - fb)) * (sg.b - sg.a);
+    if (fb > 0) b = sg.a + (fa / (fa - fb)) * (sg.b - sg.a);
+    const Point2 q = detail::closest_on_segment(a, b, p);
+    const double d = (q - p).norm();
+    if (d < best.distance && d <= range) best = {d, s, q};
+  });
+  return best;
+}
+
+// The chords the seed sees across gaps: runs of bridged rays of a line-of-sight fan from the seed.
+std::vector<Chord> view_chords(const EmbreeScene& scene, const PlaneSlice& slice, const Point2& seed,
+                               const BoundaryWindow& window, const SealOptions& o) {
+  LosOptions lo = o.view;
+  lo.max_distance = window.radius;
+  lo.max_bridge_angle_deg = 359.0;
+  std::vector<Chord> out;
+  try {
+    const Section los = detect_boundary_los(scene, slice.plane, seed, lo);
+    for (const GapBridge& g : los.diagnostics.bridges) out.push_back({g.a, g.b, g.articulator_a, g.articulator_b, "view"});
+  } catch (const RunError&) {
+    // The seed sees no boundary from here (inside tissue by LoS's test): no view chords, bottlenecks only.
+  }
+  return out;
+}
+
+// A neighbouring plane's seals in this plane, their ends put back on the nearest wall.
+std::vector<Chord> hint_chords(const SegmentGrid& walls, const Plane& plane, const std::vector<SealHint>& hints,
+                               double snap) {
+  std::vector<Chord> out;
+  for (const SealHint& h : hints) {
+    const auto na = walls.nearest(plane.to_2d(h.a), snap);
+    const auto nb = walls.nearest(plane.to_2d(h.b), snap);
+    if (na.segment < 0 || nb.segment < 0) continue;
+    if ((na.point - nb.point).norm() < 1e-6) continue;
+    out.push_back({na.point, nb.point, walls.segments()[na.segment].articulator,
+                   walls.segments()[nb.segment].articulator, "neighbour"});
+  }
+  return out;
+}
+
+// The route's bottleneck: the narrowest disk, closed from its nearest wall point to the nearest one opposite.
+std::optional<Chord> bottleneck_chord(const SegmentGrid& walls, const Section& leaked, double max_bridge) {
+  const auto& path = leaked.diagnostics.leak_path;
+  const auto& rad = leaked.diagnostics.leak_path_radius;
+  if (path.empty() || rad.size() != path.size()) return std::nullopt;
+  // The escaping disk itself touches the window, not a wall, and the seed's own disk cannot be sealed off from the
+  // seed: look at the disks between them.
+  if (path.size() < 3) return std::nullopt;
+  size_t k = 1;
+  for (size_t i = 1; i + 1 < path.size(); ++i)
+    if (rad[i] < rad[k]) k = i;
+  const auto n1 = walls.nearest(path[k], max_bridge);
+  if (n1.segment < 0 || n1.distance <= 1e-12) return std::nullopt;
+  const Point2 away = (n1.point - path[k]) / n1.distance;
+  const auto n2 = nearest_opposite(walls, path[k], away, max_bridge);
+  if (n2.segment < 0) return std::nullopt;
+  return Chord{n1.point, n2.point, walls.segments()[n1.segment].articulator,
+               walls.segments()[n2.segment].articulator, "bottleneck"};
+}
+
+}  // namespace
+
+Section detect_boundary_sealed(const PlaneSlice& slice, const Point2& seed, const EmbreeScene& scene,
+                               const GcOptions& gc, const SealOptions& o, const std::vector<SealHint>& hints) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!(o.max_bridge > 0) || !std::isfinite(o.max_bridge) || o.max_seals < 0 || !(o.hint_snap >= 0))
+    throw InputError("seal: max_bridge_mm must be a positive number, max_seals >= 0 and hint_snap_mm >= 0");
+  Section sec = detect_boundary_gc(slice, seed, gc, scene);
+  if (!o.enabled || !sec.diagnostics.leaked) return sec;
+
+  // Virtual walls carry an articulator index past every real one; their edges become kBridgeEdge at the end.
+  int seal_label = scene.num_geometries();
+  for (const SlicePolyline& c : slice.chains) seal_label = std::max(seal_label, c.articulator + 1);
+  PlaneSlice work = slice;
+  std::vector<Chord> seals;
+  std::vector<Chord> view;
+  bool view_done = false;
+  const SegmentGrid real_walls(detail::slice_segments(slice));
+  const std::vector<Chord> neighbour = hint_chords(real_walls, slice.plane, hints, o.hint_snap);
+  std::string why;
+  for (int it = 0; it < o.max_seals && sec.diagnostics.leaked; ++it) {
+    if (!view_done) {
+      view = view_chords(scene, slice, seed, gc.window, o);
+      view_done = true;
+    }
+    const std::vector<Point2>& route = sec.diagnostics.leak_path;
+    // The first candidate chord the escape route crosses, walking out from the seed.
+    std::optional<Chord> pick;
+    double first = std::numeric_limits<double>::infinity();
+    // A chord passing closer than 2 * r_min to the seed would cut the seed's own disk: never a seal.
+    auto near_seed = [&](const Chord& c) {
+      return (detail::closest_on_segment(c.a, c.b, seed) - seed).norm() < 2.0 * gc.r_min;
+    };
+    for (const std::vector<Chord>* set : {&neighbour, static_cast<const std::vector<Chord>*>(&view)})
+      for (const Chord& c : *set) {
+        if ((c.b - c.a).norm() > o.max_bridge || near_seed(c)) continue;
+        const auto t = first_crossing(route, c.a, c.b);
+        if (t && *t < first) {
+          first = *t;
+          pick = c;
+        }
+      }
+    if (!pick) {
+      const SegmentGrid walls(detail::slice_segments(work));
+      pick = bottleneck_chord(walls, sec, o.max_bridge);
+      if (pick && near_seed(*pick)) pick.reset();
+      if (pick && (pick->b - pick->a).norm() > o.max_bridge) {
+        why = "the narrowest passage of the escape route is " + std::to_string((pick->b - pick->a).norm()) +
+              " mm wide at " + detail::point_text(0.5 * (pick->a + pick->b)) + ", more than max_bridge_mm = " +
+              std::to_string(o.max_bridge);
+        sec.diagnostics.leak_width = (pick->b - pick->a).norm();
+        sec.diagnostics.leak_point = 0.5 * (pick->a + pick->b);
+        pick.reset();
+      }
+    }
+    if (!pick) {
+      if (why.empty())
+        why = "no passage narrower than max_bridge_mm = " + std::to_string(o.max_bridge) +
+              " mm closes the escape route";
+      break;
+    }
+    // The same chord again means the route slipped past its ends: it cannot close this leak.
+    const bool repeat = std::any_of(seals.begin(), seals.end(), [&](const Chord& c) {
+      return (c.a - pick->a).norm() < 1e-9 && (c.b - pick->b).norm() < 1e-9;
+    });
+    if (repeat) {
+      why = "the region escapes past the ends of the seal at " + detail::point_text(0.5 * (pick->a + pick->b));
+      break;
+    }
+    seals.push_back(*pick);
+    SlicePolyline wall;
+    wall.points = {pick->a, pick->b};
+    wall.closed = false;
+    wall.articulator = seal_label;
+    work.chains.push_back(std::move(wall));
+    sec = detect_boundary_gc(work, seed, gc, scene);
+  }
+
+  for (SectionPolygon& p : sec.polygons) {
+    for (int& l : p.shape.outer_labels)
+      if (l == seal_label) l = kBridgeEdge;
+    for (auto& hl : p.shape.hole_labels)
+      for (int& l : hl)
+        if (l == seal_label) l = kBridgeEdge;
+  }
+  sec.diagnostics.bridges = detail::bridges_from_labels(sec.polygons);
+  for (const Chord& c : seals) {
+    GapBridge g;
+    g.a = c.a;
+    g.b = c.b;
+    g.articulator_a = c.articulator_a == seal_label ? -1 : c.articulator_a;
+    g.articulator_b = c.articulator_b == seal_label ? -1 : c.articulator_b;
+    g.width = (c.b - c.a).norm();
+    sec.diagnostics.seals.push_back(g);
+  }
+  if (sec.diagnostics.leaked) {
+    sec.polygons.clear();
+    sec.area = 0;
+    sec.diagnostics.message = "GC with leak sealing: " + std::to_string(seals.size()) + " seal(s) placed, still " +
+                              "leaking: " + (why.empty() ? "seal budget max_seals exhausted" : why) + " (" +
+                              sec.diagnostics.message + ")";
+  } else if (!seals.empty()) {
+    sec.diagnostics.message += std::string(sec.diagnostics.message.empty() ? "" : "; ") +
+                               std::to_string(seals.size()) + " seal(s) close passages wider than 2*r_min";
+  }
+  sec.diagnostics.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return sec;
+}
+
+}  // namespace vtrecon
