@@ -2,6 +2,7 @@
 add_library(vtrecon_biomech
   src/area_function.cpp
   src/make_phantom.cpp
+  src/phantom_defects.cpp
   src/phantom_boolean.cpp
   src/write_phantom.cpp
 )

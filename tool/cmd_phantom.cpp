@@ -23,7 +23,61 @@ struct PhantomArgs {
   double gap = 0, overlap = 0, tissue = 10, bend_radius = 0, resolution = 1, noise = 0;
   unsigned seed = 1;
   bool list_seams = false;
+  // defects (docs/phantom.md "Defects of real models")
+  std::string defects, gap_mm = "2,4,8", gap_seams = "tongue-pharynx_left,palate-mandible_left,pharynx-velum";
+  std::string open_sheet = "pharynx", nonmanifold = "velum";
+  double patch_length = 30, patch_width = 15, patch_s = 0, patch_angle = 330, seam_angle = 20, slit = 1.5, hole = 4;
+  int fins = 6;
 };
+
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+std::vector<double> parse_numbers(const std::string& text, const char* option) {
+  std::vector<double> v;
+  for (const auto& item : split_list(text)) {
+    try {
+      size_t used = 0;
+      v.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw InputError(std::string(option) + ": expected comma-separated numbers (mm), found \"" + text + "\"");
+    }
+  }
+  return v;
+}
+
+PhantomDefects defects_from(const PhantomArgs& a) {
+  PhantomDefects d;
+  for (const auto& name : split_list(a.defects)) {
+    if (name == "wall_patch") d.wall_patch = true;
+    else if (name == "gap") d.gap = true;
+    else if (name == "seam") d.seam = true;
+    else if (name == "vestibule") d.vestibule = true;
+    else if (name == "open_sheet") d.open_sheet = a.open_sheet;
+    else if (name == "nonmanifold") d.nonmanifold = a.nonmanifold;
+    else
+      throw InputError("phantom: --defect: unknown defect \"" + name +
+                       "\"; expected wall_patch, gap, seam, vestibule, open_sheet or nonmanifold");
+  }
+  d.wall_patch_length_mm = a.patch_length;
+  d.wall_patch_width_mm = a.patch_width;
+  d.wall_patch_s_mm = a.patch_s;
+  d.wall_patch_angle_deg = a.patch_angle;
+  d.gap_widths_mm = parse_numbers(a.gap_mm, "--gap-mm");
+  d.gap_seams = split_list(a.gap_seams);
+  d.seam_angle_deg = a.seam_angle;
+  d.vestibule_slit_mm = a.slit;
+  d.hole_mm = a.hole;
+  d.fins = a.fins;
+  return d;
+}
 
 // A preset name or a CSV path.
 AreaFunction shape_from(const std::string& s, const char* option) {
@@ -66,6 +120,7 @@ int run_phantom(const PhantomArgs& a) {
   o.resolution = a.resolution;
   o.noise_mm = a.noise;
   o.seed = a.seed;
+  o.defects = defects_from(a);
   if (a.branches == "all") o.branches = phantom_branch_names();
   else if (a.branches != "none" && !a.branches.empty()) {
     std::stringstream ss(a.branches);
@@ -140,6 +195,7 @@ int run_phantom(const PhantomArgs& a) {
     std::cout << "  " << art.name << ": " << art.mesh.num_faces() << " triangles\n";
   std::cout << "  cavity: " << r.cavity.num_faces() << " triangles, volume " << r.cavity_volume_mesh_mm3
             << " mm^3 (expected " << r.cavity_volume_expected_mm3 << ")\n";
+  for (const auto& d : r.defects.applied) std::cout << "  defect: " << d << "\n";
   std::cout << "generated in " << r.seconds << " s; wrote " << (std::filesystem::path(a.out) / "scene.json").string()
             << "\n";
   return 0;
@@ -169,6 +225,30 @@ void register_phantom(CLI::App& app, Action& action) {
   c->add_option("--rotate", a->rotate, "Global rotation rx,ry,rz in degrees (applied x, then y, then z)");
   c->add_option("--translate", a->translate, "Global translation x,y,z in mm");
   c->add_option("--units", a->units, "Units of the written meshes")->check(CLI::IsMember({"mm", "cm", "m"}));
+  c->add_option("--defect", a->defects,
+                "Defects of real models, comma-separated: wall_patch, gap, seam, vestibule, open_sheet, nonmanifold "
+                "(the ground-truth cavity stays the designed one)");
+  c->add_option("--wall-patch-length", a->patch_length, "wall_patch: length along the midline, mm")->capture_default_str();
+  c->add_option("--wall-patch-width", a->patch_width, "wall_patch: width, arc length on the wall, mm")->capture_default_str();
+  c->add_option("--wall-patch-s", a->patch_s, "wall_patch: centre along the midline, mm (0 = middle of the pharynx)");
+  c->add_option("--wall-patch-angle", a->patch_angle, "wall_patch: centre angle in the section, deg (0 = left lateral)")
+      ->capture_default_str();
+  c->add_option("--gap-mm", a->gap_mm, "gap: slit widths, mm, one per --gap-seams entry")->capture_default_str();
+  c->add_option("--gap-seams", a->gap_seams, "gap: the seams that get them (see --list-seams)")->capture_default_str();
+  c->add_option("--seam-angle", a->seam_angle, "seam: angle of the larynx seam to the section planes, deg (5..45)")
+      ->capture_default_str();
+  c->add_option("--slit-mm", a->slit, "vestibule: width of the slit to the pocket, mm")->capture_default_str();
+  c->add_option("--open-sheet-articulator", a->open_sheet, "open_sheet: the articulator given as a sheet")
+      ->capture_default_str();
+  c->add_option("--nonmanifold-articulator", a->nonmanifold, "nonmanifold: the articulator with a hole and fins")
+      ->capture_default_str();
+  c->add_option("--hole-mm", a->hole, "nonmanifold: side of the hole in the wall, mm")->capture_default_str();
+  c->add_option("--fins", a->fins, "nonmanifold: number of non-manifold edges (fin triangles)")->capture_default_str();
+  c->footer(
+      "Examples:\n"
+      "  vtrecon phantom --branches all --gap 0.5 --overlap 1.0 --out meshes/phantom_default\n"
+      "  vtrecon phantom --vowel i --gap 0.5 --overlap 1.0 --defect wall_patch --out results/phantom_wall_patch\n"
+      "  vtrecon phantom --from a --to i --frames 30 --out results/phantom_a_to_i");
   c->callback([&action, a]() { action = [a]() { return run_phantom(*a); }; });
 }
 

@@ -24,6 +24,41 @@ void write_json_atomic(const nlohmann::json& j, const std::filesystem::path& fil
   std::filesystem::rename(tmp, file, ec);
   if (ec) throw RunError(file.string() + ": cannot rename " + tmp.string() + ": " + ec.message());
 }
+// The defects as realised: where the walls are missing, which seams are wide or tilted, what is not in the truth.
+nlohmann::json defects_json(const PhantomDefectReport& d, const PhantomDefects& o) {
+  nlohmann::json j;
+  j["applied"] = d.applied;
+  j["truth"] = "the ground-truth cavity is the designed tube whatever the defects (pocket and slits excluded)";
+  for (const auto& name : d.applied) {
+    if (name == "wall_patch")
+      j["wall_patch"] = {{"articulator", "pharynx"},
+                         {"s_begin_mm", d.patch_s_begin_mm},
+                         {"s_end_mm", d.patch_s_end_mm},
+                         {"width_mm", d.patch_width_mm},
+                         {"width_measure", "arc length on the wall's cross-section curve"},
+                         {"centre_angle_deg", d.patch_angle_deg},
+                         {"missing_wall_area_mm2", d.patch_area_mm2}};
+    if (name == "gap") {
+      nlohmann::json g = nlohmann::json::array();
+      for (size_t k = 0; k < o.gap_seams.size(); ++k) g.push_back({{"seam", o.gap_seams[k]}, {"width_mm", o.gap_widths_mm[k]}});
+      j["gap"] = g;
+    }
+    if (name == "seam")
+      j["seam"] = {{"s_mm", d.seam_s_mm},
+                   {"angle_deg", d.seam_angle_deg},
+                   {"plane", "s = s_mm + u tan(angle): larynx | pharynx and tongue"}};
+    if (name == "vestibule")
+      j["vestibule"] = {{"s_begin_mm", d.vestibule_s_begin_mm}, {"s_end_mm", d.vestibule_s_end_mm},
+                        {"slit_width_mm", d.vestibule_slit_mm}, {"slit_length_mm", d.vestibule_wall_mm},
+                        {"side", "+u (left), in the mandible"}, {"volume_outside_tube_mm3", d.vestibule_volume_mm3},
+                        {"in_truth", false}};
+    if (name == "open_sheet") j["open_sheet"] = {{"articulator", d.open_sheet}};
+    if (name == "nonmanifold")
+      j["nonmanifold"] = {{"articulator", d.nonmanifold}, {"hole_faces", d.hole_faces},
+                          {"hole_area_mm2", d.hole_area_mm2}, {"nonmanifold_edges", d.nonmanifold_edges}};
+  }
+  return j;
+}
 }  // namespace
 
 nlohmann::json ground_truth_json(const PhantomResult& r, const PhantomOptions& o) {
@@ -90,6 +125,7 @@ nlohmann::json ground_truth_json(const PhantomResult& r, const PhantomOptions& o
   j["articulators"] = arts;
   nlohmann::json placement = nlohmann::json::array();
   for (int i = 0; i < 4; ++i) placement.push_back({o.placement(i, 0), o.placement(i, 1), o.placement(i, 2), o.placement(i, 3)});
+  if (!r.defects.applied.empty()) j["defects"] = defects_json(r.defects, o.defects);
   j["parameters"] = {{"area_function", r.area_function.name},
                      {"tissue_mm", r.tissue_mm},
                      {"pharynx_mm", r.midline.pharynx_mm},

@@ -1,3 +1,3 @@
 vtrecon_add_test(test_biomech
-  SOURCES test_phantom.cpp mesh_queries.cpp
+  SOURCES test_phantom.cpp test_phantom_defects.cpp mesh_queries.cpp
   LIBS vtrecon_biomech vtrecon_mesh CGAL::CGAL)

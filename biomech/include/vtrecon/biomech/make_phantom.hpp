@@ -51,6 +51,45 @@ struct PhantomCounts {
   std::vector<int> cavity_intervals;    // rings between consecutive area-function knots (0, centres..., L)
 };
 
+// Defects of real head models, each one optional (issue 15). None changes the ground-truth cavity: the air region
+// is the designed tube, bounded by the intended wall, also where no mesh provides that wall (docs/phantom.md).
+struct PhantomDefects {
+  // wall_patch: a window through the whole thickness of the pharynx articulator, so no mesh covers that part of
+  // the cavity wall and the tract opens to the outside there (the Badin lateral pharynx has no wall for ~14 mm).
+  bool wall_patch = false;
+  double wall_patch_length_mm = 30.0;   // along the midline (issue 15)
+  double wall_patch_width_mm = 15.0;    // across: arc length on the wall's cross-section curve (issue 15)
+  double wall_patch_s_mm = 0.0;         // centre along the midline; 0 = middle of the pharynx articulator
+  double wall_patch_angle_deg = 330.0;  // centre, polar angle in the (u, v) frame: 0 = left lateral, 270 = posterior;
+                                        // 330 keeps a 15 mm window clear of the tongue seams at 30 and 150 degrees
+  // gap: wide slits between articulators at chosen seams, gap_widths_mm[k] at gap_seams[k] (issue 15: real models
+  // have 1..8 mm between structures; the defaults put one of each width in the pharynx, the mouth and across it).
+  bool gap = false;
+  std::vector<double> gap_widths_mm = {2.0, 4.0, 8.0};
+  std::vector<std::string> gap_seams = {"tongue-pharynx_left", "palate-mandible_left", "pharynx-velum"};
+  // seam: the longitudinal seam at the larynx (larynx | pharynx and tongue) is the plane s = s_larynx + u tan(angle)
+  // instead of a section plane, so slicing planes normal to the midline cross it at `seam_angle_deg` (grazing).
+  bool seam = false;
+  double seam_angle_deg = 20.0;         // in [5, 45]; issue 15 asks for 10..30 degrees
+  // vestibule: a closed air pocket in the mandible lateral to the mouth, joined to the tract by a slit that runs
+  // along the midline (every section plane through it sees the slit). The truth excludes pocket and slit.
+  bool vestibule = false;
+  double vestibule_slit_mm = 1.5;       // slit width, in the section plane (issue 15)
+  double vestibule_length_mm = 20.0;    // along the midline, centred between the velum and the lips rings
+  double vestibule_wall_mm = 2.0;       // tissue between the cavity wall and the pocket (= slit length)
+  double vestibule_depth_mm = 4.0;      // pocket, radially (leaves tissue - wall - depth = 4 mm outside it)
+  double vestibule_height_mm = 8.0;     // pocket, across the slit
+  // open_sheet: this articulator is given as its cavity-facing surface only (an open sheet, like the Badin pharynx).
+  std::string open_sheet;               // articulator name, "" = none
+  // nonmanifold: this articulator gets a hole in its cavity-facing wall and `fins` extra triangles, each on an
+  // existing edge (so that edge has three faces: non-manifold) and lying inside the tissue.
+  std::string nonmanifold;              // articulator name, "" = none
+  double hole_mm = 4.0;                 // side of the (about square) hole, rounded to whole mesh cells
+  int fins = 6;
+
+  bool any() const { return wall_patch || gap || seam || vestibule || !open_sheet.empty() || !nonmanifold.empty(); }
+};
+
 struct PhantomOptions {
   AreaFunction area_function;                 // empty = preset "a"
   double tissue_mm = 10.0;                    // tissue thickness beyond the wall (at the section's axes)
@@ -64,6 +103,7 @@ struct PhantomOptions {
   unsigned seed = 1;                          // of the noise
   Eigen::Matrix4d placement = Eigen::Matrix4d::Identity();  // rigid transform applied last (mm)
   std::optional<PhantomCounts> counts;        // reuse the counts of another frame (sequences)
+  PhantomDefects defects;                     // none by default
 };
 
 struct PhantomSeam {
@@ -88,6 +128,20 @@ struct PhantomStation {
   bool near_branch = false;                // within 2 mm of a branch's s-range: the cut shows more than the tube
 };
 
+// What the defects realised (in the unplaced section frame: s along the midline, angles in the (u, v) frame).
+struct PhantomDefectReport {
+  std::vector<std::string> applied;        // wall_patch, gap, seam, vestibule, open_sheet, nonmanifold (in that order)
+  double patch_s_begin_mm = 0, patch_s_end_mm = 0, patch_width_mm = 0, patch_angle_deg = 0;
+  double patch_area_mm2 = 0;               // cavity wall left without a mesh (length x width)
+  double seam_s_mm = 0, seam_angle_deg = 0;
+  double vestibule_s_begin_mm = 0, vestibule_s_end_mm = 0, vestibule_slit_mm = 0, vestibule_wall_mm = 0;
+  double vestibule_volume_mm3 = 0;         // air of pocket and slit outside the tube (not in the truth)
+  std::string open_sheet, nonmanifold;
+  int hole_faces = 0;                      // wall triangles removed from the non-manifold articulator
+  double hole_area_mm2 = 0;
+  int nonmanifold_edges = 0;               // edges with three faces
+};
+
 struct PhantomResult {
   Scene scene;                             // articulators (closed meshes, mm, placed) and landmarks
   TriMesh cavity;                          // ground-truth cavity (tube + branches), labelled inlet/outlet/wall_k
@@ -102,6 +156,7 @@ struct PhantomResult {
   double tissue_mm = 0;
   AreaFunction area_function;              // the one realised (after defaults)
   double seconds = 0;
+  PhantomDefectReport defects;
 
   // (s, u, v) of a point given after placement.
   Eigen::Vector3d to_tube(const Eigen::Vector3d& p) const;
@@ -113,6 +168,7 @@ struct PhantomResult {
 // Names of the seams, with their default kinds, in the order PhantomResult::seams lists them.
 std::vector<std::pair<std::string, std::string>> phantom_seam_names();
 std::vector<std::string> phantom_branch_names();  // piriform, vallecula, sublingual, interdental
+std::vector<std::string> phantom_defect_names();  // wall_patch, gap, seam, vestibule, open_sheet, nonmanifold
 
 // Throws InputError for bad options (negative gap, gap wider than the tissue or the tube radius at a seam,
 // unknown branch or seam, noise out of range, a tract too short or too wide for the bend) and RunError when a
