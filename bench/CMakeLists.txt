@@ -19,6 +19,7 @@ vtrecon_add_bench(bench_volume SOURCES bench_volume.cpp LIBS vtrecon_mesh vtreco
 vtrecon_add_bench(bench_frame SOURCES bench_frame.cpp LIBS vtrecon_cavity vtrecon_biomech)
 vtrecon_add_bench(bench_scaling SOURCES bench_scaling.cpp LIBS vtrecon_cavity vtrecon_biomech TBB::tbb)
 vtrecon_add_bench(bench_sequence SOURCES bench_sequence.cpp LIBS vtrecon_cavity vtrecon_biomech)
+vtrecon_add_bench(bench_acoustics3d SOURCES bench_acoustics3d.cpp LIBS vtrecon_acoustics)
 vtrecon_add_bench(bench_stages SOURCES bench_stages.cpp LIBS vtrecon_cavity vtrecon_biomech vtrecon_mesh)
 
 option(VTRECON_BUILD_BASELINES "Build the comparison baselines in bench/baselines (CGAL alpha wrap, OpenVDB)" OFF)

@@ -11,6 +11,7 @@ packages=(
   libosmesa6-dev                                     # off-screen OpenGL
   libcairo2-dev libpng-dev                           # 2D plots, PNG
   libsndfile1-dev libfftw3-dev                       # WAV, FFT
+  libsuitesparse-dev libspectra-dev                  # 3D acoustics: UMFPACK sparse LU, shift-invert eigensolver
   nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   libgtest-dev libbenchmark-dev
   gmsh python3-meshio praat                          # real readers/analysers used by the tests

@@ -4,6 +4,7 @@ add_executable(vtrecon
   cmd_check.cpp
   cmd_compare.cpp
   cmd_acoustics.cpp
+  cmd_acoustics3d.cpp
   cmd_quality.cpp
   cmd_volume.cpp
   cmd_phantom.cpp

@@ -13,6 +13,7 @@ void register_check(CLI::App& app, Action& action);
 void register_phantom(CLI::App& app, Action& action);
 void register_compare(CLI::App& app, Action& action);
 void register_acoustics(CLI::App& app, Action& action);
+void register_acoustics3d(CLI::App& app, Action& action);
 void register_quality(CLI::App& app, Action& action);
 void register_volume(CLI::App& app, Action& action);
 void register_render(CLI::App& app, Action& action);

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   vtrecon::tool::register_phantom(app, action);
   vtrecon::tool::register_compare(app, action);
   vtrecon::tool::register_acoustics(app, action);
+  vtrecon::tool::register_acoustics3d(app, action);
   vtrecon::tool::register_quality(app, action);
   vtrecon::tool::register_volume(app, action);
   vtrecon::tool::register_render(app, action);

@@ -48,6 +48,9 @@ class Parser {
       if (word == "$MeshFormat") {
         read_format();
         have_format = true;
+      } else if (word == "$PhysicalNames") {
+        need_format(have_format, word);
+        read_physical_names();
       } else if (word == "$Entities") {
         need_format(have_format, word);
         read_entities();
@@ -105,6 +108,39 @@ class Parser {
       fail("MSH version " + std::to_string(version) + " is not supported, expected 4.1 or 2.x");
     version_ = version;
     expect_end("MeshFormat");
+  }
+
+  // dim tag "name" per line; the name may contain spaces. Names are applied in assemble(), so the section may
+  // come anywhere in the file.
+  void read_physical_names() {
+    const long n = next<long>("$PhysicalNames count");
+    for (long i = 0; i < n; ++i) {
+      const int dim = next<int>("physical name dimension");
+      const int tag = next<int>("physical name tag");
+      std::string rest;
+      std::getline(in_, rest);
+      const size_t a = rest.find('"'), b = rest.rfind('"');
+      if (a == std::string::npos || b == a) fail("physical name of tag " + std::to_string(tag) + " is not quoted");
+      names_[{dim, tag}] = rest.substr(a + 1, b - a - 1);
+    }
+    expect_end("PhysicalNames");
+  }
+
+  // The surface label of a triangle's physical tag: by its $PhysicalNames name when it has one ("inlet", "outlet",
+  // "bridge", "cap", "wall_<k>", "unknown": the names write_tet_mesh writes; any other name -> unknown, so a foreign
+  // file's tag numbers never pose as inlet/outlet), else the tag itself (kUnknownPhysicalTag -> unknown).
+  int label_of_physical(int physical) const {
+    auto it = names_.find({2, physical});
+    if (it == names_.end()) return physical == kUnknownPhysicalTag ? surface_label::unknown : physical;
+    const std::string& name = it->second;
+    if (name == "inlet") return surface_label::inlet;
+    if (name == "outlet") return surface_label::outlet;
+    if (name == "bridge") return surface_label::bridge;
+    if (name == "cap") return surface_label::cap;
+    if (name.rfind("wall_", 0) == 0 && name.size() > 5 &&
+        name.find_first_not_of("0123456789", 5) == std::string::npos)
+      return surface_label::wall(std::stoi(name.substr(5)));
+    return surface_label::unknown;
   }
 
   void read_entities() {
@@ -178,7 +214,7 @@ class Parser {
       subdomain_.push_back(physical > 0 ? physical : std::max(entity, 1));
     } else if (type == 2) {
       tris_.push_back({node(tags[0]), node(tags[1]), node(tags[2])});
-      labels_.push_back(physical == kUnknownPhysicalTag ? surface_label::unknown : physical);
+      labels_.push_back(physical);  // physical tag; mapped to a label in assemble()
     }
   }
 
@@ -246,7 +282,7 @@ class Parser {
     m.boundary_labels.resize(static_cast<Eigen::Index>(tris_.size()));
     for (size_t i = 0; i < tris_.size(); ++i) {
       for (int k = 0; k < 3; ++k) m.B(static_cast<Eigen::Index>(i), k) = tris_[i][k];
-      m.boundary_labels[static_cast<Eigen::Index>(i)] = labels_[i];
+      m.boundary_labels[static_cast<Eigen::Index>(i)] = label_of_physical(labels_[i]);
     }
     return m;
   }
@@ -255,6 +291,7 @@ class Parser {
   std::ifstream in_;
   double version_ = 0;
   std::map<std::pair<int, int>, int> physical_;  // (dim, entity tag) -> first physical tag
+  std::map<std::pair<int, int>, std::string> names_;  // (dim, physical tag) -> $PhysicalNames name
   std::unordered_map<long, int> node_index_;
   std::vector<std::array<double, 3>> nodes_;
   std::vector<std::array<int, 4>> tets_;

@@ -1,3 +1,7 @@
 vtrecon_add_test(test_acoustics
   SOURCES test_area_function.cpp test_tube_model.cpp test_reference_formants.cpp test_synthesis.cpp
   LIBS vtrecon_acoustics PkgConfig::SNDFILE)
+# 3D Helmholtz: analytic cylinder ducts (structured meshes), bad input, gmsh-made meshes read by name.
+vtrecon_add_test(test_acoustics3d
+  SOURCES test_helmholtz_cylinder.cpp test_helmholtz_gmsh.cpp
+  LIBS vtrecon_acoustics)

@@ -1,0 +1,105 @@
+// vtrecon acoustics3d: a labelled tetrahedral cavity mesh (MSH 2.2/4.1 with inlet/outlet groups) -> 3D Helmholtz
+// transfer function, formants and bandwidths (|H| peaks and complex eigenvalues), lossless modes, pressure fields.
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+#include "commands.hpp"
+#include <vtrecon/acoustics/analyse_cavity_3d.hpp>
+#include <vtrecon/acoustics/analyse_tract.hpp>
+#include <vtrecon/acoustics/compare_1d_3d.hpp>
+#include <vtrecon/error.hpp>
+#include <vtrecon/mesh/read_tet_mesh.hpp>
+
+namespace vtrecon::tool {
+namespace {
+
+struct Acoustics3dArgs {
+  std::string input, out, compare_1d, outlet = "zero", wall = "impedance", solver = "umfpack";
+  int order = 2, count = 5, modes = 20, threads = 0;
+  double f_min = 20, f_max = 10000, df = 20;
+  bool no_fields = false, no_png = false, no_complex = false, json = false;
+};
+
+int run_acoustics3d(const Acoustics3dArgs& a) {
+  using namespace vtrecon::acoustics;
+  Analysis3dOptions o;
+  o.mesh.order = a.order;
+  o.solver.outlet = parse_outlet_condition(a.outlet, "--outlet");
+  o.solver.wall = parse_wall_condition(a.wall, "--wall");
+  o.solver.solver = parse_linear_solver(a.solver, "--solver");
+  o.solver.threads = a.threads;
+  o.formants.count = a.count;
+  o.formants.complex_modes = !a.no_complex;
+  o.f_min = a.f_min;
+  o.f_max = a.f_max;
+  o.df = a.df;
+  o.modes = a.modes;
+  o.fields = !a.no_fields;
+  o.plot = !a.no_png;
+  const TetMesh mesh = read_tet_mesh(a.input);
+  const Analysis3dResult r = analyse_cavity_3d(mesh, o);
+  for (const auto& w : r.warnings) spdlog::warn("{}", w);
+  spdlog::info("{}: {} order-{} elements, {} nodes, {:.2f} cm^3; {} frequencies in {:.1f} s", r.system.mesh.name,
+               r.system.mesh.num_elements(), r.system.mesh.order, r.system.mesh.num_nodes(),
+               r.system.matrices.volume * 1e6, r.sweep.response.size(), r.sweep.seconds);
+  write_analysis_3d_outputs(r, o, a.out);
+  if (!a.compare_1d.empty()) {
+    const Comparison1d3d c = compare_with_1d(load_area_function(a.compare_1d), r, o);
+    write_comparison_outputs(c, r, a.out);
+    for (size_t k = 0; k < c.difference.size(); ++k)
+      spdlog::info("F{}: 3D {:.1f} Hz, 1D {:.1f} Hz ({:+.2f} %)", k + 1, r.formants.formants[k].frequency,
+                   c.one_d_formants.formants[k].frequency, 100 * c.difference[k]);
+  }
+  if (a.json) {
+    std::cout << analysis_3d_to_json(r, o).dump(2) << "\n";
+    return 0;
+  }
+  for (size_t k = 0; k < r.formants.formants.size(); ++k) {
+    const auto& f = r.formants.formants[k];
+    std::printf("F%zu = %8.1f Hz  B%zu = %6.1f Hz   complex eigenvalue: %8.1f Hz, B = %6.1f Hz (lossless %8.1f Hz)\n",
+                k + 1, f.frequency, k + 1, f.bandwidth, f.complex_frequency, f.complex_bandwidth, f.modal_frequency);
+  }
+  std::printf("wrote %s/{transfer_function_3d.csv, formants_3d.json%s%s}\n", a.out.c_str(),
+              o.plot ? ", spectrum_3d.png" : "", o.fields ? ", pressure_F*.vtu" : "");
+  return 0;
+}
+
+}  // namespace
+
+void register_acoustics3d(CLI::App& app, Action& action) {
+  auto args = std::make_shared<Acoustics3dArgs>();
+  auto* cmd = app.add_subcommand(
+      "acoustics3d",
+      "3D Helmholtz acoustics of a tetrahedral cavity mesh (.msh with physical groups inlet and outlet; every "
+      "other group is wall): H(f) = U_out/U_in, formants and bandwidths, lossless modes, pressure fields (VTU).\n"
+      "Example: vtrecon acoustics3d results/default/cavity.msh -o results/default/acoustics3d");
+  cmd->add_option("input", args->input, "Gmsh MSH 2.2 or 4.1 (ASCII) tetrahedral mesh, mm")->required();
+  cmd->add_option("-o,--out", args->out, "Output directory")->required();
+  cmd->add_option("--compare-1d", args->compare_1d,
+                  "Area function (CSV or reconstruction result directory): also run the 1D model under matching "
+                  "conditions, write comparison_1d_3d.{json,png}");
+  cmd->add_option("--order", args->order, "Element order: 1 (linear) or 2 (quadratic, 10-node)")
+      ->capture_default_str();
+  cmd->add_option("--outlet", args->outlet, "Lip condition: zero (p = 0), baffle (piston in an infinite baffle), "
+                                            "rigid (closed)")
+      ->capture_default_str();
+  cmd->add_option("--wall", args->wall, "Walls: impedance (the 1D model's 24 kg/m^2, 5e4 Pa s/m, 1e6 Pa/m) or rigid")
+      ->capture_default_str();
+  cmd->add_option("--solver", args->solver, "Sparse direct solver: umfpack or sparse_lu")->capture_default_str();
+  cmd->add_option("--fmin", args->f_min, "First frequency, Hz")->capture_default_str();
+  cmd->add_option("--fmax", args->f_max, "Last frequency, Hz")->capture_default_str();
+  cmd->add_option("--df", args->df, "Frequency step, Hz")->capture_default_str();
+  cmd->add_option("--formants", args->count, "Number of formants")->capture_default_str();
+  cmd->add_option("--modes", args->modes, "Lossless modes to report (0: none)")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "TBB threads for the sweep (0: all cores)")->capture_default_str();
+  cmd->add_flag("--no-complex", args->no_complex, "Formants from |H| peaks only (no complex eigenvalues)");
+  cmd->add_flag("--no-fields", args->no_fields, "Do not write pressure_F*.vtu");
+  cmd->add_flag("--no-png", args->no_png, "Do not plot spectrum_3d.png");
+  cmd->add_flag("--json", args->json, "Print formants_3d.json on stdout");
+  cmd->callback([args, &action] { action = [args] { return run_acoustics3d(*args); }; });
+}
+
+}  // namespace vtrecon::tool
