@@ -23,6 +23,7 @@ add_library(vtrecon_cavity
   src/reconstruct_options.cpp
   src/section_json.cpp
   src/compare_sections.cpp
+  src/frame_outputs.cpp
 )
 target_include_directories(vtrecon_cavity PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vtrecon_cavity PUBLIC vtrecon_mesh PRIVATE CGAL::CGAL TBB::tbb)

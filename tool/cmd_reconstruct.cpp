@@ -13,6 +13,7 @@
 #include <vtrecon/cavity/compare_sections.hpp>
 #include <vtrecon/cavity/compare_surfaces.hpp>
 #include <vtrecon/cavity/find_stretches.hpp>
+#include <vtrecon/cavity/frame_outputs.hpp>
 #include <map>
 #include <fstream>
 #include <vtrecon/cavity/reconstruct_frame.hpp>
@@ -38,28 +39,6 @@ struct Options {
   std::vector<std::string> formats;
   double remesh = 0;
 };
-
-// One row per plane. area_mm2 is the tract's own section (the polygon holding the seed, else the largest): the 1D
-// area function acoustics reads. Separate side cavities in the plane (piriform fossae, ...) are side branches, not
-// tract area; total_area_mm2 adds them. A leaked plane keeps its row with areas 0 and leaked = 1.
-std::string area_function_csv(const FrameResult& r) {
-  std::ostringstream o;
-  o << std::setprecision(10);
-  o << "s_mm,area_mm2,total_area_mm2,polygons,perimeter_mm,leaked\n";
-  for (const Section& s : r.sections) {
-    const SectionPolygon* main = nullptr;
-    for (const SectionPolygon& p : s.polygons) {
-      if (contains(p.shape.outer, s.seed)) {
-        main = &p;
-        break;
-      }
-      if (!main || p.area > main->area) main = &p;
-    }
-    o << s.s << ',' << (main ? main->area : 0.0) << ',' << s.area << ',' << s.polygons.size() << ','
-      << (main ? main->perimeter : 0.0) << ',' << (s.polygons.empty() ? 1 : 0) << '\n';
-  }
-  return o.str();
-}
 
 int run(const Options& opt) {
   namespace fs = std::filesystem;
@@ -97,34 +76,12 @@ int run(const Options& opt) {
              .dump(1)
       << '\n';
   });
-  write_file_atomic(out / "area_function.csv", [&](std::ostream& o) { o << area_function_csv(r); });
+  write_file_atomic(out / "area_function.csv",
+                    [&](std::ostream& o) { o << area_function_csv(area_function_rows(r.sections)); });
 
-  nlohmann::json report = {
-      {"scene", opt.scene},
-      {"units", {{"length", "mm"}, {"area", "mm^2"}, {"volume", "mm^3"}, {"time", "s"}}},
-      {"options", to_json(ro)},
-      {"planes", r.sections.size()},
-      {"leaked_planes", r.leaked_planes},
-      {"grid", {{"length_mm", r.grid.length}, {"note", r.grid.note}, {"crossing_sections", r.crossing_sections},
-                {"min_crossing_distance_mm", r.grid_check.min_distance}}},
-      {"warnings", r.warnings},
-      {"loft", r.loft_diagnostics},
-      {"times_s", {{"bvh", r.times.bvh}, {"grid", r.times.grid}, {"slicing", r.times.slicing},
-                   {"boundary", r.times.boundary}, {"refine", r.times.refine}, {"loft", r.times.loft}, {"certify", r.times.certify},
-                   {"total", r.times.total + r.times.bvh}}},
-  };
-  if (r.midline)
-    report["midline_estimate"] = {{"iterations", r.midline->iterations}, {"converged", r.midline->converged},
-                                  {"change_mm", r.midline->change}, {"message", r.midline->message}};
-  nlohmann::json leaks = nlohmann::json::array();
-  for (int i : r.leaked_planes) {
-    const Section& s = r.sections[i];
-    leaks.push_back({{"plane", i}, {"s_mm", s.s}, {"message", s.diagnostics.message},
-                     {"leak_point_3d_mm", {s.plane.to_3d(s.diagnostics.leak_point).x(),
-                                           s.plane.to_3d(s.diagnostics.leak_point).y(),
-                                           s.plane.to_3d(s.diagnostics.leak_point).z()}}});
-  }
-  report["leaks"] = leaks;
+  // The frame's report (cavity/frame_outputs.hpp, shared with the Python package); the tool adds the rest.
+  nlohmann::json report = frame_report_json(r, ro);
+  report["scene"] = opt.scene;
 
   // Ground truth: --truth MESH, or the scene's reconstruction.ground_truth (a phantom's ground_truth.json).
   std::optional<TriMesh> truth;
@@ -159,17 +116,14 @@ int run(const Options& opt) {
   }
 
   int exit_code = 0;
-  report["shifted_planes"] = r.shifted_planes;
   if (!r.loft_error.empty()) {
-    report["loft_error"] = r.loft_error;
     spdlog::error("{}; no surface written, see report.json", r.loft_error);
     exit_code = 1;
   }
   if (r.certification) {
-    report["surface"] = to_json(*r.certification);
     if (r.certification->certified()) {
-      save_mesh(r.surface, out / "cavity.ply");
-      save_mesh(r.surface, out / "cavity.stl");
+      // The same surface in every format a reader might want (docs/outputs.md): labels in PLY, VTP and OBJ groups.
+      for (const char* f : {"cavity.ply", "cavity.stl", "cavity.vtp", "cavity.obj"}) save_mesh(r.surface, out / f);
       if (truth) {
         const SurfaceComparison cmp = compare_surfaces(r.surface, *truth);
         report["surface_vs_truth"] = to_json(cmp);
@@ -351,8 +305,8 @@ void register_reconstruct(CLI::App& app, Action& action) {
   auto* cmd = app.add_subcommand(
       "reconstruct",
       "Reconstruct the vocal tract of a scene: slicing planes, the boundary of the air on each plane, a lofted "
-      "watertight labelled surface, checked. Writes sections.json, area_function.csv, cavity.ply, cavity.stl and "
-      "report.json into --out.");
+      "watertight labelled surface, checked. Writes sections.json, area_function.csv, cavity.ply, cavity.stl, "
+      "cavity.vtp, cavity.obj and report.json into --out.");
   auto opt = std::make_shared<Options>();
   cmd->add_option("scene", opt->scene, "Scene file (JSON, see docs/scene.md)")->required();
   cmd->add_option("-o,--out", opt->out, "Output folder (created)")->required();

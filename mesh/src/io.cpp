@@ -14,8 +14,10 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <set>
 #include <vector>
 
+#include <vtrecon/mesh/labels.hpp>
 #include <vtrecon/mesh/write_file_atomic.hpp>
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/weld.hpp>
@@ -369,9 +371,7 @@ void put_le(std::ostream& out, T v) {
   }
 }
 
-void write_obj(const TriMesh& m, std::ostream& out) {
-  std::string s = "# written by vtrecon\n";
-  if (!m.name.empty()) s += "o " + m.name + "\n";
+void put_vertex_lines(std::string& s, const TriMesh& m) {
   for (Eigen::Index i = 0; i < m.V.rows(); ++i) {
     s += "v ";
     put_double(s, m.V(i, 0));
@@ -381,9 +381,35 @@ void write_obj(const TriMesh& m, std::ostream& out) {
     put_double(s, m.V(i, 2));
     s += '\n';
   }
-  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+}
+
+// Face indices in label order (stable: file order within a label), or file order when the mesh has no labels.
+std::vector<Eigen::Index> faces_by_label(const TriMesh& m) {
+  std::vector<Eigen::Index> order(static_cast<size_t>(m.F.rows()));
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<Eigen::Index>(i);
+  if (m.has_labels())
+    std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) { return m.labels(a) < m.labels(b); });
+  return order;
+}
+
+// A labelled mesh gets one group per label ("g inlet", "g wall_2", ...), faces ordered by label, so Blender (split
+// by group), assimp (one mesh per group) and meshio (one cell block per group) see the labels.
+void write_obj(const TriMesh& m, std::ostream& out) {
+  std::string s = "# written by vtrecon\n";
+  if (!m.name.empty()) s += "o " + m.name + "\n";
+  put_vertex_lines(s, m);
+  const bool labels = m.has_labels();
+  int group = 0;
+  bool first = true;
+  for (const Eigen::Index f : faces_by_label(m)) {
+    if (labels && (first || m.labels(f) != group)) {
+      group = m.labels(f);
+      s += "g " + surface_label_name(group) + "\n";
+    }
+    first = false;
     s += "f " + std::to_string(m.F(f, 0) + 1) + ' ' + std::to_string(m.F(f, 1) + 1) + ' ' +
          std::to_string(m.F(f, 2) + 1) + '\n';
+  }
   out << s;
 }
 
@@ -404,21 +430,82 @@ void write_stl(const TriMesh& m, std::ostream& out) {
   }
 }
 
+// Unlabelled: binary little endian. Labelled: ASCII with "label" after the index list, because meshio 5.0 (Debian
+// 12) misreads any binary face property besides the list; coordinates in shortest round-trip form, so lossless.
 void write_ply(const TriMesh& m, std::ostream& out) {
   const bool labels = m.has_labels();
-  out << "ply\nformat binary_little_endian 1.0\ncomment written by vtrecon";
+  out << "ply\nformat " << (labels ? "ascii" : "binary_little_endian") << " 1.0\ncomment written by vtrecon";
   if (!m.name.empty()) out << ": " << m.name;
   out << "\nelement vertex " << m.V.rows() << "\nproperty double x\nproperty double y\nproperty double z\n"
       << "element face " << m.F.rows() << "\nproperty list uchar int vertex_indices\n";
   if (labels) out << "property int label\n";
   out << "end_header\n";
+  if (labels) {
+    std::string s;
+    for (Eigen::Index i = 0; i < m.V.rows(); ++i) {
+      put_double(s, m.V(i, 0));
+      s += ' ';
+      put_double(s, m.V(i, 1));
+      s += ' ';
+      put_double(s, m.V(i, 2));
+      s += '\n';
+    }
+    for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+      s += "3 " + std::to_string(m.F(f, 0)) + ' ' + std::to_string(m.F(f, 1)) + ' ' + std::to_string(m.F(f, 2)) +
+           ' ' + std::to_string(m.labels(f)) + '\n';
+    out << s;
+    return;
+  }
   for (Eigen::Index i = 0; i < m.V.rows(); ++i)
     for (int k = 0; k < 3; ++k) put_le<double>(out, m.V(i, k));
   for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
     put_le<std::uint8_t>(out, 3);
     for (int k = 0; k < 3; ++k) put_le<std::int32_t>(out, m.F(f, k));
-    if (labels) put_le<std::int32_t>(out, m.labels(f));
   }
+}
+
+// VTK XML PolyData (ASCII): points (Float64), triangles, cell data "label" and, in field data, the label names
+// ("label_name", strings) beside their values ("label_value"), in ascending label order.
+void write_vtp(const TriMesh& m, std::ostream& out) {
+  std::string s = "<?xml version=\"1.0\"?>\n<!-- written by vtrecon -->\n"
+                  "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n<PolyData>\n";
+  const bool labels = m.has_labels();
+  if (labels) {
+    std::set<int> distinct(m.labels.data(), m.labels.data() + m.labels.size());
+    s += "<FieldData>\n<DataArray type=\"String\" Name=\"label_name\" NumberOfTuples=\"" +
+         std::to_string(distinct.size()) + "\" format=\"ascii\">\n";
+    for (int l : distinct) {  // VTK's ASCII strings: character codes, each string ended by 0
+      for (unsigned char c : surface_label_name(l)) s += std::to_string(static_cast<int>(c)) + ' ';
+      s += "0\n";
+    }
+    s += "</DataArray>\n<DataArray type=\"Int32\" Name=\"label_value\" NumberOfTuples=\"" +
+         std::to_string(distinct.size()) + "\" format=\"ascii\">\n";
+    for (int l : distinct) s += std::to_string(l) + '\n';
+    s += "</DataArray>\n</FieldData>\n";
+  }
+  s += "<Piece NumberOfPoints=\"" + std::to_string(m.V.rows()) + "\" NumberOfPolys=\"" + std::to_string(m.F.rows()) +
+       "\">\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (Eigen::Index i = 0; i < m.V.rows(); ++i) {
+    put_double(s, m.V(i, 0));
+    s += ' ';
+    put_double(s, m.V(i, 1));
+    s += ' ';
+    put_double(s, m.V(i, 2));
+    s += '\n';
+  }
+  s += "</DataArray>\n</Points>\n";
+  if (labels) {
+    s += "<CellData Scalars=\"label\">\n<DataArray type=\"Int32\" Name=\"label\" format=\"ascii\">\n";
+    for (Eigen::Index f = 0; f < m.F.rows(); ++f) s += std::to_string(m.labels(f)) + '\n';
+    s += "</DataArray>\n</CellData>\n";
+  }
+  s += "<Polys>\n<DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n";
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+    s += std::to_string(m.F(f, 0)) + ' ' + std::to_string(m.F(f, 1)) + ' ' + std::to_string(m.F(f, 2)) + '\n';
+  s += "</DataArray>\n<DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n";
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f) s += std::to_string(3 * (f + 1)) + '\n';
+  s += "</DataArray>\n</Polys>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+  out << s;
 }
 
 }  // namespace
@@ -459,8 +546,8 @@ TriMesh load_mesh(const fs::path& file, const LoadOptions& options) {
 
 void save_mesh(const TriMesh& mesh, const fs::path& file) {
   const std::string ext = lower_extension(file);
-  if (ext != ".obj" && ext != ".stl" && ext != ".ply")
-    throw InputError(file.string() + ": unknown mesh extension '" + ext + "', expected .obj, .stl or .ply");
+  if (ext != ".obj" && ext != ".stl" && ext != ".ply" && ext != ".vtp")
+    throw InputError(file.string() + ": unknown mesh extension '" + ext + "', expected .obj, .stl, .ply or .vtp");
   const Eigen::Index n = mesh.V.rows();
   for (Eigen::Index i = 0; i < mesh.F.size(); ++i)
     if (mesh.F.data()[i] < 0 || mesh.F.data()[i] >= n)
@@ -472,9 +559,10 @@ void save_mesh(const TriMesh& mesh, const fs::path& file) {
       [&](std::ostream& out) {
         if (ext == ".obj") write_obj(mesh, out);
         else if (ext == ".stl") write_stl(mesh, out);
+        else if (ext == ".vtp") write_vtp(mesh, out);
         else write_ply(mesh, out);
       },
-      ext != ".obj");
+      ext == ".stl" || (ext == ".ply" && !mesh.has_labels()));
 }
 
 }  // namespace vtrecon

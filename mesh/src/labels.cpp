@@ -12,4 +12,23 @@ std::string surface_label_name(int label) {
   return "unknown";
 }
 
+int surface_label_from_name(const std::string& name) {
+  using namespace surface_label;
+  if (name == "inlet") return inlet;
+  if (name == "outlet") return outlet;
+  if (name == "bridge") return bridge;
+  if (name == "cap") return cap;
+  if (name == "wall") return wall(0);
+  const std::string prefix = "wall_";
+  if (name.size() > prefix.size() && name.compare(0, prefix.size(), prefix) == 0) {
+    int k = 0;
+    for (size_t i = prefix.size(); i < name.size(); ++i) {
+      if (name[i] < '0' || name[i] > '9' || k > 100000) return -1;
+      k = 10 * k + (name[i] - '0');
+    }
+    return wall(k);
+  }
+  return -1;
+}
+
 }  // namespace vtrecon

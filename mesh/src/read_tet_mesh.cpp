@@ -48,6 +48,8 @@ class Parser {
       if (word == "$MeshFormat") {
         read_format();
         have_format = true;
+      } else if (word == "$PhysicalNames") {
+        read_physical_names();
       } else if (word == "$Entities") {
         need_format(have_format, word);
         read_entities();
@@ -105,6 +107,30 @@ class Parser {
       fail("MSH version " + std::to_string(version) + " is not supported, expected 4.1 or 2.x");
     version_ = version;
     expect_end("MeshFormat");
+  }
+
+  // `dim tag "name"` per line. Names let files from other tools (gmsh: "wall", "inlet", ...) map by name, whatever
+  // their tag numbers; a triangle group without a name keeps the tag-number mapping of our own files.
+  void read_physical_names() {
+    const int n = next<int>("$PhysicalNames count");
+    for (int i = 0; i < n; ++i) {
+      const int dim = next<int>("physical name dimension");
+      const int tag = next<int>("physical name tag");
+      std::string rest;
+      std::getline(in_, rest);
+      const size_t a = rest.find('"'), b = rest.rfind('"');
+      if (a == std::string::npos || b == a) fail("physical name of tag " + std::to_string(tag) + " is not quoted");
+      physical_names_[{dim, tag}] = rest.substr(a + 1, b - a - 1);
+    }
+    expect_end("PhysicalNames");
+  }
+
+  // A named triangle group takes the label of its name (surface_label_from_name; an unknown name -> unknown);
+  // an unnamed one keeps its tag as the label, kUnknownPhysicalTag meaning unknown.
+  int boundary_label(int physical) const {
+    auto it = physical_names_.find({2, physical});
+    if (it != physical_names_.end()) return std::max(surface_label_from_name(it->second), surface_label::unknown);
+    return physical == kUnknownPhysicalTag ? surface_label::unknown : physical;
   }
 
   void read_entities() {
@@ -178,7 +204,7 @@ class Parser {
       subdomain_.push_back(physical > 0 ? physical : std::max(entity, 1));
     } else if (type == 2) {
       tris_.push_back({node(tags[0]), node(tags[1]), node(tags[2])});
-      labels_.push_back(physical == kUnknownPhysicalTag ? surface_label::unknown : physical);
+      labels_.push_back(boundary_label(physical));
     }
   }
 
@@ -255,6 +281,7 @@ class Parser {
   std::ifstream in_;
   double version_ = 0;
   std::map<std::pair<int, int>, int> physical_;  // (dim, entity tag) -> first physical tag
+  std::map<std::pair<int, int>, std::string> physical_names_;  // (dim, physical tag) -> name
   std::unordered_map<long, int> node_index_;
   std::vector<std::array<double, 3>> nodes_;
   std::vector<std::array<int, 4>> tets_;

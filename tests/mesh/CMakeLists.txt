@@ -8,5 +8,5 @@ vtrecon_add_test(test_self_intersections
   LIBS vtrecon_mesh CGAL::CGAL)
 # Volume meshing (Mesh_3), tet quality, exports read back by gmsh and meshio, `vtrecon quality`.
 vtrecon_add_test(test_volume
-  SOURCES test_volume_mesh.cpp test_volume_quality.cpp test_volume_export.cpp
+  SOURCES test_volume_mesh.cpp test_volume_quality.cpp test_volume_export.cpp test_read_physical_names.cpp
   LIBS vtrecon_mesh)

@@ -23,8 +23,10 @@ struct LoadOptions {
 // NaN/infinite coordinates.
 TriMesh load_mesh(const std::filesystem::path& file, const LoadOptions& options = {});
 
-// Writes .obj, .stl (binary) or .ply (binary little endian, double vertices, int face property "label" when the
-// mesh has labels), chosen by extension. Written to "<file>.tmp" and renamed, so a failure leaves no file.
+// Writes, chosen by extension: .stl (binary); .ply (binary little endian with double vertices; a labelled mesh is
+// written ASCII with an int face property "label" after the index list, the one layout meshio 5.0 reads, lossless);
+// .obj (a labelled mesh: one group "g <label name>" per label, faces ordered by label); .vtp (VTK XML PolyData,
+// ASCII, cell data "label", field data "label_name"/"label_value"). docs/outputs.md says which reader sees what. Written to "<file>.tmp" and renamed, so a failure leaves no file.
 // Throws InputError for an unknown extension or an invalid mesh (index out of range, non-finite vertex) and
 // RunError when the file cannot be written.
 void save_mesh(const TriMesh& mesh, const std::filesystem::path& file);

@@ -19,5 +19,8 @@ inline constexpr int wall_articulator(int label) { return label - wall_base; }
 
 // "inlet", "outlet", "bridge", "cap", "wall_<k>" or "unknown" (physical group names in exports).
 std::string surface_label_name(int label);
+// The inverse, for group names in files other tools wrote: "inlet", "outlet", "bridge", "cap", "wall_<k>", and
+// "wall" (a single wall, as wall_0); any other name -> -1.
+int surface_label_from_name(const std::string& name);
 
 }  // namespace vtrecon

@@ -1,7 +1,9 @@
 #pragma once
 // Reads a tetrahedral mesh back from Gmsh MSH 4.1 or 2.2 (ASCII), e.g. for `vtrecon quality`: nodes, 4-node
-// tetrahedra (physical tag -> subdomain) and 3-node triangles (physical tag -> boundary label; the tag
-// kUnknownPhysicalTag maps back to the unknown label). Other element types are skipped.
+// tetrahedra (physical tag -> subdomain) and 3-node triangles (boundary labels). A triangle group named in
+// $PhysicalNames takes the label of its name (surface_label_from_name: "inlet", "outlet", "wall", "wall_<k>", ...;
+// other names -> unknown), so meshes gmsh or other tools wrote map by name whatever their tag numbers; an unnamed
+// group keeps its tag as the label (kUnknownPhysicalTag -> unknown). Other element types are skipped.
 #include <filesystem>
 
 #include <vtrecon/mesh/tet_mesh.hpp>

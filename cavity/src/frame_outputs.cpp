@@ -1,0 +1,80 @@
+#include <iomanip>
+#include <sstream>
+#include <vtrecon/cavity/frame_outputs.hpp>
+
+namespace vtrecon {
+
+std::vector<AreaFunctionRow> area_function_rows(const std::vector<Section>& sections) {
+  std::vector<AreaFunctionRow> rows;
+  rows.reserve(sections.size());
+  for (const Section& s : sections) {
+    const SectionPolygon* main = nullptr;
+    for (const SectionPolygon& p : s.polygons) {
+      if (contains(p.shape.outer, s.seed)) {
+        main = &p;
+        break;
+      }
+      if (!main || p.area > main->area) main = &p;
+    }
+    AreaFunctionRow r;
+    r.s_mm = s.s;
+    r.area_mm2 = main ? main->area : 0.0;
+    r.total_area_mm2 = s.area;
+    r.polygons = static_cast<int>(s.polygons.size());
+    r.perimeter_mm = main ? main->perimeter : 0.0;
+    r.leaked = s.polygons.empty();
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+std::string area_function_csv(const std::vector<AreaFunctionRow>& rows) {
+  std::ostringstream o;
+  o << std::setprecision(10);
+  o << "s_mm,area_mm2,total_area_mm2,polygons,perimeter_mm,leaked\n";
+  for (const AreaFunctionRow& r : rows)
+    o << r.s_mm << ',' << r.area_mm2 << ',' << r.total_area_mm2 << ',' << r.polygons << ',' << r.perimeter_mm << ','
+      << (r.leaked ? 1 : 0) << '\n';
+  return o.str();
+}
+
+namespace {
+
+nlohmann::json leaks_json(const FrameResult& r) {
+  nlohmann::json leaks = nlohmann::json::array();
+  for (int i : r.leaked_planes) {
+    const Section& s = r.sections[i];
+    const Eigen::Vector3d p = s.plane.to_3d(s.diagnostics.leak_point);
+    leaks.push_back({{"plane", i}, {"s_mm", s.s}, {"message", s.diagnostics.message},
+                     {"leak_point_3d_mm", {p.x(), p.y(), p.z()}}});
+  }
+  return leaks;
+}
+
+}  // namespace
+
+nlohmann::json frame_report_json(const FrameResult& r, const ReconstructOptions& ro) {
+  nlohmann::json report = {
+      {"units", {{"length", "mm"}, {"area", "mm^2"}, {"volume", "mm^3"}, {"time", "s"}}},
+      {"options", to_json(ro)},
+      {"planes", r.sections.size()},
+      {"leaked_planes", r.leaked_planes},
+      {"grid", {{"length_mm", r.grid.length}, {"note", r.grid.note}, {"crossing_sections", r.crossing_sections},
+                {"min_crossing_distance_mm", r.grid_check.min_distance}}},
+      {"warnings", r.warnings},
+      {"loft", r.loft_diagnostics},
+      {"times_s", {{"bvh", r.times.bvh}, {"grid", r.times.grid}, {"slicing", r.times.slicing},
+                   {"boundary", r.times.boundary}, {"refine", r.times.refine}, {"loft", r.times.loft},
+                   {"certify", r.times.certify}, {"total", r.times.total + r.times.bvh}}},
+      {"leaks", leaks_json(r)},
+      {"shifted_planes", r.shifted_planes},
+  };
+  if (r.midline)
+    report["midline_estimate"] = {{"iterations", r.midline->iterations}, {"converged", r.midline->converged},
+                                  {"change_mm", r.midline->change}, {"message", r.midline->message}};
+  if (!r.loft_error.empty()) report["loft_error"] = r.loft_error;
+  if (r.certification) report["surface"] = to_json(*r.certification);
+  return report;
+}
+
+}  // namespace vtrecon
