@@ -13,6 +13,7 @@ endif()
 
 option(VTRECON_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(VTRECON_BUILD_BENCH "Build the Google Benchmark suites" ON)
+option(VTRECON_BUILD_PYTHON "Build the Python package (python/), when pybind11 and Python 3 headers are found" ON)
 
 # A compiler cache shares objects between build trees (developers keep several); CI has none and is unaffected.
 find_program(CCACHE_PROGRAM ccache)
@@ -51,6 +52,31 @@ add_subdirectory(acoustics)
 add_subdirectory(biomech)
 add_subdirectory(viewer_offscreen)
 add_subdirectory(tool)
+
+# Install rules and the CMake package VTRecon (cmake/VTReconInstall.cmake, docs/cmake_package.md). The package's
+# config looks up the libraries' private dependencies: the pkg-config ones as NAME=module.
+set(VTRECON_PKG_CONFIG_MODULES "OSMESA=osmesa;CAIRO=cairo;SNDFILE=sndfile;FFTW3=fftw3")
+include(cmake/VTReconInstall.cmake)
+
+# Python package (docs/python.md): on by default, built only when pybind11 and the Python headers are found.
+# Debian's python3-numpy/-meshio/-distributed/-vtk9 install for /usr/bin/python3, so that interpreter is the default
+# even when another python3 (pyenv) comes first in PATH; -DPython_EXECUTABLE=... (or Python3_EXECUTABLE) overrides.
+if(VTRECON_BUILD_PYTHON)
+  if(DEFINED Python3_EXECUTABLE AND NOT DEFINED Python_EXECUTABLE)
+    set(Python_EXECUTABLE ${Python3_EXECUTABLE})
+  elseif(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(Python 3.8 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.6 CONFIG QUIET)
+  if(Python_FOUND AND pybind11_FOUND)
+    message(STATUS "Python package: ${Python_EXECUTABLE} (${Python_VERSION}), pybind11 ${pybind11_VERSION}")
+    add_subdirectory(python)
+  else()
+    message(STATUS "Python package skipped: needs pybind11-dev and python3-dev (scripts/install_deps.sh)")
+  endif()
+endif()
 
 if(VTRECON_BUILD_TESTS)
   enable_testing()

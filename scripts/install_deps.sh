@@ -14,6 +14,10 @@ packages=(
   nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   libgtest-dev libbenchmark-dev
   gmsh python3-meshio praat                          # real readers/analysers used by the tests
+  pybind11-dev python3-dev python3-numpy             # the Python package (python/), for /usr/bin/python3
+  python3-pytest python3-distributed                 # its tests (ctest -R python_), Dask sweeps
+  python3-vtk9 assimp-utils                          # readers of our outputs in the tests (VTK, assimp)
+  python3-matplotlib                                 # the docs/python.md example
 )
 # Optional, only for -DVTRECON_BUILD_BASELINES=ON (bench/baselines/openvdb_cavity; off by default):
 #   apt-get install libopenvdb-dev libboost-iostreams-dev

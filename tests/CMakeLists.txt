@@ -20,3 +20,10 @@ foreach(module geom mesh cavity acoustics biomech viewer_offscreen pipeline tool
     add_subdirectory(${module})
   endif()
 endforeach()
+
+# The CMake package: install into a fresh prefix, build tests/package/consumer against it and run it; import the
+# installed Python package when it was built.
+add_test(NAME package_install COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_install -DPYTHON=${Python_EXECUTABLE}
+  -DPYTHON_DIR=${VTRECON_PYTHON_INSTALL_DIR} -P ${CMAKE_SOURCE_DIR}/tests/package/test_install.cmake)
+set_tests_properties(package_install PROPERTIES TIMEOUT 900)

@@ -230,3 +230,60 @@ TEST(MeshIOErrors, SaveFailuresLeaveNoFile) {
   EXPECT_THROW(save_mesh(cube(), d / "missing_dir" / "c.obj"), RunError);
   EXPECT_TRUE(fs::is_empty(d));
 }
+
+namespace {
+std::string slurp_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+TriMesh labelled_cube() {
+  TriMesh m = cube(1.0 / 3.0);  // coordinates like 1/3 need all 17 digits
+  m.labels.resize(12);
+  for (int f = 0; f < 12; ++f) m.labels(f) = f % 3 == 0 ? 101 : f % 3 == 1 ? 1 : 2;
+  return m;
+}
+}  // namespace
+
+TEST(MeshIO, LabelledPlyIsAsciiWithTheLabelAfterTheListAndLossless) {
+  const fs::path d = scratch_dir("io_ply_labelled_ascii");
+  const TriMesh m = labelled_cube();
+  save_mesh(m, d / "c.ply");
+  const std::string text = slurp_file(d / "c.ply");
+  EXPECT_NE(text.find("format ascii 1.0\n"), std::string::npos);
+  EXPECT_NE(text.find("property list uchar int vertex_indices\nproperty int label\nend_header\n"), std::string::npos);
+  const TriMesh r = load_mesh(d / "c.ply");
+  EXPECT_EQ(r.V, m.V);  // exact: shortest round-trip decimal form
+  EXPECT_EQ(r.F, m.F);
+  EXPECT_EQ(r.labels, m.labels);
+  TriMesh plain = cube(1.0);
+  save_mesh(plain, d / "plain.ply");
+  EXPECT_NE(slurp_file(d / "plain.ply").find("format binary_little_endian 1.0\n"), std::string::npos);
+}
+
+TEST(MeshIO, ObjHasOneGroupPerLabelInLabelOrder) {
+  const fs::path d = scratch_dir("io_obj_groups");
+  save_mesh(labelled_cube(), d / "c.obj");
+  const std::string text = slurp_file(d / "c.obj");
+  const size_t inlet = text.find("\ng inlet\n"), outlet = text.find("\ng outlet\n"), wall = text.find("\ng wall_1\n");
+  ASSERT_NE(inlet, std::string::npos);
+  ASSERT_NE(outlet, std::string::npos);
+  ASSERT_NE(wall, std::string::npos);
+  EXPECT_LT(inlet, outlet);
+  EXPECT_LT(outlet, wall);
+  EXPECT_EQ(text.find("\ng inlet\n", inlet + 1), std::string::npos);  // each label once
+  const TriMesh r = load_mesh(d / "c.obj");  // our reader ignores the groups: same vertices, 12 faces
+  EXPECT_EQ(r.num_faces(), 12);
+  EXPECT_EQ(r.V, labelled_cube().V);
+}
+
+TEST(MeshIO, VtpHasLabelCellDataAndLabelNames) {
+  const fs::path d = scratch_dir("io_vtp");
+  save_mesh(labelled_cube(), d / "c.vtp");
+  const std::string text = slurp_file(d / "c.vtp");
+  EXPECT_NE(text.find("NumberOfPoints=\"8\" NumberOfPolys=\"12\""), std::string::npos);
+  EXPECT_NE(text.find("<DataArray type=\"Int32\" Name=\"label\""), std::string::npos);
+  EXPECT_NE(text.find("Name=\"label_name\" NumberOfTuples=\"3\""), std::string::npos);
+  EXPECT_NE(text.find("105 110 108 101 116 0\n"), std::string::npos);  // "inlet" as VTK's ASCII string
+  EXPECT_FALSE(fs::exists(d / "c.vtp.tmp"));
+  EXPECT_THROW(save_mesh(labelled_cube(), d / "c.xyz"), InputError);
+}
