@@ -2,7 +2,7 @@
 # vtrecon/__init__.py, Dask sweeps in vtrecon/sweep.py, type stubs). Assembled in <build>/python/vtrecon, so
 # PYTHONPATH=<build>/python imports it from the build tree; `cmake --install` copies it to
 # <prefix>/${VTRECON_PYTHON_INSTALL_DIR}/vtrecon. docs/python.md.
-pybind11_add_module(_vtrecon MODULE
+pybind11_add_module(_vtrecon MODULE NO_EXTRAS  # no LTO: the static libraries are not LTO objects
   src/module.cpp
   src/bind_mesh.cpp
   src/bind_scene.cpp

@@ -1,5 +1,7 @@
 // vtrecon.acoustics(area_function): the 1D transmission-line model of `vtrecon acoustics` on a result's area
 // function (the dict Result.area_function returns, or a CSV path / result folder): formants and transfer function.
+#include <pybind11/complex.h>
+
 #include "convert.hpp"
 #include <vtrecon/acoustics/analyse_tract.hpp>
 #include <vtrecon/acoustics/area_function.hpp>
@@ -40,7 +42,7 @@ void bind_acoustics(py::module_& m) {
         [](const py::object& area_function, double df_Hz) {
           acoustics::AreaFunction af = py::isinstance<py::dict>(area_function)
                                            ? from_columns(area_function.cast<py::dict>())
-                                           : acoustics::load_area_function(area_function.cast<std::string>());
+                                           : acoustics::load_area_function(py::str(area_function).cast<std::string>());
           acoustics::AcousticsOptions o;
           o.synthesize = false;
           o.plot = false;

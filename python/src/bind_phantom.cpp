@@ -1,5 +1,7 @@
 // vtrecon.phantom(...): a phantom scene with a known cavity (make_phantom, docs/phantom.md), optionally written to
 // a folder exactly as `vtrecon phantom --out DIR` does.
+#include <filesystem>
+
 #include "convert.hpp"
 #include <vtrecon/biomech/area_function.hpp>
 #include <vtrecon/biomech/make_phantom.hpp>

@@ -1,6 +1,7 @@
 // vtrecon.reconstruct(scene, **options) -> vtrecon.Result: the pipeline of `vtrecon reconstruct`, with the GIL
 // released while it runs. Options are the keys of the scene's "reconstruction" object (docs/reconstruct.md),
 // parsed by the same reconstruct_options_from_json, so names, checks and messages are the CLI's.
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 
