@@ -58,8 +58,7 @@ def test_cluster_results_are_identical_to_serial(serial, client):
     assert os.getpid() not in {r["pid"] for r in res}
     for a, b in zip(ref, res):
         same(a, b)
-    assert len({r["surface"]["vertices"].shape for r in res}) > 1 or not np.array_equal(
-        res[0]["surface"]["vertices"], res[1]["surface"]["vertices"])  # frames differ (noise seeds)
+    assert not np.array_equal(res[0]["area_function"]["area_mm2"], res[1]["area_function"]["area_mm2"])  # frames differ
 
 
 def test_a_failing_frame_is_reported_and_the_others_complete(serial, client, tmp_path):

@@ -30,7 +30,6 @@ import sys
 import time
 import types
 
-import numpy as np
 
 MANIFEST = "manifest.json"
 MANIFEST_FORMAT = "vtrecon-sequence-manifest"
