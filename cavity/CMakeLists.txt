@@ -27,6 +27,7 @@ add_library(vtrecon_cavity
   src/section_json.cpp
   src/compare_sections.cpp
   src/compare_near_walls.cpp
+  src/frame_outputs.cpp
 )
 target_include_directories(vtrecon_cavity PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vtrecon_cavity PUBLIC vtrecon_mesh PRIVATE CGAL::CGAL TBB::tbb)
