@@ -37,6 +37,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 find_package(PNG REQUIRED)
+find_package(OpenSSL REQUIRED)  # libcrypto: SHA-256 of outputs in resume manifests
 
 # Warnings for our own code only.
 function(vtrecon_warnings target)

@@ -6,6 +6,7 @@ add_library(vtrecon_acoustics
   src/synthesize_vowel.cpp
   src/plot_spectrum.cpp
   src/analyse_tract.cpp
+  src/synthesize_utterance.cpp
 )
 target_include_directories(vtrecon_acoustics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vtrecon_acoustics PUBLIC vtrecon_cavity nlohmann_json::nlohmann_json

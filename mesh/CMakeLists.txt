@@ -13,7 +13,11 @@ add_library(vtrecon_mesh
   src/tet_quality.cpp
   src/write_tet_mesh.cpp
   src/read_tet_mesh.cpp
+  src/sequence_io.cpp
+  src/map_boundary_nodes.cpp
+  src/deform_tet_mesh.cpp
+  src/output_manifest.cpp
 )
 target_include_directories(vtrecon_mesh PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vtrecon_mesh PUBLIC vtrecon_geom nlohmann_json::nlohmann_json PRIVATE assimp::assimp CGAL::CGAL TBB::tbb)
+target_link_libraries(vtrecon_mesh PUBLIC vtrecon_geom nlohmann_json::nlohmann_json PRIVATE assimp::assimp CGAL::CGAL TBB::tbb OpenSSL::Crypto)
 vtrecon_warnings(vtrecon_mesh)

@@ -11,6 +11,7 @@ packages=(
   libosmesa6-dev                                     # off-screen OpenGL
   libcairo2-dev libpng-dev                           # 2D plots, PNG
   libsndfile1-dev libfftw3-dev                       # WAV, FFT
+  libssl-dev                                         # SHA-256 of outputs (vtrecon sequence --resume manifest)
   nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   libgtest-dev libbenchmark-dev
   gmsh python3-meshio praat                          # real readers/analysers used by the tests

@@ -11,6 +11,12 @@ add_executable(vtrecon
   cmd_reconstruct.cpp
   cmd_bench.cpp
   progress.cpp
+  cmd_sequence.cpp
+  sequence_manifest.cpp
+  sequence_frames.cpp
+  sequence_volume.cpp
+  sequence_series.cpp
+  sequence_movie.cpp
 )
 target_compile_definitions(vtrecon PRIVATE VTRECON_VERSION="${PROJECT_VERSION}")
 target_link_libraries(vtrecon PRIVATE vtrecon_mesh vtrecon_cavity vtrecon_acoustics vtrecon_biomech

@@ -3,6 +3,7 @@
 
 #include <Eigen/Geometry>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -11,6 +12,7 @@
 #include "progress.hpp"
 #include <vtrecon/biomech/make_phantom.hpp>
 #include <vtrecon/error.hpp>
+#include <vtrecon/mesh/sequence_io.hpp>
 
 namespace vtrecon::tool {
 
@@ -20,6 +22,8 @@ struct PhantomArgs {
   std::string out, vowel, areafunction, from, to, branches = "none", units = "mm", rotate, translate;
   std::vector<std::string> seams;
   int frames = 0;
+  double frame_interval = 0.01;  // s between sequence frames
+  double plane_spacing = 2.0;    // mm: sets the fixed plane count of the sequence's reconstruction
   double gap = 0, overlap = 0, tissue = 10, bend_radius = 0, resolution = 1, noise = 0;
   unsigned seed = 1;
   bool list_seams = false;
@@ -111,16 +115,26 @@ int run_phantom(const PhantomArgs& a) {
     const AreaFunction from = shape_from(a.from, "--from"), to = shape_from(a.to, "--to");
     if (!o.branches.empty())
       spdlog::warn("phantom: side branches are cut with booleans, so articulator connectivity varies across frames");
+    if (!(a.frame_interval > 0) || !(a.plane_spacing > 0))
+      throw InputError("phantom: --frame-interval and --plane-spacing must be > 0");
     ProgressBar bar("phantom sequence");
     const auto t0 = std::chrono::steady_clock::now();
+    SequenceDescription seq;  // sequence.json beside the frames, for `vtrecon sequence`
+    seq.name = "phantom " + a.from + " -> " + a.to;
     make_phantom_sequence(o, from, to, a.frames, [&](int k, const PhantomResult& r) {
       char name[32];
       std::snprintf(name, sizeof name, "frame_%03d", k);
       write_phantom(r, o, std::filesystem::path(a.out) / name, units);
+      seq.frames.push_back({k * a.frame_interval, std::filesystem::path(a.out) / name / "scene.json", {}, {}});
+      // Tube loft with one plane count for all frames (from frame 0's length): identical surface connectivity.
+      if (k == 0)
+        seq.reconstruction = {{"loft", "tube"},
+                              {"planes", static_cast<int>(std::lround(r.midline.length() / a.plane_spacing)) + 1}};
       bar.update(static_cast<double>(k + 1) / a.frames);
       spdlog::debug("frame {}: cavity volume {:.1f} mm^3", k, r.cavity_volume_mesh_mm3);
     });
     bar.finish();
+    save_sequence(seq, std::filesystem::path(a.out) / "sequence.json");
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::cout << "wrote " << a.frames << " frames (" << a.from << " -> " << a.to << ") to " << a.out << " in " << sec
               << " s\n";
@@ -155,7 +169,11 @@ void register_phantom(CLI::App& app, Action& action) {
   c->add_option("--areafunction", a->areafunction, "Area-function CSV (x_cm_from_glottis,area_cm2)");
   c->add_option("--from", a->from, "Sequence: first shape (preset name or CSV)");
   c->add_option("--to", a->to, "Sequence: last shape (preset name or CSV)");
-  c->add_option("--frames", a->frames, "Sequence: number of frames (>= 2), written to OUT/frame_NNN/");
+  c->add_option("--frames", a->frames, "Sequence: number of frames (>= 2), written to OUT/frame_NNN/ with OUT/sequence.json");
+  c->add_option("--frame-interval", a->frame_interval, "Sequence: seconds between frames")->capture_default_str();
+  c->add_option("--plane-spacing", a->plane_spacing,
+                "Sequence: mm between slicing planes of frame 0, fixing the plane count of every frame")
+      ->capture_default_str();
   c->add_option("--branches", a->branches, "Side branches: none, all, or a list of piriform,vallecula,sublingual,interdental");
   c->add_option("--gap", a->gap, "Slit width (mm) at every seam of kind gap");
   c->add_option("--overlap", a->overlap, "Penetration depth (mm) at every seam of kind overlap");

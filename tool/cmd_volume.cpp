@@ -117,6 +117,9 @@ void register_volume(CLI::App& app, Action& action) {
   sub->add_option("--sliver-bound", o.sliver_bound_deg, "Exudation target dihedral angle, degrees")->capture_default_str();
   sub->add_option("--perturb-bound", o.perturb_bound_deg, "Perturbation target dihedral angle, degrees")->capture_default_str();
   sub->add_option("--perturb-max-radius-edge", o.perturb_max_radius_edge, "Perturbation also repairs (and never makes) elements above this radius-edge ratio; 0: off")->capture_default_str();
+  sub->add_flag("--exude-first", o.exude_before_perturb, "Also exude before perturbing (perturbation sees fewer slivers)");
+  sub->add_option("--boundary-relative-error", o.boundary_relative_error,
+                  "Implicit domain: bisection accuracy relative to the domain's diameter")->capture_default_str();
   sub->add_option("--seed", o.seed, "Seed of every random choice (same input and seed: same mesh)")->capture_default_str();
   sub->callback([args, &action] { action = [args] { return run_volume(*args); }; });
 }

@@ -18,5 +18,6 @@ void register_volume(CLI::App& app, Action& action);
 void register_render(CLI::App& app, Action& action);
 void register_reconstruct(CLI::App& app, Action& action);
 void register_bench(CLI::App& app, Action& action);
+void register_sequence(CLI::App& app, Action& action);
 
 }  // namespace vtrecon::tool

@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   vtrecon::tool::register_quality(app, action);
   vtrecon::tool::register_volume(app, action);
   vtrecon::tool::register_render(app, action);
+  vtrecon::tool::register_sequence(app, action);
 
   // Logs go to stderr so that --json reports on stdout stay machine-readable.
   auto logger = spdlog::stderr_color_mt("vtrecon");

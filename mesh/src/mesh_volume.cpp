@@ -99,6 +99,9 @@ void validate(const VolumeMeshOptions& o) {
   require(std::isfinite(o.perturb_max_radius_edge) &&
               (o.perturb_max_radius_edge == 0 || o.perturb_max_radius_edge >= 1),
           "perturb_max_radius_edge", "0 (off) or >= 1", o.perturb_max_radius_edge);
+  require(std::isfinite(o.boundary_relative_error) && o.boundary_relative_error >= 1e-10 &&
+              o.boundary_relative_error <= 1e-3,
+          "boundary_relative_error", "in [1e-10, 1e-3]", o.boundary_relative_error);
 }
 
 // Protects Mesh_3 (and the caller's memory) from options that would ask for an absurd number of elements.
@@ -333,7 +336,7 @@ VolumeMeshResult mesh_volume(const TriMesh& surface, const VolumeMeshOptions& op
     // The bisection stops at relative_error * (bounding sphere diameter): 1e-7 of ~200 mm is 0.02 um, far below
     // facet_distance_mm, so boundary vertices lie on the input surface.
     ImplicitDomain domain = ImplicitDomain::create_implicit_mesh_domain(
-        level, K::Sphere_3(centre, radius * radius), CGAL::parameters::relative_error_bound = 1e-7,
+        level, K::Sphere_3(centre, radius * radius), CGAL::parameters::relative_error_bound = options.boundary_relative_error,
         CGAL::parameters::p_rng = &domain_rng);
     std::vector<Polyline> polylines;
     for (const FeatureCurve& c : curves) polylines.push_back(c.first);
@@ -467,6 +470,9 @@ void refine_and_optimise(const D& domain, const VolumeMeshOptions& options, std:
     diag.lloyd_result = code_name(CGAL::lloyd_optimize_mesh_3(
         c3t3, domain, p::time_limit = 0, p::max_iteration_number = options.lloyd_max_iterations));
   report(0.75);
+  if (options.exude && options.exude_before_perturb)
+    diag.exude_result =
+        code_name(CGAL::exude_mesh_3(c3t3, p::time_limit = 0, p::sliver_bound = options.sliver_bound_deg));
   if (options.perturb) {
     if (options.perturb_max_radius_edge > 0) {
       const DihedralWithRadiusEdgeGuard<TrOf<D>> criterion(options.perturb_bound_deg, c3t3.triangulation(),
@@ -568,6 +574,8 @@ nlohmann::json to_json(const VolumeMeshOptions& o) {
           {"sliver_bound_deg", o.sliver_bound_deg},
           {"perturb_bound_deg", o.perturb_bound_deg},
           {"perturb_max_radius_edge", o.perturb_max_radius_edge},
+          {"exude_before_perturb", o.exude_before_perturb},
+          {"boundary_relative_error", o.boundary_relative_error},
           {"seed", o.seed},
           {"check_input", o.check_input}};
 }

@@ -278,7 +278,7 @@ void ascii_values(std::ostream& o, const std::vector<T>& v) {
   }
 }
 
-void write_vtu(const TetMesh& m, std::ostream& o, bool appended) {
+void write_vtu(const TetMesh& m, std::ostream& o, bool appended, const std::vector<NodeVectorField>& fields = {}) {
   const VtuArrays a = vtu_arrays(m);
   std::string blob;
   auto array = [&](const char* type, const char* name, int components, const auto& values) {
@@ -306,7 +306,16 @@ void write_vtu(const TetMesh& m, std::ostream& o, bool appended) {
   o << "</Cells>\n<CellData Scalars=\"label\">\n";
   array("Int32", "subdomain", 1, a.subdomain);
   array("Int32", "label", 1, a.label);
-  o << "</CellData>\n</Piece>\n</UnstructuredGrid>\n";
+  o << "</CellData>\n";
+  if (!fields.empty()) {
+    o << "<PointData Vectors=\"" << fields.front().name << "\">\n";
+    for (const NodeVectorField& f : fields) {
+      const std::vector<double> v(f.values.data(), f.values.data() + f.values.size());  // row-major n x 3
+      array("Float64", f.name.c_str(), 3, v);
+    }
+    o << "</PointData>\n";
+  }
+  o << "</Piece>\n</UnstructuredGrid>\n";
   if (appended) o << "<AppendedData encoding=\"base64\">\n_" << blob << "\n</AppendedData>\n";
   o << "</VTKFile>\n";
 }
@@ -392,6 +401,11 @@ void write_tet_mesh(const TetMesh& mesh, const fs::path& file, const WriteTetMes
     throw InputError("volume mesh output '" + file.string() + "': format " + tet_mesh_format_name(format) +
                      " does not match the extension '" + ext + "'");
   validate(mesh, file);
+  for (const NodeVectorField& f : options.point_vectors)
+    if (f.values.rows() != mesh.num_nodes() || f.name.empty() || !f.values.allFinite())
+      throw InputError("volume mesh output '" + file.string() + "': point field '" + f.name + "' has " +
+                       std::to_string(f.values.rows()) + " rows, expected a named, finite field with one row per node (" +
+                       std::to_string(mesh.num_nodes()) + ")");
   if (format == TetMeshFormat::surface) {
     save_mesh(boundary_surface(mesh), file);
     return;
@@ -404,8 +418,8 @@ void write_tet_mesh(const TetMesh& mesh, const fs::path& file, const WriteTetMes
   switch (format) {
     case TetMeshFormat::msh41: write_msh41(mesh, out.out()); break;
     case TetMeshFormat::msh22: write_msh22(mesh, out.out()); break;
-    case TetMeshFormat::vtu_ascii: write_vtu(mesh, out.out(), false); break;
-    case TetMeshFormat::vtu_base64: write_vtu(mesh, out.out(), true); break;
+    case TetMeshFormat::vtu_ascii: write_vtu(mesh, out.out(), false, options.point_vectors); break;
+    case TetMeshFormat::vtu_base64: write_vtu(mesh, out.out(), true, options.point_vectors); break;
     case TetMeshFormat::medit: write_medit(mesh, out.out()); break;
     default: break;
   }

@@ -1,3 +1,7 @@
 vtrecon_add_test(test_acoustics
   SOURCES test_area_function.cpp test_tube_model.cpp test_reference_formants.cpp test_synthesis.cpp
   LIBS vtrecon_acoustics PkgConfig::SNDFILE)
+# The time-domain synthesis of a moving tract (issue 17), cross-checked with Praat.
+vtrecon_add_test(test_synthesize_utterance
+  SOURCES test_synthesize_utterance.cpp
+  LIBS vtrecon_acoustics)

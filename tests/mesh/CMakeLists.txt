@@ -10,3 +10,11 @@ vtrecon_add_test(test_self_intersections
 vtrecon_add_test(test_volume
   SOURCES test_volume_mesh.cpp test_volume_quality.cpp test_volume_export.cpp
   LIBS vtrecon_mesh)
+# Sequence files (issue 17): round trip, validation, schema.
+vtrecon_add_test(test_sequence_io
+  SOURCES test_sequence_io.cpp
+  LIBS vtrecon_mesh)
+# The deforming tet mesh (issue 17): affine reproduction, boundary on the surface, remesh bound.
+vtrecon_add_test(test_deform_tet_mesh
+  SOURCES test_deform_tet_mesh.cpp
+  LIBS vtrecon_mesh)

@@ -5,3 +5,7 @@ vtrecon_add_test(test_tool
 vtrecon_add_test(test_tool_bench
   SOURCES test_tool_bench.cpp
   LIBS nlohmann_json::nlohmann_json)
+# vtrecon sequence (issue 17): phantom utterance, fault isolation, SIGKILL + --resume byte identity.
+vtrecon_add_test(test_tool_sequence
+  SOURCES test_tool_sequence.cpp
+  LIBS nlohmann_json::nlohmann_json)

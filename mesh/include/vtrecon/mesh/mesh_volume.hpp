@@ -60,6 +60,14 @@ struct VolumeMeshOptions {
   // Perturbation also counts elements whose radius-edge ratio exceeds this as bad (and never makes new ones);
   // 0 turns the guard off (CGAL's plain dihedral-angle criterion).
   double perturb_max_radius_edge = 3.0;
+  // Exudation (cheap: weights only) also runs before perturbation, so that perturbation (vertex moves, each
+  // surface vertex re-projected by bisection) only sees the slivers exudation could not remove; exudation runs
+  // again afterwards. Off by default: the side-by-side figures are in docs/volume.md ("Meshing time").
+  bool exude_before_perturb = false;
+  // Bisection accuracy of the implicit domain's boundary, relative to the domain's bounding-sphere diameter: 1e-7 of
+  // ~200 mm is 0.02 um. Each halving is one point-in-surface query; 1e-6 (0.2 um, still far below facet_distance_mm)
+  // saves ~3 of ~23 queries per boundary point.
+  double boundary_relative_error = 1e-7;
   unsigned seed = 0;                    // fixed seed of every random choice: same input, same mesh
   bool check_input = true;              // refuse surfaces that check_mesh does not certify
 };

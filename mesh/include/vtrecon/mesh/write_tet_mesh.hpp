@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <vtrecon/mesh/tet_mesh.hpp>
 
@@ -20,8 +21,17 @@ enum class TetMeshFormat { msh41, msh22, vtu_ascii, vtu_base64, medit, tetgen, s
 // this tag, because Gmsh requires positive tags. Volume groups are tagged by subdomain id.
 inline constexpr int kUnknownPhysicalTag = 999;
 
+// A per-node vector field (e.g. the displacement of a deforming mesh, mm), one row per node.
+struct NodeVectorField {
+  std::string name;  // e.g. "displacement_mm"
+  MatrixX3d values;
+};
+
 struct WriteTetMeshOptions {
   std::optional<TetMeshFormat> format;  // empty: by extension (.msh -> MSH 4.1, .vtu -> appended base64)
+  // Written as VTU PointData (Float64, 3 components); other formats ignore them. Each needs one row per node
+  // (InputError otherwise).
+  std::vector<NodeVectorField> point_vectors;
 };
 
 // Throws InputError for an unknown extension, a format that does not match the extension, or an invalid mesh

@@ -1,0 +1,68 @@
+#pragma once
+// A deforming tetrahedral mesh for moving-domain (ALE) solvers: one reference mesh whose nodes follow a moving
+// surface of fixed connectivity, the connectivity of the tetrahedra never changing (thesis eqs. 9.24-9.26).
+//
+// Boundary nodes: mapped once onto the reference surface (map_boundary_nodes.hpp: nearest triangle, barycentric
+// coordinates) and placed on every frame's surface at the same barycentric point, so they lie exactly on its
+// triangles. Interior nodes: the boundary displacement d is extended into the domain by solving the stiffened
+// Laplace equation div(w grad d) = 0 with P1 finite elements on the reference mesh, d given on the boundary
+// (Dirichlet). The element weight w_e = (mean tet volume / V_e)^stiffening makes small elements stiffer, so the
+// small cells of narrow constrictions move almost rigidly while large ones absorb the deformation (the Jacobian-based
+// stiffening of Tezduyar et al. 1992, with chi = `stiffening`). Why a (stiffened) harmonic extension rather than
+// linear elasticity: it is one scalar SPD system for all three components (factorised once per reference mesh by a
+// sparse Cholesky, then three back-substitutions per frame: milliseconds), it is what eqs. 9.24-9.26 state, and the
+// stiffening gives the quality protection of elasticity for small cells. The factorisation is deterministic, so
+// every frame's nodes are identical whatever the order in which frames are deformed.
+#include <memory>
+#include <string>
+
+#include <vtrecon/mesh/map_boundary_nodes.hpp>
+#include <vtrecon/mesh/tet_mesh.hpp>
+#include <vtrecon/mesh/tet_quality.hpp>
+#include <vtrecon/mesh/trimesh.hpp>
+
+namespace vtrecon {
+
+struct TetDeformOptions {
+  // chi of the element stiffening (V_mean / V_e)^chi; 0 = the plain harmonic extension. 1 is the usual choice
+  // (Tezduyar 1992; Stein et al. 2003 found chi = 1 to 2 effective): small cells stiffer, large ones absorb.
+  double stiffening = 1.0;
+  // Quality bound: a deformed mesh below it (any inverted element, or a smallest dihedral angle under this many
+  // degrees, or a radius-edge ratio over remesh_max_radius_edge) asks for a remesh. 5 degrees is the bound issue 17
+  // states for the deforming mesh (half the 10 degrees of the static mesh: ALE solvers tolerate degraded cells as
+  // long as none inverts).
+  double remesh_min_dihedral_deg = 5.0;
+  double remesh_max_radius_edge = 10.0;  // a generous bound: a sliver shows in the dihedral angle first
+};
+
+struct TetDeformResult {
+  TetMesh mesh;                    // the reference connectivity with the frame's node positions
+  MatrixX3d displacement;          // node positions minus the reference's, mm
+  TetQuality quality;
+  bool below_bound = false;        // the quality bound above is violated: remesh this frame
+  std::string bound_reason;        // which part of the bound, with the numbers
+};
+
+class TetDeformer {
+ public:
+  // Prepares the map and factorises the system. InputError for a mesh without tetrahedra or boundary, a surface that
+  // is not a 2-manifold, options out of range; RunError when the factorisation fails (a degenerate reference mesh).
+  TetDeformer(const TetMesh& reference, const TriMesh& reference_surface, const TetDeformOptions& options = {});
+  ~TetDeformer();
+  TetDeformer(TetDeformer&&) noexcept;
+  TetDeformer& operator=(TetDeformer&&) noexcept;
+
+  // The reference mesh deformed onto `surface`, which must have the reference surface's faces (same F) with new
+  // vertex positions. InputError when the face arrays differ.
+  TetDeformResult deform(const TriMesh& surface) const;
+
+  const TetMesh& reference() const;
+  const BoundaryNodeMap& boundary_map() const;
+  const TetDeformOptions& options() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vtrecon

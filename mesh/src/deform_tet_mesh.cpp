@@ -1,0 +1,158 @@
+#include <vtrecon/mesh/deform_tet_mesh.hpp>
+
+#include <Eigen/LU>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+#include <vtrecon/error.hpp>
+
+namespace vtrecon {
+
+namespace {
+
+using SpMat = Eigen::SparseMatrix<double>;
+
+double tet_volume(const TetMesh& m, int t) {
+  const Eigen::Vector3d a = m.V.row(m.T(t, 0)), b = m.V.row(m.T(t, 1)), c = m.V.row(m.T(t, 2)),
+                        d = m.V.row(m.T(t, 3));
+  return (b - a).cross(c - a).dot(d - a) / 6.0;
+}
+
+// Gradients of the four P1 basis functions of tetrahedron t (rows).
+Eigen::Matrix<double, 4, 3> p1_gradients(const TetMesh& m, int t) {
+  Eigen::Matrix3d D;
+  for (int k = 0; k < 3; ++k) D.col(k) = (m.V.row(m.T(t, k + 1)) - m.V.row(m.T(t, 0))).transpose();
+  const Eigen::Matrix3d Dinv = D.inverse();  // rows: gradients of lambda_1..3
+  Eigen::Matrix<double, 4, 3> G;
+  G.block<3, 3>(1, 0) = Dinv;
+  G.row(0) = -Dinv.colwise().sum();
+  return G;
+}
+
+}  // namespace
+
+struct TetDeformer::Impl {
+  TetMesh reference;
+  BoundaryNodeMap map;
+  TetDeformOptions options;
+  Eigen::MatrixXi faces;             // reference surface faces, to check a frame's surface
+  std::vector<int> free_index;       // node -> row of the interior system, -1 for boundary nodes
+  std::vector<int> free_nodes;       // interior nodes in row order
+  SpMat K_ib;                        // interior x boundary coupling (columns in map.nodes order)
+  Eigen::SimplicialLDLT<SpMat> solver;
+
+  void assemble();
+};
+
+void TetDeformer::Impl::assemble() {
+  const int n = reference.num_nodes();
+  std::vector<int> boundary_col(static_cast<size_t>(n), -1);
+  for (size_t k = 0; k < map.nodes.size(); ++k) boundary_col[static_cast<size_t>(map.nodes[k])] = static_cast<int>(k);
+  free_index.assign(static_cast<size_t>(n), -1);
+  for (int v = 0; v < n; ++v)
+    if (boundary_col[static_cast<size_t>(v)] < 0) {
+      free_index[static_cast<size_t>(v)] = static_cast<int>(free_nodes.size());
+      free_nodes.push_back(v);
+    }
+  double mean_volume = 0;
+  for (int t = 0; t < reference.num_tets(); ++t) mean_volume += tet_volume(reference, t);
+  mean_volume /= reference.num_tets();
+  std::vector<Eigen::Triplet<double>> ii, ib;
+  for (int t = 0; t < reference.num_tets(); ++t) {
+    const double vol = tet_volume(reference, t);
+    if (!(vol > 0)) throw RunError("deform_tet_mesh: reference tetrahedron " + std::to_string(t) + " has volume " +
+                                   std::to_string(vol) + " mm^3 (expected > 0)");
+    const double w = std::pow(mean_volume / vol, options.stiffening);
+    const Eigen::Matrix<double, 4, 3> G = p1_gradients(reference, t);
+    const Eigen::Matrix4d Ke = w * vol * G * G.transpose();
+    for (int a = 0; a < 4; ++a) {
+      const int ra = free_index[static_cast<size_t>(reference.T(t, a))];
+      if (ra < 0) continue;
+      for (int b = 0; b < 4; ++b) {
+        const int vb = reference.T(t, b);
+        const int rb = free_index[static_cast<size_t>(vb)];
+        if (rb >= 0) ii.emplace_back(ra, rb, Ke(a, b));
+        else ib.emplace_back(ra, boundary_col[static_cast<size_t>(vb)], Ke(a, b));
+      }
+    }
+  }
+  const int nf = static_cast<int>(free_nodes.size());
+  SpMat K_ii(nf, nf);
+  K_ii.setFromTriplets(ii.begin(), ii.end());
+  K_ib.resize(nf, static_cast<int>(map.nodes.size()));
+  K_ib.setFromTriplets(ib.begin(), ib.end());
+  if (nf > 0) {
+    solver.compute(K_ii);
+    if (solver.info() != Eigen::Success)
+      throw RunError("deform_tet_mesh: the Cholesky factorisation of the extension system failed");
+  }
+}
+
+TetDeformer::TetDeformer(const TetMesh& reference, const TriMesh& reference_surface, const TetDeformOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  if (reference.num_tets() == 0) throw InputError("deform_tet_mesh: the reference mesh has no tetrahedra");
+  if (!(options.stiffening >= 0 && options.stiffening <= 4))
+    throw InputError("deform_tet_mesh: stiffening " + std::to_string(options.stiffening) + ", expected 0..4");
+  if (!(options.remesh_min_dihedral_deg >= 0 && options.remesh_min_dihedral_deg < 70) ||
+      !(options.remesh_max_radius_edge > 0.6))
+    throw InputError("deform_tet_mesh: remesh bounds out of range (min dihedral 0..70 degrees, radius-edge > 0.6)");
+  impl_->reference = reference;
+  impl_->options = options;
+  impl_->faces = reference_surface.F;
+  impl_->map = map_boundary_nodes(reference, reference_surface);
+  impl_->assemble();
+}
+
+TetDeformer::~TetDeformer() = default;
+TetDeformer::TetDeformer(TetDeformer&&) noexcept = default;
+TetDeformer& TetDeformer::operator=(TetDeformer&&) noexcept = default;
+
+const TetMesh& TetDeformer::reference() const { return impl_->reference; }
+const BoundaryNodeMap& TetDeformer::boundary_map() const { return impl_->map; }
+const TetDeformOptions& TetDeformer::options() const { return impl_->options; }
+
+TetDeformResult TetDeformer::deform(const TriMesh& surface) const {
+  const Impl& m = *impl_;
+  if (surface.F.rows() != m.faces.rows() || surface.F != m.faces)
+    throw InputError("deform_tet_mesh: the frame's surface has other faces than the reference surface (" +
+                     std::to_string(surface.num_faces()) + " vs " + std::to_string(m.faces.rows()) +
+                     "): the deforming mesh needs fixed surface connectivity");
+  const MatrixX3d boundary = mapped_positions(m.map, surface);
+  Eigen::MatrixXd d_b(boundary.rows(), 3);
+  for (Eigen::Index k = 0; k < boundary.rows(); ++k)
+    d_b.row(k) = boundary.row(k) - m.reference.V.row(m.map.nodes[static_cast<size_t>(k)]);
+  TetDeformResult r;
+  r.mesh = m.reference;
+  r.displacement = MatrixX3d::Zero(m.reference.num_nodes(), 3);
+  for (Eigen::Index k = 0; k < boundary.rows(); ++k) {
+    const int v = m.map.nodes[static_cast<size_t>(k)];
+    r.mesh.V.row(v) = boundary.row(k);
+    r.displacement.row(v) = d_b.row(k);
+  }
+  if (!m.free_nodes.empty()) {
+    const Eigen::MatrixXd rhs = -(m.K_ib * d_b);
+    const Eigen::MatrixXd d_i = m.solver.solve(rhs);
+    for (size_t k = 0; k < m.free_nodes.size(); ++k) {
+      const int v = m.free_nodes[k];
+      r.displacement.row(v) = d_i.row(static_cast<Eigen::Index>(k));
+      r.mesh.V.row(v) = m.reference.V.row(v) + d_i.row(static_cast<Eigen::Index>(k));
+    }
+  }
+  r.quality = tet_quality(r.mesh);
+  std::ostringstream why;
+  if (r.quality.inverted > 0) why << r.quality.inverted << " inverted elements; ";
+  if (r.quality.min_dihedral_min_deg < m.options.remesh_min_dihedral_deg)
+    why << "min dihedral " << r.quality.min_dihedral_min_deg << " < " << m.options.remesh_min_dihedral_deg
+        << " degrees; ";
+  if (r.quality.radius_edge_max > m.options.remesh_max_radius_edge)
+    why << "radius-edge " << r.quality.radius_edge_max << " > " << m.options.remesh_max_radius_edge << "; ";
+  r.bound_reason = why.str();
+  r.below_bound = !r.bound_reason.empty();
+  if (r.below_bound) r.bound_reason.resize(r.bound_reason.size() - 2);
+  return r;
+}
+
+}  // namespace vtrecon

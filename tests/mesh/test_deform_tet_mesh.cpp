@@ -1,0 +1,113 @@
+// TetDeformer: the deforming tet mesh follows a surface of fixed connectivity. An affine motion must be reproduced
+// exactly inside (P1 harmonic extension reproduces linear fields), boundary nodes lie on the new surface, volume
+// follows the surface's, connectivity never changes, and a crushing motion is flagged for remeshing.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "volume_test_shapes.hpp"
+#include <vtrecon/error.hpp>
+#include <vtrecon/mesh/deform_tet_mesh.hpp>
+#include <vtrecon/mesh/mesh_volume.hpp>
+
+namespace vtrecon {
+namespace {
+
+double enclosed_volume(const TriMesh& m) {
+  double v = 0;
+  for (int f = 0; f < m.num_faces(); ++f)
+    v += Eigen::Vector3d(m.V.row(m.F(f, 0))).dot(Eigen::Vector3d(m.V.row(m.F(f, 1))).cross(Eigen::Vector3d(m.V.row(m.F(f, 2))))) / 6;
+  return v;
+}
+
+struct Fixture {
+  TriMesh surface = test::labelled_cylinder(5.0, 20.0, 48, 16);
+  TetMesh mesh;
+  Fixture() {
+    VolumeMeshOptions o;
+    o.cell_size_mm = 2.0;
+    o.facet_size_mm = 2.0;
+    o.facet_distance_mm = 0.2;
+    mesh = mesh_volume(surface, o).mesh;
+  }
+};
+
+const Fixture& fixture() {
+  static const Fixture f;
+  return f;
+}
+
+TEST(DeformTetMesh, AffineMotionIsReproducedInside) {
+  const Fixture& f = fixture();
+  Eigen::Matrix3d A;
+  A << 1.1, 0.05, 0.0, -0.03, 0.95, 0.1, 0.02, 0.0, 1.2;
+  const Eigen::Vector3d b(1.0, -2.0, 0.5);
+  TriMesh moved = f.surface;
+  for (int i = 0; i < moved.num_vertices(); ++i) moved.V.row(i) = (A * Eigen::Vector3d(f.surface.V.row(i)) + b).transpose();
+  for (double chi : {0.0, 1.0}) {
+    TetDeformOptions o;
+    o.stiffening = chi;
+    const TetDeformer d(f.mesh, f.surface, o);
+    // Mesh_3 puts boundary nodes on the surface up to its bisection tolerance; the map snaps them onto it.
+    const double snap = d.boundary_map().max_distance_mm;
+    EXPECT_LT(snap, 1e-3);
+    const TetDeformResult r = d.deform(moved);
+    ASSERT_EQ(r.mesh.num_nodes(), f.mesh.num_nodes());
+    EXPECT_EQ(r.mesh.T, f.mesh.T);
+    EXPECT_EQ(r.mesh.B, f.mesh.B);
+    EXPECT_EQ(r.mesh.boundary_labels, f.mesh.boundary_labels);
+    double err = 0;
+    for (int v = 0; v < f.mesh.num_nodes(); ++v)
+      err = std::max(err, (Eigen::Vector3d(r.mesh.V.row(v)) - (A * Eigen::Vector3d(f.mesh.V.row(v)) + b)).norm());
+    EXPECT_LT(err, 2 * snap + 1e-9) << "chi " << chi;  // an affine field is harmonic: reproduced exactly
+    EXPECT_EQ(r.quality.inverted, 0);
+    EXPECT_FALSE(r.below_bound) << r.bound_reason;
+  }
+}
+
+TEST(DeformTetMesh, BulgeKeepsNodesOnTheSurfaceAndTheVolume) {
+  const Fixture& f = fixture();
+  const TetDeformer d(f.mesh, f.surface);
+  TriMesh moved = f.surface;
+  for (int i = 0; i < moved.num_vertices(); ++i) {
+    const double z = moved.V(i, 2), g = 1.0 - 0.35 * std::sin(M_PI * z / 20.0);  // a 35 % constriction
+    moved.V(i, 0) *= g;
+    moved.V(i, 1) *= g;
+  }
+  const TetDeformResult r = d.deform(moved);
+  EXPECT_EQ(r.quality.inverted, 0);
+  EXPECT_GT(r.quality.min_dihedral_min_deg, 5.0);
+  const BoundaryNodeMap on = map_boundary_nodes(r.mesh, moved);
+  EXPECT_LT(on.max_distance_mm, 1e-9);
+  const double sv = enclosed_volume(moved);
+  EXPECT_LT(std::abs(r.quality.volume_mm3 - sv) / sv, 0.01) << r.quality.volume_mm3 << " vs " << sv;
+  // The displacement is what moved the nodes.
+  EXPECT_LT((r.mesh.V - f.mesh.V - r.displacement).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST(DeformTetMesh, CrushingMotionAsksForARemesh) {
+  const Fixture& f = fixture();
+  const TetDeformer d(f.mesh, f.surface);
+  TriMesh moved = f.surface;
+  for (int i = 0; i < moved.num_vertices(); ++i) {
+    const double z = moved.V(i, 2), g = 1.0 - 0.97 * std::exp(-std::pow((z - 10.0) / 1.5, 2));
+    moved.V(i, 0) *= g;
+    moved.V(i, 1) *= g;
+  }
+  const TetDeformResult r = d.deform(moved);
+  EXPECT_TRUE(r.below_bound);
+  EXPECT_FALSE(r.bound_reason.empty());
+}
+
+TEST(DeformTetMesh, OtherConnectivityIsAnInputError) {
+  const Fixture& f = fixture();
+  const TetDeformer d(f.mesh, f.surface);
+  EXPECT_THROW(d.deform(test::labelled_cylinder(5.0, 20.0, 40, 16)), InputError);
+  TetDeformOptions bad;
+  bad.stiffening = -1;
+  EXPECT_THROW(TetDeformer(f.mesh, f.surface, bad), InputError);
+}
+
+}  // namespace
+}  // namespace vtrecon
