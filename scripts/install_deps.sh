@@ -15,6 +15,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   libgtest-dev libbenchmark-dev
   gmsh python3-meshio praat                          # real readers/analysers used by the tests
+  ffmpeg python3-jsonschema                          # movie.mp4 of vtrecon sequence --render; schema checks in tests
 )
 # Optional, only for -DVTRECON_BUILD_BASELINES=ON (bench/baselines/openvdb_cavity; off by default):
 #   apt-get install libopenvdb-dev libboost-iostreams-dev
