@@ -19,6 +19,8 @@ packages=(
   python3-pytest python3-distributed                 # its tests (ctest -R python_), Dask sweeps
   python3-vtk9 assimp-utils                          # readers of our outputs in the tests (VTK, assimp)
   python3-matplotlib                                 # the docs/python.md example
+  libssl-dev                                         # SHA-256 of outputs (vtrecon sequence --resume manifest)
+  ffmpeg python3-jsonschema                          # movie.mp4 of vtrecon sequence --render; schema checks in tests
 )
 # Optional, only for -DVTRECON_BUILD_BASELINES=ON (bench/baselines/openvdb_cavity; off by default):
 #   apt-get install libopenvdb-dev libboost-iostreams-dev

@@ -5,3 +5,8 @@ vtrecon_add_test(test_acoustics
 vtrecon_add_test(test_acoustics3d
   SOURCES test_helmholtz_cylinder.cpp test_helmholtz_gmsh.cpp
   LIBS vtrecon_acoustics)
+
+# The time-domain synthesis of a moving tract (issue 17), cross-checked with Praat.
+vtrecon_add_test(test_synthesize_utterance
+  SOURCES test_synthesize_utterance.cpp
+  LIBS vtrecon_acoustics)
