@@ -13,6 +13,19 @@ endif()
 
 option(VTRECON_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(VTRECON_BUILD_BENCH "Build the Google Benchmark suites" ON)
+# Sanitizer builds (docs/robustness.md): "address,undefined" (scripts/test.sh runs the whole suite so, in
+# build-asan/) or "thread" (scripts/tsan.sh). Applied to every target of ours; third-party libraries stay as
+# Debian built them. -fno-sanitize-recover: the first report aborts the test, so CI cannot pass over one.
+set(VTRECON_SANITIZE "" CACHE STRING "Sanitizers for every target: empty, address,undefined or thread")
+# libFuzzer harnesses (tests/fuzz, clang only, scripts/fuzz.sh); implies address,undefined instrumentation.
+option(VTRECON_BUILD_FUZZERS "Build the libFuzzer harnesses in tests/fuzz (clang)" OFF)
+if(VTRECON_BUILD_FUZZERS)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -g)
+  add_link_options(-fsanitize=address,undefined)
+elseif(VTRECON_SANITIZE)
+  add_compile_options(-fsanitize=${VTRECON_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer -g1)
+  add_link_options(-fsanitize=${VTRECON_SANITIZE})
+endif()
 
 # A compiler cache shares objects between build trees (developers keep several); CI has none and is unaffected.
 find_program(CCACHE_PROGRAM ccache)
@@ -52,6 +65,9 @@ add_subdirectory(biomech)
 add_subdirectory(viewer_offscreen)
 add_subdirectory(tool)
 
+if(VTRECON_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
+endif()
 if(VTRECON_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

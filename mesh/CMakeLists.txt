@@ -13,6 +13,7 @@ add_library(vtrecon_mesh
   src/tet_quality.cpp
   src/write_tet_mesh.cpp
   src/read_tet_mesh.cpp
+  src/validate_scene.cpp
 )
 target_include_directories(vtrecon_mesh PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vtrecon_mesh PUBLIC vtrecon_geom nlohmann_json::nlohmann_json PRIVATE assimp::assimp CGAL::CGAL TBB::tbb)

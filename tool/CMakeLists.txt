@@ -11,6 +11,7 @@ add_executable(vtrecon
   cmd_reconstruct.cpp
   cmd_bench.cpp
   progress.cpp
+  output_staging.cpp
 )
 target_compile_definitions(vtrecon PRIVATE VTRECON_VERSION="${PROJECT_VERSION}")
 target_link_libraries(vtrecon PRIVATE vtrecon_mesh vtrecon_cavity vtrecon_acoustics vtrecon_biomech

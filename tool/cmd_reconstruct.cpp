@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "output_staging.hpp"
 #include "progress.hpp"
 #include <vtrecon/cavity/compare_sections.hpp>
 #include <vtrecon/cavity/compare_surfaces.hpp>
@@ -21,6 +22,7 @@
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/io.hpp>
 #include <vtrecon/mesh/scene_io.hpp>
+#include <vtrecon/mesh/validate_scene.hpp>
 #include <vtrecon/mesh/write_file_atomic.hpp>
 #include <vtrecon/viewer_offscreen/write_standard_pictures.hpp>
 #include <vtrecon/acoustics/analyse_tract.hpp>
@@ -70,9 +72,10 @@ int run(const Options& opt) {
   if (!opt.grid.empty()) set_reconstruct_option(ro, "grid", opt.grid);
   if (opt.spacing > 0) ro.spacing = opt.spacing;
 
-  std::error_code ec;
-  fs::create_directories(opt.out, ec);
-  if (ec) throw InputError(opt.out + ": cannot create the output folder: " + ec.message());
+  validate_scene(scene);
+  // Files go to a staging folder inside --out and are moved into place at the end: a failed or interrupted run
+  // leaves nothing behind, and a second run on the same --out stops at once (output_staging.hpp).
+  OutputStaging staging(opt.out, /*lock=*/true);
 
   spdlog::info("{}: {} articulators, grid {}, {} mm spacing, method {}, loft {}", opt.scene,
                scene.articulators.size(), grid_kind_name(ro.grid), ro.spacing, boundary_method_name(ro.method),
@@ -90,7 +93,7 @@ int run(const Options& opt) {
 
   nlohmann::json sections = nlohmann::json::array();
   for (const Section& s : r.sections) sections.push_back(to_json(s, names));
-  const fs::path out(opt.out);
+  const fs::path out = staging.dir();
   write_file_atomic(out / "sections.json", [&](std::ostream& o) {
     o << nlohmann::json{{"units", {{"length", "mm"}, {"area", "mm^2"}}}, {"articulators", names},
                         {"sections", sections}}
@@ -340,8 +343,9 @@ int run(const Options& opt) {
   write_file_atomic(out / "report.json", [&](std::ostream& o) { o << report.dump(1) << '\n'; });
   for (const std::string& w : r.warnings) spdlog::warn("{}", w);
   if (opt.json) std::cout << report.dump(1) << '\n';
+  staging.commit();
   spdlog::info("{} planes, {} leaked, {:.3f} s; results in {}", r.sections.size(), r.leaked_planes.size(),
-               r.times.total + r.times.bvh, fs::absolute(out).string());
+               r.times.total + r.times.bvh, fs::absolute(opt.out).string());
   return exit_code;
 }
 

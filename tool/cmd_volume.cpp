@@ -4,12 +4,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
+#include "output_staging.hpp"
 #include "progress.hpp"
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/io.hpp>
@@ -42,10 +44,17 @@ int run_volume(VolumeArgs a) {
   bar.finish();
   WriteTetMeshOptions w;
   if (!a.format.empty()) w.format = tet_mesh_format_from_name(a.format);
+  // Each output is written into a staging folder beside it and moved into place once all are written, so an
+  // interrupted export (SIGINT) or a failed one leaves no file behind (output_staging.hpp).
+  std::map<std::string, std::unique_ptr<OutputStaging>> staging;
   for (const auto& out : a.outputs) {
-    write_tet_mesh(r.mesh, out, w);
-    spdlog::info("wrote {}", out);
+    const std::string folder = std::filesystem::path(out).parent_path().string();
+    auto& st = staging[folder];
+    if (!st) st = std::make_unique<OutputStaging>(folder, /*lock=*/false);
+    write_tet_mesh(r.mesh, st->dir() / std::filesystem::path(out).filename(), w);
   }
+  for (auto& [folder, st] : staging) st->commit();
+  for (const auto& out : a.outputs) spdlog::info("wrote {}", out);
   const TetQuality q = tet_quality(r.mesh);
   nlohmann::json j = {{"surface", a.surface},
                       {"outputs", a.outputs},
