@@ -15,7 +15,7 @@ function(vtrecon_add_test name)
   add_dependencies(${name} vtrecon)
 endfunction()
 
-foreach(module geom mesh cavity acoustics biomech viewer_offscreen pipeline tool)
+foreach(module geom mesh cavity acoustics biomech viewer_offscreen pipeline tool robustness)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

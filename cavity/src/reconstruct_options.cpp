@@ -1,6 +1,7 @@
 // The "reconstruction" object of a scene file <-> ReconstructOptions. Every field is optional; present fields are
 // type-checked and unknown fields rejected, each error naming the file and the JSON path.
 #include <cmath>
+#include <limits>
 #include <set>
 #include <vtrecon/cavity/reconstruct_frame.hpp>
 #include <vtrecon/error.hpp>
@@ -29,7 +30,8 @@ class Fields {
   }
   void integer(const char* key, int& v, int min_value) {
     if (const auto* x = get(key)) {
-      if (!x->is_number_integer() || x->get<long long>() < min_value)
+      if (!x->is_number_integer() || x->get<long long>() < min_value ||
+          x->get<long long>() > std::numeric_limits<int>::max())
         fail(key, "an integer >= " + std::to_string(min_value), *x);
       v = x->get<int>();
     }
@@ -143,6 +145,7 @@ ReconstructOptions reconstruct_options_from_json(const nlohmann::json& j, const 
     g.number("r_min_mm", o.gc.r_min, true);
     g.integer("samples_per_disk", o.gc.samples_per_disk, 4);
     g.integer("max_disks", o.gc.max_disks, 1);
+    g.integer("max_grid_cells", o.gc.max_grid_cells, 1);
     g.number("grid_step_mm", o.gc.grid_step);
     g.number("snap_factor", o.gc.snap_factor, true);
     g.boolean("find_enclosed", o.gc.find_enclosed);
@@ -228,6 +231,7 @@ nlohmann::json to_json(const ReconstructOptions& o) {
        {{"r_min_mm", o.gc.r_min},
         {"samples_per_disk", o.gc.samples_per_disk},
         {"max_disks", o.gc.max_disks},
+        {"max_grid_cells", o.gc.max_grid_cells},
         {"grid_step_mm", o.gc.grid_step},
         {"snap_factor", o.gc.snap_factor},
         {"find_enclosed", o.gc.find_enclosed},

@@ -1,0 +1,14 @@
+# Robustness: the hostile corpus (tests/hostile, docs/robustness.md) through the vtrecon tool, and the fuzz seeds
+# and findings (tests/fuzz) replayed through the readers.
+vtrecon_add_test(test_hostile
+  SOURCES test_hostile.cpp
+  LIBS vtrecon_mesh nlohmann_json::nlohmann_json)
+vtrecon_add_test(test_fuzz_regressions
+  SOURCES test_fuzz_regressions.cpp
+  LIBS vtrecon_mesh vtrecon_acoustics)
+target_include_directories(test_fuzz_regressions PRIVATE ${CMAKE_SOURCE_DIR}/tests/fuzz)
+# Every budget that stops runaway work (docs/robustness.md), each tripped by a case.
+vtrecon_add_test(test_budgets
+  SOURCES test_budgets.cpp
+  LIBS vtrecon_cavity vtrecon_mesh)
+target_include_directories(test_budgets PRIVATE ${CMAKE_SOURCE_DIR}/tests/cavity)
