@@ -76,9 +76,40 @@ void check_duplicate_faces(const Articulator& a, std::vector<std::string>& out) 
                   " repeats face " + std::to_string(first) + "), expected every face once");
 }
 
+// Edges shared by more than max_faces faces: the first one found (sorted edge keys, no hash map: 5M-face meshes).
+void check_fans(const Articulator& a, int max_faces, std::vector<std::string>& out) {
+  const auto& F = a.mesh.F;
+  std::vector<std::uint64_t> keys;
+  keys.reserve(static_cast<size_t>(F.rows()) * 3);
+  for (int f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const auto u = static_cast<std::uint32_t>(std::min(F(f, k), F(f, (k + 1) % 3)));
+      const auto v = static_cast<std::uint32_t>(std::max(F(f, k), F(f, (k + 1) % 3)));
+      keys.push_back((static_cast<std::uint64_t>(u) << 32) | v);
+    }
+  std::sort(keys.begin(), keys.end());
+  int fans = 0, worst = 0;
+  std::uint64_t worst_key = 0;
+  for (size_t i = 0; i < keys.size();) {
+    size_t j = i;
+    while (j < keys.size() && keys[j] == keys[i]) ++j;
+    const int n = static_cast<int>(j - i);
+    if (n > max_faces) {
+      ++fans;
+      if (n > worst) worst = n, worst_key = keys[i];
+    }
+    i = j;
+  }
+  if (fans > 0)
+    out.push_back(who(a) + ": " + std::to_string(fans) + " non-manifold fans (edge " +
+                  std::to_string(worst_key >> 32) + "-" + std::to_string(worst_key & 0xffffffffu) + " is shared by " +
+                  std::to_string(worst) + " faces), expected at most " + std::to_string(max_faces) +
+                  " faces on an edge");
+}
+
 void check_articulator(const Articulator& a, const SceneValidationOptions& o, std::vector<std::string>& out) {
   CheckOptions co;
-  co.self_intersections = false;
+  co.self_intersections = o.reject_self_intersections;
   const MeshCheck c = check_mesh(a.mesh, co);
   if (c.faces > 0 && c.degenerate_faces == c.faces) {
     out.push_back(who(a) + ": all " + std::to_string(c.faces) +
@@ -86,6 +117,10 @@ void check_articulator(const Articulator& a, const SceneValidationOptions& o, st
     return;
   }
   if (o.reject_duplicate_faces) check_duplicate_faces(a, out);
+  if (o.max_faces_per_edge > 0) check_fans(a, o.max_faces_per_edge, out);
+  if (o.reject_self_intersections && c.self_intersections > 0)
+    out.push_back(who(a) + ": the surface intersects itself (" + std::to_string(c.self_intersections) +
+                  " crossing face pairs), expected a surface without self-intersections");
   if (o.reject_inverted && c.closed && c.manifold && c.oriented && c.volume < 0)
     out.push_back(who(a) + ": the faces point inwards (a closed surface enclosing " + num(c.volume) +
                   " mm^3), expected outward normals: reverse the face orientation");

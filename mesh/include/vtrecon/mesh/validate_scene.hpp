@@ -22,6 +22,13 @@ struct SceneValidationOptions {
   // Faces that repeat another face's three vertices (in any order) are rejected: they make every edge of the pair
   // non-manifold and double the articulator's contribution to each cut.
   bool reject_duplicate_faces = true;
+  // An edge shared by more faces than this is a non-manifold fan and is rejected. Two sheets touching along an
+  // edge give 4 faces there, which real models have (the Badin larynx: 2 such edges where mucosa folds touch)
+  // and the cuts survive; 5 or more means three or more sheets on one edge: fins, not tissue. 0: no check.
+  int max_faces_per_edge = 4;
+  // An articulator whose surface crosses itself is rejected: its cuts are self-crossing rings, inside and outside
+  // are undefined there. check_mesh's exact test (a grid broad phase, ~25 ms on 30k faces).
+  bool reject_self_intersections = true;
   // Two articulators with the same vertices and faces are rejected (a scene listing a file twice).
   bool reject_identical_articulators = true;
   // Both landmarks strictly inside one closed articulator (winding number > 1/2): no plane can be seeded in air.
