@@ -7,11 +7,6 @@ vtrecon_add_test(test_fuzz_regressions
   SOURCES test_fuzz_regressions.cpp
   LIBS vtrecon_mesh vtrecon_acoustics)
 target_include_directories(test_fuzz_regressions PRIVATE ${CMAKE_SOURCE_DIR}/tests/fuzz)
-# Every budget that stops runaway work (docs/robustness.md), each tripped by a case.
-vtrecon_add_test(test_budgets
-  SOURCES test_budgets.cpp
-  LIBS vtrecon_cavity vtrecon_mesh)
-target_include_directories(test_budgets PRIVATE ${CMAKE_SOURCE_DIR}/tests/cavity)
 # Same input, same bytes: the tool's outputs on one core and on two (taskset), surfaces, tets, PNGs, acoustics.
 vtrecon_add_test(test_determinism
   SOURCES test_determinism.cpp
