@@ -3,10 +3,13 @@
 vtrecon_add_test(test_hostile
   SOURCES test_hostile.cpp
   LIBS vtrecon_mesh nlohmann_json::nlohmann_json)
+# The area-function reader is compiled in from its source (it needs nothing else of acoustics or cavity), so this
+# test links the mesh module only and the sanitizer build can run it early.
 vtrecon_add_test(test_fuzz_regressions
-  SOURCES test_fuzz_regressions.cpp
-  LIBS vtrecon_mesh vtrecon_acoustics)
-target_include_directories(test_fuzz_regressions PRIVATE ${CMAKE_SOURCE_DIR}/tests/fuzz)
+  SOURCES test_fuzz_regressions.cpp ${CMAKE_SOURCE_DIR}/acoustics/src/area_function.cpp
+  LIBS vtrecon_mesh)
+target_include_directories(test_fuzz_regressions PRIVATE ${CMAKE_SOURCE_DIR}/tests/fuzz
+  ${CMAKE_SOURCE_DIR}/cavity/include ${CMAKE_SOURCE_DIR}/acoustics/include)
 # Same input, same bytes: the tool's outputs on one core and on two (taskset), surfaces, tets, PNGs, acoustics.
 vtrecon_add_test(test_determinism
   SOURCES test_determinism.cpp
