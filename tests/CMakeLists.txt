@@ -1,5 +1,8 @@
 # One GoogleTest executable per module folder (tests/<module>/), so that a change recompiles and relinks little.
 # vtrecon_add_test(NAME sources... LIBS libs...)
+# Tests that run the tool find it at VTRECON_TOOL; building any test builds the tool first unless this is OFF
+# (scripts/test_asan.sh builds a subset of the tests without the whole tool).
+option(VTRECON_TESTS_DEPEND_ON_TOOL "Every test target depends on the vtrecon tool" ON)
 function(vtrecon_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
@@ -12,7 +15,9 @@ function(vtrecon_add_test name)
   vtrecon_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} PROPERTIES TIMEOUT 900)
-  add_dependencies(${name} vtrecon)
+  if(VTRECON_TESTS_DEPEND_ON_TOOL)
+    add_dependencies(${name} vtrecon)
+  endif()
 endfunction()
 
 foreach(module geom mesh cavity acoustics biomech viewer_offscreen pipeline tool robustness)
