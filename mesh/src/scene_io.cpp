@@ -104,6 +104,55 @@ class Validator {
   fs::path file_;
 };
 
+// JSON allows an object to repeat a key and nlohmann keeps the last value: a scene edited by hand would then
+// silently lose the first. The parser callback tracks the keys of every open object and rejects a repeat, naming
+// its JSON path.
+class DuplicateKeys {
+ public:
+  explicit DuplicateKeys(const fs::path& file) : file_(file) {}
+  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
+    using E = json::parse_event_t;
+    switch (event) {
+      case E::object_start: frames_.push_back({true, {}, {}, 0}); break;
+      case E::array_start: frames_.push_back({false, {}, {}, 0}); break;
+      case E::object_end:
+      case E::array_end:
+        if (!frames_.empty()) frames_.pop_back();
+        next_element();
+        break;
+      case E::key: {
+        const std::string key = parsed.get<std::string>();
+        if (!frames_.empty() && !frames_.back().keys.insert(key).second)
+          throw InputError(file_.string() + ": " + path() + "/" + key + ": found the key \"" + key +
+                           "\" a second time in the same object, expected each key once");
+        if (!frames_.empty()) frames_.back().key = key;
+        break;
+      }
+      case E::value: next_element(); break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool object;
+    std::set<std::string> keys;
+    std::string key;
+    size_t index;
+  };
+  void next_element() {
+    if (!frames_.empty() && !frames_.back().object) ++frames_.back().index;
+  }
+  std::string path() const {
+    std::string p;
+    for (const Frame& f : frames_) p += "/" + (f.object ? f.key : std::to_string(f.index));
+    if (!frames_.empty() && frames_.back().object) p.resize(p.size() - frames_.back().key.size() - 1);
+    return p;
+  }
+  fs::path file_;
+  std::vector<Frame> frames_;
+};
+
 Scene parse_scene(const fs::path& json_file, bool load_meshes) {
   std::error_code ec;
   if (!fs::exists(json_file, ec)) throw InputError(json_file.string() + ": no such file");
@@ -115,7 +164,7 @@ Scene parse_scene(const fs::path& json_file, bool load_meshes) {
   const std::string text = buf.str();
   json root;
   try {
-    root = json::parse(text);
+    root = json::parse(text, DuplicateKeys(json_file));
   } catch (const json::parse_error& e) {
     // Line and column are what an editor shows; the library's byte offset is not.
     size_t line = 1, col = 1;
