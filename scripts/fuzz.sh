@@ -38,9 +38,9 @@ for t in "${targets[@]}"; do
     -artifact_prefix="$art/" > "$log" 2>&1
   rc=$?
   set -e
-  runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
-  speed=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
-  added=$(grep -o 'stat::new_units_added: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
+  runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo 0)
+  speed=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo 0)
+  added=$(grep -o 'stat::new_units_added: *[0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo 0)
   found=$(find "$art" -type f | wc -l)
   echo "fuzz_$t: ${seconds} s, ${runs} executions, ${speed} exec/s, ${added} new corpus entries, ${found} findings (exit $rc, log $log)"
   [ "$rc" -eq 0 ] && [ "$found" -eq 0 ] || status=1

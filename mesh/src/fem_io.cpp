@@ -59,7 +59,9 @@ std::vector<Row> read_rows(const fs::path& file) {
   throw InputError(f.string() + ":" + std::to_string(line) + ": " + what);
 }
 
-bool is_integer(double x) { return std::isfinite(x) && std::floor(x) == x; }
+// An integer that a long long holds exactly (ids and counts beyond 2^53 are not exact in the parsed double, and a
+// cast of a larger value is undefined behaviour).
+bool is_integer(double x) { return std::isfinite(x) && std::floor(x) == x && std::abs(x) <= 9007199254740992.0; }
 
 struct Nodes {
   MatrixX3d xyz;
@@ -82,7 +84,7 @@ Nodes read_nodes(const fs::path& file, bool tetgen_header, double scale) {
   for (size_t i = first; i < rows.size(); ++i) {
     const Row& r = rows[i];
     if (r.v.size() < 4) bad(file, r.line, "expected \"id x y z\", found " + std::to_string(r.v.size()) + " numbers");
-    if (!is_integer(r.v[0])) bad(file, r.line, "node id is not an integer");
+    if (!is_integer(r.v[0])) bad(file, r.line, "node id is not an integer within +-2^53");
     for (int k = 1; k <= 3; ++k)
       if (!std::isfinite(r.v[k])) bad(file, r.line, "NaN or infinite coordinate; expected finite numbers");
     const int row = static_cast<int>(i - first);
@@ -97,7 +99,7 @@ Nodes read_nodes(const fs::path& file, bool tetgen_header, double scale) {
 }
 
 int node_row(const Nodes& n, double id, const fs::path& file, int line) {
-  if (!is_integer(id)) bad(file, line, "node id is not an integer");
+  if (!is_integer(id)) bad(file, line, "node id is not an integer within +-2^53");
   auto it = n.index.find(static_cast<long long>(id));
   if (it == n.index.end()) bad(file, line, "unknown node id " + std::to_string(static_cast<long long>(id)));
   return it->second;

@@ -121,6 +121,13 @@ class PlyReader {
         if (is_vertex) V.insert(V.end(), xyz, xyz + 3);
         if (is_face) {
           if (idx.size() < 3) fail("face " + std::to_string(i) + " has fewer than 3 vertices");
+          // Float list types and 32-bit unsigned ones hold values no int can: reject them before the cast.
+          for (double v : idx)
+            if (!(v >= 0 && v < 2147483647.0) || v != std::floor(v))
+              fail("face " + std::to_string(i) + " refers to vertex " + std::to_string(v) +
+                   ", expected a vertex index (an integer >= 0)");
+          if (!(std::abs(label) < 2147483647.0))
+            fail("face " + std::to_string(i) + " has label " + std::to_string(label) + ", expected a 32-bit integer");
           for (size_t k = 1; k + 1 < idx.size(); ++k) {  // fan: polygons become triangles
             F.push_back(static_cast<int>(idx[0]));
             F.push_back(static_cast<int>(idx[k]));
@@ -310,12 +317,32 @@ TriMesh read_with_assimp(const fs::path& file) {
   Assimp::Importer importer;
   // Points and lines are removed rather than failing the load: some exporters leave stray ones.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* sc = importer.ReadFile(
-      file.string(), aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_PreTransformVertices);
-  if (!sc) {
+  // Read without post-processing first and check every face: assimp's importers pass on faces with no corners
+  // or corners past the vertex count (an OFF file saying so), and its post-processing steps abort the process on
+  // them (fuzz_assimp, tests/fuzz/regressions/assimp).
+  const aiScene* sc = importer.ReadFile(file.string(), 0);
+  auto cannot_read = [&] {
     std::string why = importer.GetErrorString();
-    throw InputError(file.string() + ": cannot read mesh: " + (why.empty() ? "unknown format" : why));
+    return InputError(file.string() + ": cannot read mesh: " + (why.empty() ? "unknown format" : why));
+  };
+  if (!sc) throw cannot_read();
+  for (unsigned i = 0; i < sc->mNumMeshes; ++i) {
+    const aiMesh* am = sc->mMeshes[i];
+    if (!am || (am->mNumFaces > 0 && !am->mFaces) || (am->mNumVertices > 0 && !am->mVertices))
+      throw InputError(file.string() + ": mesh " + std::to_string(i) + " has no vertex or face data");
+    for (unsigned k = 0; k < am->mNumFaces; ++k) {
+      const aiFace& af = am->mFaces[k];
+      if (af.mNumIndices == 0 || !af.mIndices)
+        throw InputError(file.string() + ": face " + std::to_string(k) + " has no corners, expected 3 or more");
+      for (unsigned c = 0; c < af.mNumIndices; ++c)
+        if (af.mIndices[c] >= am->mNumVertices)
+          throw InputError(file.string() + ": face " + std::to_string(k) + " refers to vertex " +
+                           std::to_string(af.mIndices[c]) + ", expected 0.." +
+                           std::to_string(static_cast<long long>(am->mNumVertices) - 1));
+    }
   }
+  sc = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_PreTransformVertices);
+  if (!sc) throw cannot_read();
   size_t nv = 0, nf = 0;
   for (unsigned i = 0; i < sc->mNumMeshes; ++i) {
     nv += sc->mMeshes[i]->mNumVertices;

@@ -179,7 +179,9 @@ Scene parse_scene(const fs::path& json_file, bool load_meshes) {
     std::string what = e.what();
     const auto p = what.find("parse error");
     throw InputError(json_file.string() + ": not valid JSON at line " + std::to_string(line) + ", column " +
-                     std::to_string(col) + ": " + (p == std::string::npos ? what : what.substr(p)));
+                     std::to_string(col) + ": " + (p == std::string::npos ? what : what.substr(p)));  } catch (const json::exception& e) {
+    // Numbers beyond double range (1e400) are out_of_range, not parse errors.
+    throw InputError(json_file.string() + ": not valid JSON: " + e.what());
   }
 
   Validator v(json_file);
@@ -273,9 +275,18 @@ json point_json(const Eigen::Vector3d& p) { return json::array({p.x(), p.y(), p.
 
 }  // namespace
 
-Scene load_scene(const fs::path& json_file) { return parse_scene(json_file, true); }
+// Validation reads every value through checked accessors; a json::exception escaping one is still bad input.
+static Scene parse_scene_checked(const fs::path& json_file, bool load_meshes) {
+  try {
+    return parse_scene(json_file, load_meshes);
+  } catch (const json::exception& e) {
+    throw InputError(json_file.string() + ": " + e.what());
+  }
+}
 
-Scene read_scene_description(const fs::path& json_file) { return parse_scene(json_file, false); }
+Scene load_scene(const fs::path& json_file) { return parse_scene_checked(json_file, true); }
+
+Scene read_scene_description(const fs::path& json_file) { return parse_scene_checked(json_file, false); }
 
 json scene_to_json(const Scene& scene, const fs::path& base_dir) {
   json root = json::object();

@@ -315,7 +315,7 @@ def number_1e400(c):
     s = base_scene()
     s["landmarks"]["glottis"][0] = "@@"
     text = json.dumps(s, indent=1).replace('"@@"', "1e400", 1)
-    c.reconstruct(c.scene(None, text=text), [2], r"scene\.json.*glottis")
+    c.reconstruct(c.scene(None, text=text), [2], r"scene\.json.*1e400")
 
 
 def duplicate_keys(c):
