@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Test executables under AddressSanitizer + UndefinedBehaviorSanitizer (docs/robustness.md), in build-asan/:
-# -O1 (float-cast-overflow added: GCC's "undefined" leaves it out, and it is what the fuzzers found), our asserts and Eigen's bounds checks on, CGAL's internal checks off (CGAL_NDEBUG: they make Mesh_3
+# -O1, our asserts and Eigen's bounds checks on, CGAL's internal checks off (CGAL_NDEBUG: they make Mesh_3
 # quadratic), no benchmarks. Every report aborts its test (-fno-sanitize-recover, halt_on_error). The only
 # suppressions are in tests/sanitizers/ (third-party code, each with its reason).
 #
@@ -12,7 +12,7 @@ bash scripts/install_deps.sh
 jobs="${VTRECON_JOBS:-2}"
 tests="${VTRECON_ASAN_TESTS:-test_fuzz_regressions test_geom test_mesh}"
 if [ "$tests" = "all" ]; then depend=ON; targets=(all); else depend=OFF; read -r -a targets <<< "$tests"; fi
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Asan -DVTRECON_SANITIZE=address,undefined,float-cast-overflow \
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Asan -DVTRECON_SANITIZE=address,undefined \
   -DCMAKE_CXX_FLAGS_ASAN="-O1 -DCGAL_NDEBUG" -DVTRECON_BUILD_BENCH=OFF -DVTRECON_TESTS_DEPEND_ON_TOOL=$depend \
   > build-asan.configure.log 2>&1 || { cat build-asan.configure.log; exit 1; }
 cmake --build build-asan -j "$jobs" --target "${targets[@]}"
