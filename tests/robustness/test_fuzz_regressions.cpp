@@ -57,3 +57,54 @@ INSTANTIATE_TEST_SUITE_P(Targets, FuzzInputs,
                                            "area_function"));
 
 }  // namespace
+
+// The findings one by one, with the message each must now give (the replay above only proves "no crash", and
+// only the sanitizer build sees an undefined cast).
+namespace {
+
+std::string error_of(const std::string& target, const std::string& data) {
+  try {
+    vtrecon::fuzz::targets().at(target)(reinterpret_cast<const uint8_t*>(data.data()), data.size());
+  } catch (const vtrecon::Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(FuzzFindings, PlyFaceIndexBeyondIntIsRejectedBeforeTheCast) {
+  const std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uchar float vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2.2e61\n";
+  const std::string m = error_of("ply", ply);
+  EXPECT_NE(m.find("face 0 refers to vertex"), std::string::npos) << m;
+  EXPECT_NE(m.find("expected a vertex index"), std::string::npos) << m;
+}
+
+TEST(FuzzFindings, FemNodeIdBeyondTwoToThe53IsRejected) {
+  const std::string m = error_of("fem_ansys", std::string("1 0 0 0\n4.4e112 1 0 0\n") + '\0' + "1 2 3 3 4 4 4 4\n");
+  EXPECT_NE(m.find("m.node:2: node id is not an integer within +-2^53"), std::string::npos) << m;
+  const std::string t = error_of("fem_tetgen", std::string("2 3 0 0\n1 0 0 0\n2 1 0 0\n") + '\0' +
+                                                 "1 4 0\n1 1 2 8.9e31 2\n");
+  EXPECT_NE(t.find("m.ele:2: node id is not an integer within +-2^53"), std::string::npos) << t;
+}
+
+TEST(FuzzFindings, SceneNumberBeyondDoubleRangeIsAnInputError) {
+  const std::string m = error_of("scene", R"({"version": 1, "landmarks": {"glottis": [1e400, 0, 0]}})");
+  EXPECT_NE(m.find("not valid JSON"), std::string::npos) << m;
+  EXPECT_NE(m.find("1e400"), std::string::npos) << m;
+}
+
+TEST(FuzzFindings, SceneKeyRepeatedInOneObjectIsAnInputError) {
+  const std::string m = error_of("scene", R"({"version": 1, "landmarks": {"glottis": [0, 0, 0], "glottis": [1, 1, 1]}})");
+  EXPECT_NE(m.find("/landmarks/glottis: found the key \"glottis\" a second time"), std::string::npos) << m;
+}
+
+TEST(FuzzFindings, OffFaceWithoutCornersNeverReachesAssimpPostProcessing) {
+  // The fuzzer's input: a cube whose fifth face says it has 0 corners; assimp's post-processing aborted on it.
+  const std::string off = std::string(1, '\1') + "OFF\n8 6 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n0 0 1\n1 0 1\n0 1 1\n"
+                          "1 1 1\n4 0 2 3 1\n4 4 5 7 6\n4 0 1 5 4\n4 2 6 7 3\n0 6 2\n4 1 3 7 5\n";
+  const std::string m = error_of("assimp", off);
+  EXPECT_FALSE(m.empty());
+}
