@@ -14,3 +14,8 @@ target_include_directories(test_fuzz_regressions PRIVATE ${CMAKE_SOURCE_DIR}/tes
 vtrecon_add_test(test_determinism
   SOURCES test_determinism.cpp
   LIBS vtrecon_mesh)
+# Budgets that stop runaway work (docs/robustness.md), each tripped by a case.
+vtrecon_add_test(test_budgets
+  SOURCES test_budgets.cpp
+  LIBS vtrecon_cavity vtrecon_mesh)
+target_include_directories(test_budgets PRIVATE ${CMAKE_SOURCE_DIR}/tests/cavity)
