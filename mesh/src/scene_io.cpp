@@ -179,7 +179,8 @@ Scene parse_scene(const fs::path& json_file, bool load_meshes) {
     std::string what = e.what();
     const auto p = what.find("parse error");
     throw InputError(json_file.string() + ": not valid JSON at line " + std::to_string(line) + ", column " +
-                     std::to_string(col) + ": " + (p == std::string::npos ? what : what.substr(p)));  } catch (const json::exception& e) {
+                     std::to_string(col) + ": " + (p == std::string::npos ? what : what.substr(p)));
+  } catch (const json::exception& e) {
     // Numbers beyond double range (1e400) are out_of_range, not parse errors.
     throw InputError(json_file.string() + ": not valid JSON: " + e.what());
   }
