@@ -257,6 +257,8 @@ FemSurface extract_fem_surface(const FemMesh& fem) {
   out.surface.F.resize(static_cast<Eigen::Index>(tri.size() / 3), 3);
   for (size_t i = 0; i < tri.size(); ++i) out.surface.F(static_cast<Eigen::Index>(i / 3), static_cast<Eigen::Index>(i % 3)) = remap[tri[i]];
 
+  // Cells that cancel out (the same cell twice) leave no boundary face: say so before averaging no vertices.
+  if (out.surface.F.rows() == 0) throw RunError("FEM surface: the cells have no boundary faces");
   double vol6 = 0;
   const Eigen::RowVector3d o = out.surface.V.colwise().mean();
   for (Eigen::Index f = 0; f < out.surface.F.rows(); ++f) {
@@ -265,7 +267,6 @@ FemSurface extract_fem_surface(const FemMesh& fem) {
                           c = (out.surface.V.row(out.surface.F(f, 2)) - o).transpose();
     vol6 += a.dot(b.cross(c));
   }
-  if (out.surface.F.rows() == 0) throw RunError("FEM surface: the cells have no boundary faces");
   if (vol6 <= 0)
     throw RunError("FEM surface: the extracted surface encloses a non-positive volume (inverted elements?)");
   return out;

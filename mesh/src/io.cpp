@@ -305,6 +305,54 @@ TriMesh read_obj(const fs::path& file, const std::string& data) {
   return m;
 }
 
+// ---------------------------------------------------------------------------------------------------------------
+// OFF reader (ASCII: "OFF", counts, vertices, faces "n i1 .. in [colour]"). assimp 5.2's OFF importer reads out of
+// bounds on malformed counts and crashed the process under fuzzing (tests/fuzz/regressions/assimp).
+
+TriMesh read_off(const fs::path& file, const std::string& data) {
+  std::string text;
+  text.reserve(data.size());
+  for (size_t i = 0; i < data.size(); ++i) {  // comments run from '#' to the end of the line
+    if (data[i] == '#')
+      while (i < data.size() && data[i] != '\n') ++i;
+    if (i < data.size()) text.push_back(data[i]);
+  }
+  std::istringstream in(text);
+  auto fail = [&](const std::string& what) { return InputError(file.string() + ": invalid OFF: " + what); };
+  std::string magic;
+  if (!(in >> magic) || magic != "OFF") throw fail("expected the keyword OFF first, found '" + magic.substr(0, 20) + "'");
+  long long nv = -1, nf = -1, ne = -1;
+  if (!(in >> nv >> nf >> ne) || nv < 0 || nf < 0 || ne < 0)
+    throw fail("expected the counts \"<vertices> <faces> <edges>\" (integers >= 0)");
+  // Every vertex needs at least 6 bytes ("0 0 0\n") and every face 8: larger counts are lies, not big meshes.
+  if (nv > static_cast<long long>(data.size()) / 6 || nf > static_cast<long long>(data.size()) / 8)
+    throw fail("the counts (" + std::to_string(nv) + " vertices, " + std::to_string(nf) +
+               " faces) exceed what the file's size can hold");
+  TriMesh m;
+  m.V.resize(static_cast<Eigen::Index>(nv), 3);
+  for (long long i = 0; i < nv; ++i)
+    if (!(in >> m.V(i, 0) >> m.V(i, 1) >> m.V(i, 2))) throw fail("vertex " + std::to_string(i) + ": expected x y z");
+  std::vector<Eigen::Vector3i> tris;
+  std::string rest;
+  for (long long f = 0; f < nf; ++f) {
+    long long n = 0;
+    if (!(in >> n) || n < 3 || n > nv) throw fail("face " + std::to_string(f) + ": expected a corner count 3.." + std::to_string(nv));
+    std::vector<int> c(static_cast<size_t>(n));
+    for (int& k : c) {
+      long long v = -1;
+      if (!(in >> v) || v < 0 || v >= nv)
+        throw fail("face " + std::to_string(f) + " refers to vertex " + std::to_string(v) + ", expected 0.." +
+                   std::to_string(nv - 1));
+      k = static_cast<int>(v);
+    }
+    std::getline(in, rest);  // an optional colour
+    for (size_t k = 1; k + 1 < c.size(); ++k) tris.emplace_back(c[0], c[k], c[k + 1]);
+  }
+  m.F.resize(static_cast<Eigen::Index>(tris.size()), 3);
+  for (size_t i = 0; i < tris.size(); ++i) m.F.row(static_cast<Eigen::Index>(i)) = tris[i].transpose();
+  return m;
+}
+
 std::string read_all(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file.string() + ": cannot open for reading");
@@ -462,6 +510,7 @@ TriMesh load_mesh(const fs::path& file, const LoadOptions& options) {
   const std::string ext = lower_extension(file);
   TriMesh raw = ext == ".ply"   ? PlyReader(file, read_all(file)).read()
                 : ext == ".obj" ? read_obj(file, read_all(file))
+                : ext == ".off" ? read_off(file, read_all(file))
                                 : read_with_assimp(file);
   require_finite(raw, file);
   if (raw.F.rows() == 0) throw InputError(file.string() + ": the file holds no triangles, expected a surface mesh");
