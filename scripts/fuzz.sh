@@ -32,6 +32,7 @@ for t in "${targets[@]}"; do
   work="build-fuzz/corpus/$t" art="build-fuzz/artifacts/$t"
   mkdir -p "$work" "$art"
   log="build-fuzz/fuzz_$t.log"
+  touch "$log.start"
   set +e
   "build-fuzz/tests/fuzz/fuzz_$t" "$work" "tests/fuzz/corpus/$t" -max_total_time="$seconds" -timeout=10 \
     -rss_limit_mb=2048 -malloc_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
@@ -41,7 +42,7 @@ for t in "${targets[@]}"; do
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo 0)
   speed=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo 0)
   added=$(grep -o 'stat::new_units_added: *[0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo 0)
-  found=$(find "$art" -type f | wc -l)
+  found=$(find "$art" -type f -newer "$log.start" | wc -l)  # this run's findings only
   echo "fuzz_$t: ${seconds} s, ${runs} executions, ${speed} exec/s, ${added} new corpus entries, ${found} findings (exit $rc, log $log)"
   [ "$rc" -eq 0 ] && [ "$found" -eq 0 ] || status=1
 done
