@@ -18,6 +18,7 @@ add_executable(vtrecon
   sequence_volume.cpp
   sequence_series.cpp
   sequence_movie.cpp
+  output_staging.cpp
 )
 target_compile_definitions(vtrecon PRIVATE VTRECON_VERSION="${PROJECT_VERSION}")
 target_link_libraries(vtrecon PRIVATE vtrecon_mesh vtrecon_cavity vtrecon_acoustics vtrecon_biomech

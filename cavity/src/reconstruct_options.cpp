@@ -1,6 +1,7 @@
 // The "reconstruction" object of a scene file <-> ReconstructOptions. Every field is optional; present fields are
 // type-checked and unknown fields rejected, each error naming the file and the JSON path.
 #include <cmath>
+#include <limits>
 #include <set>
 #include <vtrecon/cavity/reconstruct_frame.hpp>
 #include <vtrecon/error.hpp>
@@ -29,7 +30,8 @@ class Fields {
   }
   void integer(const char* key, int& v, int min_value) {
     if (const auto* x = get(key)) {
-      if (!x->is_number_integer() || x->get<long long>() < min_value)
+      if (!x->is_number_integer() || x->get<long long>() < min_value ||
+          x->get<long long>() > std::numeric_limits<int>::max())
         fail(key, "an integer >= " + std::to_string(min_value), *x);
       v = x->get<int>();
     }

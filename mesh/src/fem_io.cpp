@@ -59,7 +59,9 @@ std::vector<Row> read_rows(const fs::path& file) {
   throw InputError(f.string() + ":" + std::to_string(line) + ": " + what);
 }
 
-bool is_integer(double x) { return std::isfinite(x) && std::floor(x) == x; }
+// An integer that a long long holds exactly (ids and counts beyond 2^53 are not exact in the parsed double, and a
+// cast of a larger value is undefined behaviour).
+bool is_integer(double x) { return std::isfinite(x) && std::floor(x) == x && std::abs(x) <= 9007199254740992.0; }
 
 struct Nodes {
   MatrixX3d xyz;
@@ -82,7 +84,7 @@ Nodes read_nodes(const fs::path& file, bool tetgen_header, double scale) {
   for (size_t i = first; i < rows.size(); ++i) {
     const Row& r = rows[i];
     if (r.v.size() < 4) bad(file, r.line, "expected \"id x y z\", found " + std::to_string(r.v.size()) + " numbers");
-    if (!is_integer(r.v[0])) bad(file, r.line, "node id is not an integer");
+    if (!is_integer(r.v[0])) bad(file, r.line, "node id is not an integer within +-2^53");
     for (int k = 1; k <= 3; ++k)
       if (!std::isfinite(r.v[k])) bad(file, r.line, "NaN or infinite coordinate; expected finite numbers");
     const int row = static_cast<int>(i - first);
@@ -97,7 +99,7 @@ Nodes read_nodes(const fs::path& file, bool tetgen_header, double scale) {
 }
 
 int node_row(const Nodes& n, double id, const fs::path& file, int line) {
-  if (!is_integer(id)) bad(file, line, "node id is not an integer");
+  if (!is_integer(id)) bad(file, line, "node id is not an integer within +-2^53");
   auto it = n.index.find(static_cast<long long>(id));
   if (it == n.index.end()) bad(file, line, "unknown node id " + std::to_string(static_cast<long long>(id)));
   return it->second;
@@ -255,6 +257,8 @@ FemSurface extract_fem_surface(const FemMesh& fem) {
   out.surface.F.resize(static_cast<Eigen::Index>(tri.size() / 3), 3);
   for (size_t i = 0; i < tri.size(); ++i) out.surface.F(static_cast<Eigen::Index>(i / 3), static_cast<Eigen::Index>(i % 3)) = remap[tri[i]];
 
+  // Cells that cancel out (the same cell twice) leave no boundary face: say so before averaging no vertices.
+  if (out.surface.F.rows() == 0) throw RunError("FEM surface: the cells have no boundary faces");
   double vol6 = 0;
   const Eigen::RowVector3d o = out.surface.V.colwise().mean();
   for (Eigen::Index f = 0; f < out.surface.F.rows(); ++f) {
@@ -263,7 +267,6 @@ FemSurface extract_fem_surface(const FemMesh& fem) {
                           c = (out.surface.V.row(out.surface.F(f, 2)) - o).transpose();
     vol6 += a.dot(b.cross(c));
   }
-  if (out.surface.F.rows() == 0) throw RunError("FEM surface: the cells have no boundary faces");
   if (vol6 <= 0)
     throw RunError("FEM surface: the extracted surface encloses a non-positive volume (inverted elements?)");
   return out;

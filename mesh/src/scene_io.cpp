@@ -104,6 +104,55 @@ class Validator {
   fs::path file_;
 };
 
+// JSON allows an object to repeat a key and nlohmann keeps the last value: a scene edited by hand would then
+// silently lose the first. The parser callback tracks the keys of every open object and rejects a repeat, naming
+// its JSON path.
+class DuplicateKeys {
+ public:
+  explicit DuplicateKeys(const fs::path& file) : file_(file) {}
+  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
+    using E = json::parse_event_t;
+    switch (event) {
+      case E::object_start: frames_.push_back({true, {}, {}, 0}); break;
+      case E::array_start: frames_.push_back({false, {}, {}, 0}); break;
+      case E::object_end:
+      case E::array_end:
+        if (!frames_.empty()) frames_.pop_back();
+        next_element();
+        break;
+      case E::key: {
+        const std::string key = parsed.get<std::string>();
+        if (!frames_.empty() && !frames_.back().keys.insert(key).second)
+          throw InputError(file_.string() + ": " + path() + "/" + key + ": found the key \"" + key +
+                           "\" a second time in the same object, expected each key once");
+        if (!frames_.empty()) frames_.back().key = key;
+        break;
+      }
+      case E::value: next_element(); break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool object;
+    std::set<std::string> keys;
+    std::string key;
+    size_t index;
+  };
+  void next_element() {
+    if (!frames_.empty() && !frames_.back().object) ++frames_.back().index;
+  }
+  std::string path() const {
+    std::string p;
+    for (const Frame& f : frames_) p += "/" + (f.object ? f.key : std::to_string(f.index));
+    if (!frames_.empty() && frames_.back().object) p.resize(p.size() - frames_.back().key.size() - 1);
+    return p;
+  }
+  fs::path file_;
+  std::vector<Frame> frames_;
+};
+
 Scene parse_scene(const fs::path& json_file, bool load_meshes) {
   std::error_code ec;
   if (!fs::exists(json_file, ec)) throw InputError(json_file.string() + ": no such file");
@@ -115,7 +164,7 @@ Scene parse_scene(const fs::path& json_file, bool load_meshes) {
   const std::string text = buf.str();
   json root;
   try {
-    root = json::parse(text);
+    root = json::parse(text, DuplicateKeys(json_file));
   } catch (const json::parse_error& e) {
     // Line and column are what an editor shows; the library's byte offset is not.
     size_t line = 1, col = 1;
@@ -131,6 +180,9 @@ Scene parse_scene(const fs::path& json_file, bool load_meshes) {
     const auto p = what.find("parse error");
     throw InputError(json_file.string() + ": not valid JSON at line " + std::to_string(line) + ", column " +
                      std::to_string(col) + ": " + (p == std::string::npos ? what : what.substr(p)));
+  } catch (const json::exception& e) {
+    // Numbers beyond double range (1e400) are out_of_range, not parse errors.
+    throw InputError(json_file.string() + ": not valid JSON: " + e.what());
   }
 
   Validator v(json_file);
@@ -224,9 +276,18 @@ json point_json(const Eigen::Vector3d& p) { return json::array({p.x(), p.y(), p.
 
 }  // namespace
 
-Scene load_scene(const fs::path& json_file) { return parse_scene(json_file, true); }
+// Validation reads every value through checked accessors; a json::exception escaping one is still bad input.
+static Scene parse_scene_checked(const fs::path& json_file, bool load_meshes) {
+  try {
+    return parse_scene(json_file, load_meshes);
+  } catch (const json::exception& e) {
+    throw InputError(json_file.string() + ": " + e.what());
+  }
+}
 
-Scene read_scene_description(const fs::path& json_file) { return parse_scene(json_file, false); }
+Scene load_scene(const fs::path& json_file) { return parse_scene_checked(json_file, true); }
+
+Scene read_scene_description(const fs::path& json_file) { return parse_scene_checked(json_file, false); }
 
 json scene_to_json(const Scene& scene, const fs::path& base_dir) {
   json root = json::object();
