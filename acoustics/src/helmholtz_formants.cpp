@@ -72,33 +72,41 @@ std::vector<size_t> grid_peaks(const Sweep3d& sweep, FormantQuantity q, double f
 
 cplx refine_complex_mode(const HelmholtzSystem& s, double f0, const Eigen::VectorXd& shape,
                          const Formant3dOptions& o, int* iterations) {
+  // Residual inverse iteration (Neumaier 1985) with one factorisation at the fixed shift sigma = f0 (1 + 1e-3 j),
+  // off the real axis so T(sigma) is regular even for a lossless system:
+  //   f_{k+1}: x_k^T T(f) x_k = 0 (Newton, nearest f_k);  x_{k+1} = x_k - T(sigma)^-1 T(f_{k+1}) x_k.
   const auto& H = s.matrices;
   Eigen::VectorXcd x = shape.cast<cplx>();
-  cplx f = f0;
+  auto apply = [&](cplx f, const Eigen::VectorXcd& v) {  // T(f) v with p = 0 rows kept at 0
+    const HelmholtzCoefficients c = coefficients_at(s, f);
+    Eigen::VectorXcd r = H.stiffness * v - c.k2 * (H.mass * v) + c.wall * (H.wall_mass * v) +
+                         c.outlet * (H.outlet_mass * v);
+    for (Eigen::Index i = 0; i < r.size(); ++i)
+      if (s.dirichlet[static_cast<size_t>(i)]) r[i] = 0.0;
+    return r;
+  };
+  const cplx sigma = f0 * cplx(1.0, 1e-3);
+  Eigen::SparseMatrix<cplx> A;
+  system_matrix(s, coefficients_at(s, sigma), A);
   DirectSolver solver(s.options.solver);
-  auto form = [&](const Eigen::SparseMatrix<double>& A) { return cplx(x.transpose() * (A.cast<cplx>() * x)); };
+  cplx f = f0;
   for (int it = 1; it <= o.max_iterations; ++it) {
-    // Newton on g(f) = x^T (K - k2 M + wall W + outlet O) x with a numerical derivative.
-    const cplx xk = form(H.stiffness), xm = form(H.mass), xw = form(H.wall_mass), xo = form(H.outlet_mass);
+    const cplx xk = x.transpose() * (H.stiffness * x), xm = x.transpose() * (H.mass * x);
+    const cplx xw = x.transpose() * (H.wall_mass * x), xo = x.transpose() * (H.outlet_mass * x);
     auto g = [&](cplx ff) {
       const HelmholtzCoefficients c = coefficients_at(s, ff);
       return xk - c.k2 * xm + c.wall * xw + c.outlet * xo;
     };
     const cplx f_old = f;
-    for (int n = 0; n < 20; ++n) {
+    for (int n = 0; n < 30; ++n) {
       const cplx h = 1e-6 * std::max(1.0, std::abs(f));
       const cplx step = g(f) / ((g(f + h) - g(f - h)) / (2.0 * h));
       f -= step;
-      if (std::abs(step) < 1e-9 * std::abs(f)) break;
+      if (std::abs(step) < 1e-10 * std::abs(f)) break;
     }
-    Eigen::SparseMatrix<cplx> A;
-    system_matrix(s, coefficients_at(s, f), A);
-    Eigen::VectorXcd rhs = H.mass.cast<cplx>() * x;
-    for (Eigen::Index i = 0; i < rhs.size(); ++i)
-      if (s.dirichlet[static_cast<size_t>(i)]) rhs[i] = 0.0;
-    x = solver.solve(A, rhs);
-    x /= std::sqrt(cplx(x.transpose() * (H.mass.cast<cplx>() * x)));
-    if (std::abs(f - f_old) < o.tolerance_hz) {
+    x -= solver.solve(A, apply(f, x));
+    x /= std::sqrt(cplx(x.transpose() * (H.mass * x)));
+    if (std::abs(f - f_old) < o.tolerance_hz && it > 1) {
       if (iterations) *iterations = it;
       return f;
     }

@@ -47,7 +47,7 @@ double axial_variation(const AcousticMesh& m, const Eigen::VectorXd& x) {
 }
 
 TEST(HelmholtzCylinder, ZeroOutletModesQuadraticWithinPointThreePercent) {
-  const auto s = cylinder_system(2, 4, 34, OutletCondition::zero, WallCondition::rigid);
+  const auto s = cylinder_system(2, 3, 34, OutletCondition::zero, WallCondition::rigid);
   ModalOptions mo;
   mo.count = 5;
   const ModalResult r = compute_modes(s, mo);
@@ -59,9 +59,11 @@ TEST(HelmholtzCylinder, ZeroOutletModesQuadraticWithinPointThreePercent) {
 }
 
 TEST(HelmholtzCylinder, ZeroOutletSweepPeaksMatchQuarterWaveResonances) {
-  const auto s = cylinder_system(2, 3, 34, OutletCondition::zero, WallCondition::rigid);
+  // Coarse quadratic mesh (10 mm layers, 6 nodes per wavelength at 5 kHz) and a 50 Hz grid: each peak is refined
+  // by fresh solves, so the grid only has to separate the peaks.
+  const auto s = cylinder_system(2, 2, 17, OutletCondition::zero, WallCondition::rigid);
   std::vector<double> f;
-  for (double x = 20; x <= 5000; x += 20) f.push_back(x);
+  for (double x = 20; x <= 5000; x += 50) f.push_back(x);
   const Sweep3d sweep = sweep_frequencies(s, f);
   Formant3dOptions fo;
   const Formant3dResult r = find_formants_3d(s, sweep, fo);
@@ -74,7 +76,7 @@ TEST(HelmholtzCylinder, ZeroOutletSweepPeaksMatchQuarterWaveResonances) {
     EXPECT_LT(fm.bandwidth, 1.0) << "lossless: the pole sits on the real axis";
   }
   // Below the first transverse mode the duct is 1D: U_out/U_in = 1/cos(kL) for p = 0 at the lips.
-  const auto& mid = sweep.response[40];  // 820 Hz
+  const auto& mid = sweep.response[16];  // 820 Hz
   const double k = 2 * std::numbers::pi * mid.frequency / kC;
   EXPECT_NEAR(std::abs(mid.u_out), std::abs(1 / std::cos(k * kL)), 0.002 * std::abs(1 / std::cos(k * kL)));
 }
@@ -119,9 +121,9 @@ TEST(HelmholtzCylinder, FirstRadialModeAtJ1Zero) {
 // With the 1D model's yielding walls on both sides, a plane-wave duct must give the 1D model's formants and
 // bandwidths: the same constants per unit wall area enter both.
 TEST(HelmholtzCylinder, ImpedanceWallsMatchTheOneDimensionalModel) {
-  const auto s = cylinder_system(2, 3, 34, OutletCondition::zero, WallCondition::impedance);
+  const auto s = cylinder_system(2, 2, 17, OutletCondition::zero, WallCondition::impedance);
   std::vector<double> f;
-  for (double x = 20; x <= 3000; x += 20) f.push_back(x);
+  for (double x = 20; x <= 3000; x += 50) f.push_back(x);
   const Formant3dResult r = find_formants_3d(s, sweep_frequencies(s, f));
   AreaFunction af;
   for (int i = 0; i < 34; ++i) {
