@@ -38,7 +38,7 @@ Comparison1d3d compare_with_1d(const AreaFunction& af, const Analysis3dResult& r
 nlohmann::json to_json(const Comparison1d3d& c, const Analysis3dResult& r) {
   nlohmann::json rows = nlohmann::json::array();
   for (size_t k = 0; k < c.difference.size(); ++k)
-    rows.push_back({{"formant", "F" + std::to_string(k + 1)},
+    rows.push_back({{"formant", std::string(1, 'F').append(std::to_string(k + 1))},
                     {"frequency_3d_Hz", r.formants.formants[k].frequency},
                     {"frequency_1d_Hz", c.one_d_formants.formants[k].frequency},
                     {"difference_percent", 100 * c.difference[k]},
