@@ -5,6 +5,7 @@ add_library(vtrecon_mesh
   src/weld.cpp
   src/io.cpp
   src/check.cpp
+  src/signed_volume.cpp
   src/self_intersections.cpp
   src/scene_io.cpp
   src/fem_io.cpp

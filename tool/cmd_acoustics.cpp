@@ -133,6 +133,7 @@ void register_acoustics(CLI::App& app, Action& action) {
   cmd->add_flag("--no-wav", args->no_wav, "Do not synthesize vowel.wav");
   cmd->add_flag("--no-png", args->no_png, "Do not plot spectrum.png");
   cmd->add_flag("--json", args->json, "Print formants.json on stdout");
+  cmd->footer("Examples:\n  vtrecon acoustics results/default --out results/default/acoustics\n  vtrecon acoustics ../shared/reference/areafunctions/story2008_2002set_aa.csv --out /tmp/aa");
   cmd->callback([args, &action] { action = [args] { return run_acoustics(*args); }; });
 }
 

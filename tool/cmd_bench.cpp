@@ -200,10 +200,11 @@ void register_bench(CLI::App& app, Action& action) {
   cmd->add_option("--runs", opt->runs, "Number of runs; stage times are their medians (default 5)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--method", opt->method, "Boundary detection: GC, LoS, CF, GB (default: the scene's, else GC)")
-      ->check(CLI::IsMember({"GC", "LoS", "CF", "GB"}));
+      ->transform(CLI::IsMember({"GC", "LoS", "CF", "GB"}, CLI::ignore_case));
   cmd->add_option("--loft", opt->loft, "Surface: branching, tube, none (default: the scene's, else branching)")
-      ->check(CLI::IsMember({"tube", "branching", "none"}));
+      ->transform(CLI::IsMember({"tube", "branching", "none"}, CLI::ignore_case));
   cmd->add_flag("--json", opt->json, "Print the report as JSON (units in the field names)");
+  cmd->footer("Example:\n  vtrecon bench meshes/phantom_default/scene.json --runs 7 --method gc --loft branching");
   cmd->callback([opt, &action] { action = [opt] { return run(*opt); }; });
 }
 

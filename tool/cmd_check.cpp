@@ -17,6 +17,7 @@
 #include <vtrecon/mesh/fem_io.hpp>
 #include <vtrecon/mesh/io.hpp>
 #include <vtrecon/mesh/scene_io.hpp>
+#include <vtrecon/mesh/write_file_atomic.hpp>
 
 namespace vtrecon::tool {
 
@@ -151,23 +152,7 @@ int run_check(const CheckArgs& a) {
   report["failed"] = failed;
 
   if (!a.output.empty()) {
-    const fs::path out = a.output, tmp = fs::path(a.output + ".tmp");
-    {
-      std::ofstream o(tmp);
-      if (!o) throw RunError(a.output + ": cannot open for writing");
-      o << report.dump(2) << "\n";
-      if (!o.flush()) {
-        std::error_code ec;
-        fs::remove(tmp, ec);
-        throw RunError(a.output + ": write failed");
-      }
-    }
-    std::error_code ec;
-    fs::rename(tmp, out, ec);
-    if (ec) {
-      fs::remove(tmp, ec);
-      throw RunError(a.output + ": cannot rename the report into place");
-    }
+    write_file_atomic(a.output, [&](std::ostream& o) { o << report.dump(2) << "\n"; });
     spdlog::debug("report written to {}", a.output);
   }
   if (a.json) std::cout << report.dump(2) << std::endl;
@@ -207,6 +192,7 @@ void register_check(CLI::App& app, Action& action) {
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--units", args->units, "Units of mesh and FEM files given directly (scenes name their own)")
       ->check(CLI::IsMember({"mm", "cm", "m"}));
+  sub->footer("Examples:\n  vtrecon check meshes/artisynth_badin/scene.json\n  vtrecon check surface.ply --require-certified\n  vtrecon check a.stl b.ply -o report.json");
   sub->callback([args, &action] { action = [args] { return run_check(*args); }; });
 }
 

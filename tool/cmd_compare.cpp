@@ -85,6 +85,7 @@ void register_compare(CLI::App& app, Action& action) {
   sub->add_option("--min-samples", args->min_samples, "Samples per surface at least (default 20000)")
       ->check(CLI::Range(1, 100000000));
   sub->add_option("--seed", args->seed, "Seed of the sampling (default 1)");
+  sub->footer("Example:\n  vtrecon compare results/default/cavity.ply meshes/phantom_default/ground_truth_cavity.ply --json");
   sub->callback([args, &action] { action = [args] { return run_compare(*args); }; });
 }
 

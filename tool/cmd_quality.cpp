@@ -88,6 +88,7 @@ void register_quality(CLI::App& app, Action& action) {
   sub->add_option("--require-max-radius-edge", args->require_max_radius_edge,
                   "Exit 1 when the largest radius-edge ratio exceeds this (or any element is inverted)")
       ->check(CLI::PositiveNumber);
+  sub->footer("Example:\n  vtrecon quality results/default/cavity.msh --require-min-dihedral 10");
   sub->callback([args, &action] { action = [args] { return run_quality(*args); }; });
 }
 

@@ -324,11 +324,11 @@ void register_reconstruct(CLI::App& app, Action& action) {
   cmd->add_option("scene", opt->scene, "Scene file (JSON, see docs/scene.md)")->required();
   cmd->add_option("-o,--out", opt->out, "Output folder (created)")->required();
   cmd->add_option("--method", opt->method, "Boundary detection: GC, LoS, CF, GB (default: the scene's, else GC)")
-      ->check(CLI::IsMember({"GC", "LoS", "CF", "GB"}));
+      ->transform(CLI::IsMember({"GC", "LoS", "CF", "GB"}, CLI::ignore_case));
   cmd->add_option("--loft", opt->loft, "Surface: branching, tube, none (default: the scene's, else branching)")
-      ->check(CLI::IsMember({"tube", "branching", "none"}));
+      ->transform(CLI::IsMember({"tube", "branching", "none"}, CLI::ignore_case));
   cmd->add_option("--grid", opt->grid, "Slicing grid: midline (needs landmarks.midline), auto_midline, semi_polar")
-      ->check(CLI::IsMember({"midline", "auto_midline", "semi_polar"}));
+      ->transform(CLI::IsMember({"midline", "auto_midline", "semi_polar"}, CLI::ignore_case));
   cmd->add_option("--spacing", opt->spacing, "Distance between slicing planes, mm")->check(CLI::PositiveNumber);
   cmd->add_option("--truth", opt->truth, "Ground-truth cavity mesh: adds the surface comparison to report.json");
   cmd->add_flag("--json", opt->json, "Also print report.json to stdout");
@@ -348,6 +348,7 @@ void register_reconstruct(CLI::App& app, Action& action) {
   cmd->add_flag("--render", opt->render,
                 "Also write pictures: lateral.png, frontal.png, cavity_lateral.png, cavity_oblique.png, sections.png "
                 "(contact sheet), area_function.png");
+  cmd->footer("Examples:\n  vtrecon reconstruct meshes/phantom_default/scene.json --out results/default\n  vtrecon reconstruct meshes/phantom_default/scene.json --out results/gc --method gc --loft branching");
   cmd->callback([opt, &action] { action = [opt] { return run(*opt); }; });
 }
 

@@ -317,6 +317,7 @@ void register_render(CLI::App& app, Action& action) {
   c->add_option("--fps", a->fps, "Frames per second of the sequence (time stamps, mp4; default 25)");
   c->add_option("--units", a->units, "Units of mesh files given directly (mm, cm, m; default mm)")
       ->check(CLI::IsMember({"mm", "cm", "m"}));
+  c->footer("Examples:\n  vtrecon render meshes/phantom_default/scene.json --view lateral --out /tmp/lateral.png\n  vtrecon render /tmp/seq/frame_*/scene.json --sequence /tmp/seq/png --mp4");
   c->callback([a, &action] { action = [a] { return run_render(*a); }; });
 }
 

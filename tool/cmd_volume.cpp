@@ -17,6 +17,7 @@
 #include <vtrecon/mesh/io.hpp>
 #include <vtrecon/mesh/mesh_volume.hpp>
 #include <vtrecon/mesh/tet_quality.hpp>
+#include <vtrecon/mesh/write_file_atomic.hpp>
 #include <vtrecon/mesh/write_tet_mesh.hpp>
 
 namespace vtrecon::tool {
@@ -62,13 +63,7 @@ int run_volume(VolumeArgs a) {
                       {"diagnostics", to_json(r.diagnostics)},
                       {"quality", to_json(q)}};
   if (!a.report.empty()) {
-    const std::string tmp = a.report + ".tmp";
-    {
-      std::ofstream f(tmp);
-      f << j.dump(2) << "\n";
-      if (!f) throw RunError("volume: cannot write report '" + tmp + "'");
-    }
-    std::filesystem::rename(tmp, a.report);
+    write_file_atomic(a.report, [&](std::ostream& f) { f << j.dump(2) << "\n"; });
   }
   if (a.json) {
     std::cout << j.dump(2) << "\n";
@@ -130,6 +125,7 @@ void register_volume(CLI::App& app, Action& action) {
   sub->add_option("--boundary-relative-error", o.boundary_relative_error,
                   "Implicit domain: bisection accuracy relative to the domain's diameter")->capture_default_str();
   sub->add_option("--seed", o.seed, "Seed of every random choice (same input and seed: same mesh)")->capture_default_str();
+  sub->footer("Example:\n  vtrecon volume results/default/cavity.ply -o results/default/cavity.msh");
   sub->callback([args, &action] { action = [args] { return run_volume(*args); }; });
 }
 

@@ -6,25 +6,13 @@
 #include <sstream>
 
 #include <vtrecon/error.hpp>
+#include <vtrecon/mesh/write_file_atomic.hpp>
 
 namespace vtrecon::acoustics {
 namespace {
 
 void write_text_atomically(const std::filesystem::path& file, const std::string& text) {
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw RunError(file.string() + ": cannot open for writing");
-    out << text;
-    out.flush();
-    if (!out) {
-      out.close();
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw RunError(file.string() + ": writing failed");
-    }
-  }
-  std::filesystem::rename(tmp, file);
+  write_file_atomic(file, [&](std::ostream& out) { out << text; }, true);
 }
 
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }

@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <numbers>
 
 #include <vtrecon/error.hpp>
+#include <vtrecon/mesh/write_file_atomic.hpp>
 
 namespace vtrecon::acoustics {
 namespace {
@@ -137,16 +139,12 @@ void plot_spectrum_png(const TransferFunction& tf, FormantQuantity quantity, con
   cairo_stroke(cr);
   cairo_reset_clip(cr);
 
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  const cairo_status_t st = cairo_surface_write_to_png(surf, tmp.c_str());
   cairo_destroy(cr);
-  cairo_surface_destroy(surf);
-  if (st != CAIRO_STATUS_SUCCESS) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw RunError(file.string() + ": cannot write PNG: " + cairo_status_to_string(st));
-  }
-  std::filesystem::rename(tmp, file);
+  const std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> owned(surf, cairo_surface_destroy);
+  write_file_atomic_at(file, [&](const std::filesystem::path& tmp) {
+    const cairo_status_t st = cairo_surface_write_to_png(surf, tmp.c_str());
+    if (st != CAIRO_STATUS_SUCCESS) throw RunError(file.string() + ": cannot write PNG: " + cairo_status_to_string(st));
+  });
 }
 
 }  // namespace vtrecon::acoustics

@@ -9,6 +9,7 @@
 #include <random>
 
 #include <vtrecon/error.hpp>
+#include <vtrecon/mesh/write_file_atomic.hpp>
 
 namespace vtrecon::acoustics {
 namespace {
@@ -168,22 +169,20 @@ SynthesisResult synthesize_vowel(const AreaFunction& af, const TubeModelOptions&
 }
 
 void write_wav(const std::vector<float>& samples, int sample_rate, const std::filesystem::path& file) {
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  SF_INFO info{};
-  info.samplerate = sample_rate;
-  info.channels = 1;
-  info.format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
-  SNDFILE* sf = sf_open(tmp.c_str(), SFM_WRITE, &info);
-  if (!sf) throw RunError(file.string() + ": cannot write WAV: " + sf_strerror(nullptr));
-  const sf_count_t n = static_cast<sf_count_t>(samples.size());
-  const sf_count_t written = sf_writef_float(sf, samples.data(), n);
-  const int rc = sf_close(sf);
-  if (written != n || rc != 0) {
-    std::filesystem::remove(tmp);
-    throw RunError(file.string() + ": writing the WAV failed after " + std::to_string(written) + " of " +
-                   std::to_string(n) + " samples");
-  }
-  std::filesystem::rename(tmp, file);
+  write_file_atomic_at(file, [&](const std::filesystem::path& tmp) {
+    SF_INFO info{};
+    info.samplerate = sample_rate;
+    info.channels = 1;
+    info.format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
+    SNDFILE* sf = sf_open(tmp.c_str(), SFM_WRITE, &info);
+    if (!sf) throw RunError(file.string() + ": cannot write WAV: " + sf_strerror(nullptr));
+    const sf_count_t n = static_cast<sf_count_t>(samples.size());
+    const sf_count_t written = sf_writef_float(sf, samples.data(), n);
+    const int rc = sf_close(sf);
+    if (written != n || rc != 0)
+      throw RunError(file.string() + ": writing the WAV failed after " + std::to_string(written) + " of " +
+                     std::to_string(n) + " samples");
+  });
 }
 
 }  // namespace vtrecon::acoustics

@@ -390,9 +390,9 @@ void add_side_branches(Build& b, const PhantomOptions& opt, const std::function<
     br.s_begin_mm = ps.s0;
     br.s_open_mm = ps.s_open;
     br.s_end_mm = ps.s1;
-    br.pocket_volume_mm3 = detail::enclosed_volume(pm);
+    br.pocket_volume_mm3 = signed_volume(pm);
     const TriMesh inside = detail::mesh_boolean(pm, local, detail::BooleanOp::intersection, ps.name.c_str());
-    br.added_volume_mm3 = br.pocket_volume_mm3 - detail::enclosed_volume(inside);
+    br.added_volume_mm3 = br.pocket_volume_mm3 - signed_volume(inside);
     added_total += br.added_volume_mm3;
     b.res.branches.push_back(br);
     append(all_pockets, pm);
@@ -443,7 +443,7 @@ void label_cavity(Build& b) {
     cavity.labels[f] = surface_label::wall(nominal_owner(nominal, s, phi));
   }
   b.res.cavity = std::move(cavity);
-  b.res.cavity_volume_mesh_mm3 = detail::enclosed_volume(b.res.cavity);
+  b.res.cavity_volume_mesh_mm3 = signed_volume(b.res.cavity);
 }
 
 // ---- step 11: stations: every mm, between mesh rings where possible

@@ -70,13 +70,4 @@ TriMesh mesh_boolean(const TriMesh& a, const TriMesh& b, BooleanOp op, const cha
   return from_sm(out, a.name);
 }
 
-double enclosed_volume(const TriMesh& m) {
-  double v = 0;
-  for (int f = 0; f < m.F.rows(); ++f) {
-    const Eigen::Vector3d p0 = m.V.row(m.F(f, 0)), p1 = m.V.row(m.F(f, 1)), p2 = m.V.row(m.F(f, 2));
-    v += p0.dot(p1.cross(p2));
-  }
-  return v / 6.0;
-}
-
 }  // namespace vtrecon::detail

@@ -10,6 +10,4 @@ enum class BooleanOp { union_, difference, intersection };
 // `what` when CGAL refuses the input or cannot produce a closed result.
 TriMesh mesh_boolean(const TriMesh& a, const TriMesh& b, BooleanOp op, const char* what);
 
-double enclosed_volume(const TriMesh& m);  // signed enclosed volume (divergence theorem)
-
 }  // namespace vtrecon::detail

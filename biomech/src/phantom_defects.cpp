@@ -441,7 +441,7 @@ void apply_mesh_defects(const Tract& tr, const Layout& lay, const std::vector<do
     const TriMesh local =
         local_truth_tube(tr, ring_s, res.counts.cavity_columns, rep.vestibule_s_begin_mm, rep.vestibule_s_end_mm);
     const TriMesh inside = detail::mesh_boolean(v, local, detail::BooleanOp::intersection, "the vestibule");
-    rep.vestibule_volume_mm3 = detail::enclosed_volume(v) - detail::enclosed_volume(inside);
+    rep.vestibule_volume_mm3 = signed_volume(v) - signed_volume(inside);
     cut_from_articulators(res.scene, v, "the vestibule", opt, report);
   }
   if (!d.open_sheet.empty()) {

@@ -14,6 +14,7 @@
 #include <vtrecon/biomech/make_phantom.hpp>
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/scene.hpp>
+#include <vtrecon/mesh/signed_volume.hpp>
 #include <vtrecon/mesh/trimesh.hpp>
 
 #include "phantom_boolean.hpp"
@@ -312,7 +313,7 @@ inline TriMesh tube_surface(int ni, int nj, const std::function<Eigen::Vector3d(
 }
 
 inline void orient_outward(TriMesh& m) {
-  if (detail::enclosed_volume(m) < 0) m.F.col(1).swap(m.F.col(2));
+  if (signed_volume(m) < 0) m.F.col(1).swap(m.F.col(2));
 }
 
 inline void append(TriMesh& dst, const TriMesh& src) {

@@ -5,6 +5,7 @@
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/io.hpp>
 #include <vtrecon/mesh/scene_io.hpp>
+#include <vtrecon/mesh/write_file_atomic.hpp>
 
 namespace vtrecon {
 
@@ -12,18 +13,9 @@ namespace {
 nlohmann::json vec(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
 
 void write_json_atomic(const nlohmann::json& j, const std::filesystem::path& file) {
-  std::filesystem::path tmp = file;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    if (!out) throw RunError(file.string() + ": cannot open for writing");
-    out << j.dump(1) << "\n";
-    if (!out) throw RunError(file.string() + ": write failed");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) throw RunError(file.string() + ": cannot rename " + tmp.string() + ": " + ec.message());
+  write_file_atomic(file, [&](std::ostream& out) { out << j.dump(1) << "\n"; });
 }
+
 // The defects as realised: where the walls are missing, which seams are wide or tilted, what is not in the truth.
 nlohmann::json defects_json(const PhantomDefectReport& d, const PhantomDefects& o) {
   nlohmann::json j;

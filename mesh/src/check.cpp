@@ -8,6 +8,7 @@
 
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/self_intersections.hpp>
+#include <vtrecon/mesh/signed_volume.hpp>
 
 namespace vtrecon {
 
@@ -167,11 +168,9 @@ MeshCheck check_mesh(const TriMesh& mesh, const CheckOptions& options) {
   min_angles.reserve(static_cast<size_t>(nf));
   aspects.reserve(static_cast<size_t>(nf));
   std::vector<char> degenerate(static_cast<size_t>(nf), 0);
-  double volume6 = 0;
   for (int f = 0; f < nf; ++f) {
     const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)).transpose() - o, b = mesh.V.row(mesh.F(f, 1)).transpose() - o,
                           c = mesh.V.row(mesh.F(f, 2)).transpose() - o;
-    volume6 += a.dot(b.cross(c));
     const Eigen::Vector3d e[3] = {b - a, c - b, a - c};
     const double l[3] = {e[0].norm(), e[1].norm(), e[2].norm()};
     const double cross = e[0].cross(-e[2]).norm();  // twice the area
@@ -191,7 +190,7 @@ MeshCheck check_mesh(const TriMesh& mesh, const CheckOptions& options) {
     min_angles.push_back(std::atan2(u.cross(w).norm(), u.dot(w)) * 180.0 / M_PI);
     aspects.push_back(lmax * (l[0] + l[1] + l[2]) / (2.0 * std::sqrt(3.0) * cross));
   }
-  r.volume = volume6 / 6.0;
+  r.volume = signed_volume(mesh, o);
   r.outward = r.closed && r.oriented && r.volume > 0;
   r.min_angle_deg = stats_of(std::move(min_angles));
   r.aspect_ratio = stats_of(std::move(aspects));

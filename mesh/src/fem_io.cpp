@@ -11,6 +11,7 @@
 #include <unordered_map>
 
 #include <vtrecon/error.hpp>
+#include <vtrecon/mesh/signed_volume.hpp>
 
 namespace vtrecon {
 
@@ -259,15 +260,8 @@ FemSurface extract_fem_surface(const FemMesh& fem) {
 
   // Cells that cancel out (the same cell twice) leave no boundary face: say so before averaging no vertices.
   if (out.surface.F.rows() == 0) throw RunError("FEM surface: the cells have no boundary faces");
-  double vol6 = 0;
-  const Eigen::RowVector3d o = out.surface.V.colwise().mean();
-  for (Eigen::Index f = 0; f < out.surface.F.rows(); ++f) {
-    const Eigen::Vector3d a = (out.surface.V.row(out.surface.F(f, 0)) - o).transpose(),
-                          b = (out.surface.V.row(out.surface.F(f, 1)) - o).transpose(),
-                          c = (out.surface.V.row(out.surface.F(f, 2)) - o).transpose();
-    vol6 += a.dot(b.cross(c));
-  }
-  if (vol6 <= 0)
+  const Eigen::Vector3d o = out.surface.V.colwise().mean().transpose();
+  if (signed_volume(out.surface, o) <= 0)
     throw RunError("FEM surface: the extracted surface encloses a non-positive volume (inverted elements?)");
   return out;
 }

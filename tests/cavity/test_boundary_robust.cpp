@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include <vtrecon/cavity/detect_boundary_cf.hpp>
@@ -48,7 +49,7 @@ TEST(BoundaryRobust, RigidMotionKeepsAreas) {
 TEST(BoundaryRobust, ArbitraryChainsNeverCrash) {
   std::mt19937 rng(12345);
   std::uniform_real_distribution<double> U(-10, 10);
-  int results = 0, errors = 0;
+  int results = 0, errors = 0, mismatches = 0;
   for (int trial = 0; trial < 40; ++trial) {
     PlaneSlice s;
     const int chains = 1 + trial % 4;
@@ -72,7 +73,8 @@ TEST(BoundaryRobust, ArbitraryChainsNeverCrash) {
     gc.r_min = 0.3;
     gc.find_enclosed = trial % 2 == 0;
     const double window_area = M_PI * 15 * 15;
-    auto check = [&](auto&& f) {
+    // One outcome of a run: its area and leak flag, or "RunError".
+    auto outcome = [&](auto&& f) -> std::string {
       try {
         const Section sec = f();
         EXPECT_GE(sec.area, 0.0);
@@ -81,16 +83,25 @@ TEST(BoundaryRobust, ArbitraryChainsNeverCrash) {
           EXPECT_TRUE(sec.polygons.empty());
         }
         ++results;
+        char text[64];
+        std::snprintf(text, sizeof text, "%.17g %d %zu", sec.area, int(sec.diagnostics.leaked), sec.polygons.size());
+        return text;
       } catch (const RunError&) {
         ++errors;
+        return "RunError";
       }
+    };
+    // Each input twice: the outcome must not depend on anything but the input (no hidden state).
+    auto check = [&](auto&& f) {
+      const std::string first = outcome(f), second = outcome(f);
+      if (first != second) ++mismatches;
     };
     check([&] { return detect_boundary_gb(s, seed, gb); });
     check([&] { return detect_boundary_cf(s, seed, cf); });
     check([&] { return detect_boundary_gc(s, seed, gc); });
   }
-  EXPECT_GT(results, 60);  // most runs give a result or a reported leak; the rest a RunError (seed in a solid)
-  EXPECT_EQ(results + errors, 120);
+  EXPECT_GT(results, 120);  // most runs give a result or a reported leak; the rest a RunError (seed in a solid)
+  EXPECT_EQ(mismatches, 0);  // the same input, the same outcome
 }
 
 #include <vtrecon/cavity/detect_boundary_los.hpp>

@@ -75,6 +75,12 @@ void expect_same_frame(const FrameResult& a, const FrameResult& b, int frame) {
   }
 }
 
+double section_area_sum(const FrameResult& r) {
+  double sum = 0;
+  for (const Section& s : r.sections) sum += s.area;
+  return sum;
+}
+
 void check_threads_agree(const ReconstructOptions& ro) {
   const std::vector<Scene>& scenes = sequence_scenes();
   // The reference: plain single-threaded reconstruct_frame calls, no TBB arena involved.
@@ -91,12 +97,13 @@ void check_threads_agree(const ReconstructOptions& ro) {
     EXPECT_LE(r.threads, threads);  // capped at the cores (a 1-core CI machine runs both cases on one thread)
     ASSERT_EQ(r.frames.size(), scenes.size()) << threads << " threads";
     EXPECT_TRUE(r.failed_frames.empty());
-    EXPECT_GT(r.frames_per_second, 0.0);
+    // The frames are the sequence's own, not one frame repeated: /a/ and /i/ differ in their sections.
+    EXPECT_NE(section_area_sum(r.frames.front().result), section_area_sum(r.frames.back().result));
     for (size_t k = 0; k < scenes.size(); ++k) {
       EXPECT_EQ(r.frames[k].index, static_cast<int>(k));
       EXPECT_TRUE(r.frames[k].error.empty()) << r.frames[k].error;
       EXPECT_TRUE(r.frames[k].result.slices.empty()) << "slices are dropped unless keep_slices";
-      EXPECT_GT(r.frames[k].bvh_seconds, 0.0);
+      EXPECT_GT(section_area_sum(r.frames[k].result), 0.0) << "frame " << k << " reconstructed no section";
       expect_same_frame(direct[k], r.frames[k].result, static_cast<int>(k));
     }
   }

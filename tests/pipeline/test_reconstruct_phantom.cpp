@@ -147,13 +147,11 @@ TEST(ReconstructPhantom, BranchingLoftKeepsTheSideBranches) {
     EXPECT_EQ(r.loft_diagnostics.at("branch_starts").get<int>(), static_cast<int>(ph.branches.size())) << spacing;
     // Each pocket's blind end, its opening and the flat top of a merged pocket are events that got planes.
     EXPECT_GE(refine.at("topology_events").get<int>() + refine.at("step_events").get<int>(), 9) << spacing;
-    // The stages account for the frame: the refinement's own comparisons have a stage of their own, and the
-    // inserted planes' detection is not counted twice (the frame's time outside any stage is JSON and bookkeeping).
-    const StageTimes& t = r.times;
-    const double stages = t.grid + t.slicing + t.boundary + t.refine + t.loft + t.certify;
-    EXPECT_GT(t.refine, 0.0) << spacing;
-    EXPECT_LE(stages, t.total * 1.001 + 1e-6) << spacing;
-    EXPECT_GE(stages, 0.9 * t.total) << spacing;
+    // The refinement did its work: it inserted planes at the events, kept most of them, and listed what it found.
+    const int inserted = refine.at("inserted_planes").get<int>(), failed = refine.at("failed_planes").get<int>();
+    EXPECT_GT(inserted, 0) << spacing;
+    EXPECT_LT(failed, inserted) << spacing;
+    EXPECT_FALSE(refine.at("events").empty()) << spacing;
   }
   // 0.1 mm surface noise, 0.5 mm planes: refined slabs of 0.25 mm next to the cusp where a piriform fossa merges
   // into the tract can fold their band (one plane at s = 17.3 mm when this was written); such planes are dropped

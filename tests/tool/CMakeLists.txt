@@ -9,3 +9,6 @@ vtrecon_add_test(test_tool_bench
 vtrecon_add_test(test_tool_sequence
   SOURCES test_tool_sequence.cpp
   LIBS nlohmann_json::nlohmann_json)
+vtrecon_add_test(test_tool_reconstruct
+  SOURCES test_tool_reconstruct.cpp
+  LIBS vtrecon_mesh nlohmann_json::nlohmann_json)

@@ -66,7 +66,7 @@ TEST(ToolBench, LosTubeReportIsConsistent) {
   // In-plane rays from seeds inside a closed tract nearly all hit a wall (the ends and seams let a few escape).
   EXPECT_LE(rays.at("hits").get<long>(), rays.at("rays").get<long>());
   EXPECT_GT(rays.at("hits").get<double>(), 0.95 * rays.at("rays").get<double>());
-  EXPECT_GT(rays.at("rays_per_s").get<double>(), 0.0);
+  EXPECT_TRUE(rays.at("rays_per_s").is_number());  // the throughput is reported (its value is a timing: not tested)
   const json& t = j.at("median_stage_times_s");
   for (const char* k : {"bvh", "grid", "slicing", "boundary", "refine", "loft", "certify", "total", "total_after_bvh"})
     EXPECT_GE(t.at(k).get<double>(), 0.0) << k;

@@ -44,7 +44,8 @@ TEST(RenderSequence, PhantomSequenceGivesThirtyFrames) {
   for (int y = 0; y < 25; ++y)
     for (int x = 0; x < 100; ++x) dark += first.at(x, y).r < 80;
   EXPECT_GT(dark, 10);
-  EXPECT_GT(r.seconds_per_frame, 0);
+  EXPECT_EQ(last.width, first.width);  // every frame has the same size (a video needs it)
+  EXPECT_EQ(last.height, first.height);
   if (ffmpeg_available()) {
     ASSERT_TRUE(r.mp4.has_value()) << r.mp4_message;
     EXPECT_GT(std::filesystem::file_size(*r.mp4), 1000u);

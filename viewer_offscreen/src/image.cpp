@@ -11,6 +11,7 @@
 #include <memory>
 
 #include <vtrecon/error.hpp>
+#include <vtrecon/mesh/write_file_atomic.hpp>
 
 #include "cairo_image.hpp"
 
@@ -78,31 +79,15 @@ void write_png(const Image& image, const std::filesystem::path& path) {
     throw InputError("write_png: output folder " + dir.string() + " does not exist (for " + path.string() + ")");
   if (std::filesystem::is_directory(path, ec))
     throw InputError("write_png: output path " + path.string() + " is a folder; expected a file name ending in .png");
-  std::filesystem::path tmp = path;
-  tmp += ".tmp";
-  {
+  write_file_atomic_at(path, [&](const std::filesystem::path& tmp) {
     std::unique_ptr<std::FILE, FileCloser> f(std::fopen(tmp.c_str(), "wb"));
     if (!f)
       throw InputError("write_png: cannot write " + path.string() + ": " + std::strerror(errno) +
                        " (expected a writable folder)");
-    try {
-      write_png_file(image, f.get(), path);
-    } catch (...) {
-      f.reset();
-      std::filesystem::remove(tmp, ec);
-      throw;
-    }
-    if (std::fflush(f.get()) != 0) {
-      f.reset();
-      std::filesystem::remove(tmp, ec);
+    write_png_file(image, f.get(), path);
+    if (std::fflush(f.get()) != 0)
       throw RunError("write_png: cannot finish " + path.string() + ": " + std::strerror(errno));
-    }
-  }
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw InputError("write_png: cannot rename the temporary file to " + path.string());
-  }
+  });
 }
 
 Image read_png(const std::filesystem::path& path) {
