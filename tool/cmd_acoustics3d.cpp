@@ -99,6 +99,7 @@ void register_acoustics3d(CLI::App& app, Action& action) {
   cmd->add_flag("--no-fields", args->no_fields, "Do not write pressure_F*.vtu");
   cmd->add_flag("--no-png", args->no_png, "Do not plot spectrum_3d.png");
   cmd->add_flag("--json", args->json, "Print formants_3d.json on stdout");
+  cmd->footer("Example:\n  vtrecon reconstruct meshes/phantom_default/scene.json --out /tmp/rec --volume\n  vtrecon acoustics3d /tmp/rec/cavity.msh --out /tmp/rec/acoustics3d");
   cmd->callback([args, &action] { action = [args] { return run_acoustics3d(*args); }; });
 }
 

@@ -156,6 +156,7 @@ void register_sequence(CLI::App& app, Action& action) {
                 "Remesh a frame whose deformed mesh has a smaller dihedral angle (degrees)")->capture_default_str();
   c->add_option("--stiffening", o->deform.stiffening, "Element stiffening exponent of the mesh motion (0 = harmonic)")
       ->capture_default_str();
+  c->footer("Example:\n  vtrecon phantom --from a --to i --frames 30 --out /tmp/seq\n  vtrecon sequence /tmp/seq/sequence.json --out /tmp/seq_rec");
   c->callback([&action, o, seq, out] {
     o->sequence_file = *seq;
     o->out = *out;
