@@ -67,8 +67,7 @@ const TriMesh& reconstructed_cavity() {
   return surface;
 }
 
-void mesh_and_count(benchmark::State& state, const TriMesh& surface) {
-  const VolumeMeshOptions o;  // the defaults `vtrecon volume` uses
+void mesh_and_count(benchmark::State& state, const TriMesh& surface, const VolumeMeshOptions& o = {}) {
   VolumeMeshResult r;
   for (auto _ : state) r = mesh_volume(surface, o);
   const TetQuality q = tet_quality(r.mesh);
@@ -91,6 +90,24 @@ void BM_MeshVolumePhantomReconstructed(benchmark::State& state) {
   mesh_and_count(state, surface);
 }
 BENCHMARK(BM_MeshVolumePhantomReconstructed)->Unit(benchmark::kSecond)->Iterations(1);
+
+// Side by side in one run (issue 17): the reconstructed default phantom cavity with
+//   0: the defaults (perturb to 10.2 deg, then exude to 11 deg)
+//   1: exudation also before perturbation
+//   2: 1 + a coarser bisection of the implicit boundary (1e-6 of the domain's diameter, 0.2 um)
+//   3: 2 + the acoustic size: cells and boundary facets up to lambda/10 at 10 kHz = 3.4 mm
+VolumeMeshOptions variant(int v) {
+  VolumeMeshOptions o;
+  if (v >= 1) o.exude_before_perturb = true;
+  if (v >= 2) o.boundary_relative_error = 1e-6;
+  if (v >= 3) o.cell_size_mm = o.facet_size_mm = 3.4;
+  return o;
+}
+
+void BM_MeshVolumePhantomReconstructedVariants(benchmark::State& state) {
+  mesh_and_count(state, reconstructed_cavity(), variant(static_cast<int>(state.range(0))));
+}
+BENCHMARK(BM_MeshVolumePhantomReconstructedVariants)->DenseRange(0, 3)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 

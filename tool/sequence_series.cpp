@@ -135,21 +135,24 @@ json write_formants(const Series& s, const SequenceRunOptions& o, const json& di
   files.push_back("formants.csv");
   write_png(plot_formant_tracks(s.times, tracks), o.out / "formant_tracks.png");
   files.push_back("formant_tracks.png");
-  double worst = 0;
+  double worst = 0, worst_all = 0, worst_area = 0;
   int worst_frame = -1, compared = 0;
   for (size_t i = 1; i < s.frames.size(); ++i) {
     const double d = diffs[i - 1].is_number() ? diffs[i - 1].get<double>() : kNaN;
-    if (!(d < 0.02)) continue;
-    ++compared;
     for (int k = 0; k < 2; ++k) {
       const double a = tracks[static_cast<size_t>(k)][i - 1], b = tracks[static_cast<size_t>(k)][i];
       const double jump = std::abs(b - a) / a;
-      if (std::isfinite(jump) && jump > worst) worst = jump, worst_frame = s.frames[i];
+      if (!std::isfinite(jump)) continue;
+      worst_all = std::max(worst_all, jump);
+      if (d < 0.02 && jump > worst) worst = jump, worst_frame = s.frames[i];
     }
+    if (d < 0.02) ++compared;
+    if (std::isfinite(d)) worst_area = std::max(worst_area, d);
   }
   return {{"max_F1_F2_jump_percent", 100 * worst}, {"at_frame", worst_frame}, {"pairs_compared", compared},
           {"criterion", "consecutive frames whose area functions differ by < 2 % (relative RMS)"},
-          {"smooth", worst <= 0.05}};
+          {"smooth", worst <= 0.05}, {"max_F1_F2_jump_percent_any_pair", 100 * worst_all},
+          {"max_area_difference_percent", 100 * worst_area}};
 }
 
 json write_utterance(const std::vector<acoustics::UtteranceFrame>& frames, const SequenceRunOptions& o,
