@@ -119,13 +119,14 @@ TEST(ToolSequence, CorruptedFrameFailsAloneWithExitOne) {
 
 // Starts the tool with its output discarded; returns the pid.
 pid_t spawn(const fs::path& dir, const std::vector<std::string>& args) {
+  const std::string tool = tool_path().string();  // outlives the exec below
   const pid_t pid = fork();
   if (pid == 0) {
     if (chdir(dir.c_str()) != 0) _exit(127);
     const int null = open("/dev/null", O_WRONLY);
     dup2(null, 1);
     dup2(null, 2);
-    std::vector<char*> argv{const_cast<char*>(tool_path().c_str())};
+    std::vector<char*> argv{const_cast<char*>(tool.c_str())};
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
     execv(argv[0], argv.data());
