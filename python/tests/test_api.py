@@ -45,10 +45,15 @@ def test_report_and_sections_match_the_clis(cli_phantom, py_phantom):
     rep = py_phantom.report
     for key in ("planes", "leaked_planes", "options", "surface", "shifted_planes", "warnings"):
         assert rep[key] == cli[key], key
+    def untimed(sections):  # everything but the per-plane detection time
+        for s in sections:
+            s["diagnostics"].pop("seconds")
+        return sections
     with open(cli_phantom / "sections.json") as f:
-        assert py_phantom.sections == json.load(f)["sections"]
-    sec = py_phantom.sections[10]
-    assert {"polygons", "s_mm"} <= set(sec) or "polygons" in sec
+        cli_sections = untimed(json.load(f)["sections"])
+    py_sections = untimed(py_phantom.sections)
+    assert py_sections == cli_sections and len(py_sections) > 50
+    assert {"polygons", "plane", "area_mm2"} <= set(py_sections[10])
 
 
 def test_options_are_keyword_arguments_named_as_the_json_keys(py_phantom):
@@ -137,8 +142,9 @@ def test_acoustics_of_the_area_function(cli_phantom, py_phantom):
     with open(cli_phantom / "ac" / "formants.json") as f:
         cli = json.load(f)
     # the CLI reads area_function.csv (10 significant digits): equal to that precision
-    assert a["F1"] == pytest.approx(cli["F1"], rel=1e-7) and 200 < a["F1"] < 1200
-    assert a["F2"] == pytest.approx(cli["F2"], rel=1e-7)
+    f, fc = a["formants_Hz"], cli["formants_Hz"]
+    assert f["F1"] == pytest.approx(fc["F1"], rel=1e-7) and 200 < f["F1"] < 1200
+    assert f["F2"] == pytest.approx(fc["F2"], rel=1e-7)
     assert a["frequency_Hz"].shape == a["u_lips"].shape and a["u_lips"].dtype == np.complex128
 
 

@@ -146,11 +146,11 @@ def sweep(frames, options=None, client=None, out=None, retries=2, return_surface
         out = os.path.abspath(out)
         os.makedirs(out, exist_ok=True)
     done = _load_manifest(out) if out is not None else {}
-    results, todo = [], []
+    results, todo, resumed = [], [], []
     for fr in frames:
         e = done.get(fr["index"])
         if out is not None and isinstance(fr["scene"], str) and _resumable(e, fr, out):
-            results.append({"index": fr["index"], "time_s": fr["time_s"], "scene": fr["scene"], "ok": True,
+            resumed.append({"index": fr["index"], "time_s": fr["time_s"], "scene": fr["scene"], "ok": True,
                             "error": None, "error_type": None, "resumed": True,
                             "files": [os.path.join(out, p) for p in e["files"]]})
         else:
@@ -163,6 +163,8 @@ def sweep(frames, options=None, client=None, out=None, retries=2, return_surface
         if on_result is not None:
             on_result(r)
 
+    for r in resumed:
+        finish(r)
     if client is None:
         for fr in todo:
             finish(run_frame(fr, options, out, return_surface))

@@ -1,0 +1,51 @@
+"""Sweep speed-up: 8 phantom frames serially vs on a LocalCluster of N worker processes (default 2).
+
+    PYTHONPATH=build/python /usr/bin/python3 bench/bench_sweep.py [--workers 2] [--frames 8] [--resolution 1.0]
+
+Prints the serial and cluster wall times, the speed-up, and whether the results are identical. A benchmark, not a
+test: speed-ups depend on the machine and its load (docs/python.md quotes a measured figure and its conditions).
+"""
+import argparse
+import tempfile
+import time
+
+import numpy as np
+
+import vtrecon
+from distributed import Client, LocalCluster
+
+
+def main():
+    p = argparse.ArgumentParser()
+    p.add_argument("--workers", type=int, default=2)
+    p.add_argument("--frames", type=int, default=8)
+    p.add_argument("--resolution", type=float, default=1.0)
+    p.add_argument("--repeat", type=int, default=1, help="best of this many runs of each")
+    a = p.parse_args()
+    with tempfile.TemporaryDirectory() as d:
+        frames = []
+        for k in range(a.frames):
+            frames.append(vtrecon.phantom(resolution=a.resolution, noise_mm=0.1, seed=k + 1, out=f"{d}/f{k}")["scene_file"])
+        vtrecon.reconstruct(frames[0])  # warm the file cache
+        serial, t_serial = None, float("inf")
+        for _ in range(a.repeat):
+            t0 = time.perf_counter()
+            serial = vtrecon.sweep(frames, {}, return_surface=True)
+            t_serial = min(t_serial, time.perf_counter() - t0)
+        with LocalCluster(n_workers=a.workers, threads_per_worker=1, processes=True, dashboard_address=None) as c, \
+                Client(c) as client:
+            client.run(lambda: __import__("vtrecon").__version__)  # workers started and the module imported
+            t_cluster = float("inf")
+            for _ in range(a.repeat):
+                t0 = time.perf_counter()
+                res = vtrecon.sweep(frames, {}, client=client)
+                t_cluster = min(t_cluster, time.perf_counter() - t0)
+        same = all(np.array_equal(x["surface"]["vertices"], y["surface"]["vertices"]) and
+                   np.array_equal(x["area_function"]["area_mm2"], y["area_function"]["area_mm2"])
+                   for x, y in zip(serial, res))
+        print(f"{a.frames} frames: serial {t_serial:.2f} s, {a.workers} workers {t_cluster:.2f} s, "
+              f"speed-up {t_serial / t_cluster:.2f}x, identical: {same}")
+
+
+if __name__ == "__main__":
+    main()
