@@ -99,7 +99,7 @@ def load_mesh(path: str) -> Mesh:
     """Reads a mesh (PLY with labels, OBJ, STL, anything assimp reads), welded, in mm."""
 def check_mesh(mesh: Mesh, self_intersections: bool = True) -> dict[str, Any]: ...
 def acoustics(area_function: Union[dict[str, Any], str], df_Hz: float = 5.0) -> dict[str, Any]:
-    """Formants (F1.., B1.. in Hz, as formants.json) and the transfer function (frequency_Hz, complex u_lips,
+    """formants.json as a dict (formants_Hz {"F1": ..}, bandwidths_Hz, ...) and the transfer function (frequency_Hz, complex u_lips,
     p_radiated) of Result.area_function, an area-function CSV, or a result folder."""
 def render(scene: Scene, surface: Optional[Mesh] = None, view: str = "lateral", width: int = 800, height: int = 600,
            articulators: bool = True, articulator_opacity: float = 1.0, supersample: int = 2) -> npt.NDArray[np.uint8]:
