@@ -109,7 +109,7 @@ void check_fans(const Articulator& a, int max_faces, std::vector<std::string>& o
 
 void check_articulator(const Articulator& a, const SceneValidationOptions& o, std::vector<std::string>& out) {
   CheckOptions co;
-  co.self_intersections = o.reject_self_intersections;
+  co.self_intersections = o.max_self_intersection_fraction >= 0;
   const MeshCheck c = check_mesh(a.mesh, co);
   if (c.faces > 0 && c.degenerate_faces == c.faces) {
     out.push_back(who(a) + ": all " + std::to_string(c.faces) +
@@ -118,9 +118,11 @@ void check_articulator(const Articulator& a, const SceneValidationOptions& o, st
   }
   if (o.reject_duplicate_faces) check_duplicate_faces(a, out);
   if (o.max_faces_per_edge > 0) check_fans(a, o.max_faces_per_edge, out);
-  if (o.reject_self_intersections && c.self_intersections > 0)
+  if (o.max_self_intersection_fraction >= 0 && c.faces > 0 &&
+      c.self_intersections > o.max_self_intersection_fraction * c.faces)
     out.push_back(who(a) + ": the surface intersects itself (" + std::to_string(c.self_intersections) +
-                  " crossing face pairs), expected a surface without self-intersections");
+                  " crossing face pairs in " + std::to_string(c.faces) + " faces), expected at most " +
+                  num(100 * o.max_self_intersection_fraction) + "% of the faces crossing");
   if (o.reject_inverted && c.closed && c.manifold && c.oriented && c.volume < 0)
     out.push_back(who(a) + ": the faces point inwards (a closed surface enclosing " + num(c.volume) +
                   " mm^3), expected outward normals: reverse the face orientation");

@@ -26,9 +26,11 @@ struct SceneValidationOptions {
   // edge give 4 faces there, which real models have (the Badin larynx: 2 such edges where mucosa folds touch)
   // and the cuts survive; 5 or more means three or more sheets on one edge: fins, not tissue. 0: no check.
   int max_faces_per_edge = 4;
-  // An articulator whose surface crosses itself is rejected: its cuts are self-crossing rings, inside and outside
-  // are undefined there. check_mesh's exact test (a grid broad phase, ~25 ms on 30k faces).
-  bool reject_self_intersections = true;
+  // An articulator whose surface crosses itself over more than this fraction of its faces (crossing face pairs /
+  // faces) is rejected: its cuts are self-crossing rings there. Real models have a few crossings where folds
+  // touch (Badin: lips 15 pairs in 9720 faces, larynx 6 in 3704, ~0.16%) and reconstruct fine; 1% leaves a factor
+  // 6 and still catches a surface folded through itself. check_mesh's exact test. Negative: no check.
+  double max_self_intersection_fraction = 0.01;
   // Two articulators with the same vertices and faces are rejected (a scene listing a file twice).
   bool reject_identical_articulators = true;
   // Both landmarks strictly inside one closed articulator (winding number > 1/2): no plane can be seeded in air.
