@@ -37,6 +37,8 @@ inline std::filesystem::path scratch_dir() {
 
 inline std::filesystem::path write_input(const std::string& name, const uint8_t* data, size_t size) {
   const std::filesystem::path p = scratch_dir() / name;
+  std::error_code ec;
+  std::filesystem::create_directories(p.parent_path(), ec);  // a test may have removed it
   std::ofstream out(p, std::ios::binary | std::ios::trunc);
   out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   return p;
