@@ -7,6 +7,7 @@ packages=(
   libembree-dev                                      # ray casting, BVH queries
   libassimp-dev                                      # mesh IO
   libeigen3-dev
+  libsuitesparse-dev                                 # CHOLMOD: sparse Cholesky of the FEM tongue (biomech)
   libtbb-dev
   libosmesa6-dev                                     # off-screen OpenGL
   libcairo2-dev libpng-dev                           # 2D plots, PNG

@@ -65,6 +65,7 @@ bool is_integer(double x) { return std::isfinite(x) && std::floor(x) == x && std
 
 struct Nodes {
   MatrixX3d xyz;
+  std::vector<long long> ids;
   std::unordered_map<long long, int> index;  // file id -> row
 };
 
@@ -90,6 +91,7 @@ Nodes read_nodes(const fs::path& file, bool tetgen_header, double scale) {
     const int row = static_cast<int>(i - first);
     if (!n.index.emplace(static_cast<long long>(r.v[0]), row).second)
       bad(file, r.line, "duplicate node id " + std::to_string(static_cast<long long>(r.v[0])));
+    n.ids.push_back(static_cast<long long>(r.v[0]));
     n.xyz.row(row) << r.v[1] * scale, r.v[2] * scale, r.v[3] * scale;
   }
   if (expected >= 0 && expected != n.xyz.rows())
@@ -131,6 +133,7 @@ FemMesh read_fem(const fs::path& node_file, const fs::path& element_file, const 
   const Nodes nodes = read_nodes(node_file, tetgen, units_to_mm(options.units));
   FemMesh m;
   m.nodes = nodes.xyz;
+  m.node_ids = nodes.ids;
   if (!options.transform.isIdentity(0.0)) {
     const Eigen::Matrix3d R = options.transform.topLeftCorner<3, 3>();
     const Eigen::RowVector3d t = options.transform.topRightCorner<3, 1>().transpose();
@@ -149,6 +152,7 @@ FemMesh read_fem(const fs::path& node_file, const fs::path& element_file, const 
       int a[4];
       for (int k = 0; k < 4; ++k) a[k] = node_row(nodes, r.v[1 + k], element_file, r.line);
       classify(m, {a[0], a[1], a[2], a[2], a[3], a[3], a[3], a[3]}, element_file, r.line);
+      m.cell_ids.push_back(static_cast<long long>(r.v[0]));
     }
     if (expected != static_cast<long long>(m.cells.size()))
       throw InputError(element_file.string() + ": header announces " + std::to_string(expected) +
@@ -159,6 +163,7 @@ FemMesh read_fem(const fs::path& node_file, const fs::path& element_file, const 
       std::array<int, 8> c;
       for (int k = 0; k < 8; ++k) c[k] = node_row(nodes, r.v[k], element_file, r.line);
       classify(m, c, element_file, r.line);
+      m.cell_ids.push_back(static_cast<long long>(r.v.back()));
     }
   }
   return m;

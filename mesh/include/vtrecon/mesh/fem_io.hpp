@@ -18,6 +18,8 @@ namespace vtrecon {
 struct FemMesh {
   MatrixX3d nodes;                          // mm, transformed
   std::vector<std::array<int, 8>> cells;
+  std::vector<long long> node_ids;          // the file's id of each node row
+  std::vector<long long> cell_ids;          // the file's id of each cell (ANSYS: last column; TetGen: first)
   int hexahedra = 0, wedges = 0, pyramids = 0, tetrahedra = 0;
 };
 

@@ -1,0 +1,130 @@
+// The muscle-driven tongue in the Badin scene: full activation of each muscle group (both sides) must converge,
+// keep the volume, stay mirror-symmetric, stay out of the rigid articulators and move the tongue the way the
+// thesis' figures 6.4-6.5 show.
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include <vtrecon/biomech/tongue_simulation.hpp>
+#include <vtrecon/mesh/io.hpp>
+
+#include "test_paths.hpp"
+#include "tongue_files.hpp"
+
+using namespace vtrecon;
+
+namespace {
+
+struct Fixture {
+  TongueSimulation sim;
+  std::vector<int> mirror;  // node -> its mirror node (y -> -y)
+  int tip = -1, dorsum = -1;
+};
+
+Fixture& fixture() {
+  static Fixture* f = [] {
+    const auto dir = vtrecon::test::shared_dir() / "meshes" / "artisynth-badin";
+    std::vector<TriMesh> obstacles;
+    for (const char* n : {"mandible", "maxilla", "velum", "pharynx"}) obstacles.push_back(load_mesh(dir / (std::string(n) + ".obj")));
+    auto* fx = new Fixture{TongueSimulation(load_tongue_model(badin_tongue_files()), std::move(obstacles), 0), {}, -1, -1};
+    const MatrixX3d& X = fx->sim.model().rest;
+    for (Eigen::Index i = 0; i < X.rows(); ++i) {
+      Eigen::RowVector3d m = X.row(i);
+      m.y() = -m.y();
+      Eigen::Index j = 0;
+      (X.rowwise() - m).rowwise().squaredNorm().minCoeff(&j);
+      fx->mirror.push_back(static_cast<int>(j));
+    }
+    // Tip: the most anterior (smallest x) node near the midline; dorsum: the highest node near the midline.
+    for (Eigen::Index i = 0; i < X.rows(); ++i) {
+      if (std::abs(X(i, 1)) > 3) continue;
+      if (fx->tip < 0 || X(i, 0) < X(fx->tip, 0)) fx->tip = static_cast<int>(i);
+      if (fx->dorsum < 0 || X(i, 2) > X(fx->dorsum, 2)) fx->dorsum = static_cast<int>(i);
+    }
+    return fx;
+  }();
+  return *f;
+}
+
+TongueState activate(const TongueSimulation& sim, const std::string& group, double a) {
+  TongueState s = sim.rest_state();
+  for (size_t k = 0; k < sim.model().muscles.size(); ++k)
+    if (sim.model().muscles[k].group == group) s.activation[k] = a;
+  return s;
+}
+
+// Expected signs of the displacement (x: + posterior, z: + superior) of centroid and tip, 0 = not asserted.
+struct Expect {
+  const char* group;
+  int centroid_x, centroid_z, tip_x, tip_z, dorsum_z;
+};
+
+class FullActivation : public ::testing::TestWithParam<Expect> {};
+
+}  // namespace
+
+TEST(TongueSimulation, RestStateStaysAtRest) {
+  VTRECON_REQUIRE_SHARED();
+  Fixture& f = fixture();
+  const TongueFrame r = f.sim.solve(f.sim.rest_state());
+  EXPECT_TRUE(r.converged);
+  EXPECT_LT((r.positions - f.sim.model().rest).cwiseAbs().maxCoeff(), 0.05) << "mm";
+}
+
+TEST(TongueModel, MeshIsMirrorSymmetric) {
+  VTRECON_REQUIRE_SHARED();
+  Fixture& f = fixture();
+  const MatrixX3d& X = f.sim.model().rest;
+  double err = 0;
+  for (Eigen::Index i = 0; i < X.rows(); ++i) {
+    Eigen::RowVector3d m = X.row(f.mirror[static_cast<size_t>(i)]);
+    m.y() = -m.y();
+    err = std::max(err, (X.row(i) - m).norm());
+  }
+  std::printf("rest posture mirror asymmetry: %.3g mm\n", err);
+  EXPECT_LT(err, 0.05);
+}
+
+TEST_P(FullActivation, ConvergesKeepsVolumeSymmetricNoPenetrationAndMovesAsTheThesisSays) {
+  VTRECON_REQUIRE_SHARED();
+  const Expect e = GetParam();
+  Fixture& f = fixture();
+  const TongueFrame r = f.sim.solve(activate(f.sim, e.group, 1.0));
+  const MatrixX3d& X = f.sim.model().rest;
+  const MatrixX3d u = r.positions - X;
+  const Eigen::RowVector3d dc = u.colwise().mean(), dt = u.row(f.tip), dd = u.row(f.dorsum);
+  double asym = 0;
+  for (Eigen::Index i = 0; i < X.rows(); ++i) {
+    Eigen::RowVector3d m = u.row(f.mirror[static_cast<size_t>(i)]);
+    m.y() = -m.y();
+    asym = std::max(asym, (u.row(i) - m).norm());
+  }
+  std::printf("%-5s it %2d steps %d res %.2e vol %+.3f%% pen %.3f mm asym %.4f mm centroid (%+.2f %+.2f %+.2f) "
+              "tip (%+.2f %+.2f %+.2f) dorsum z %+.2f max |u| %.1f mm, %.2f s\n",
+              e.group, r.newton_iterations, r.continuation_steps, r.newton.residual / r.newton.reference_residual,
+              100 * (r.volume / r.rest_volume - 1), r.max_penetration, asym, dc.x(), dc.y(), dc.z(), dt.x(), dt.y(),
+              dt.z(), dd.z(), u.rowwise().norm().maxCoeff(), r.seconds);
+  ASSERT_TRUE(r.converged);
+  EXPECT_LE(r.newton_iterations, 30);
+  EXPECT_LE(r.newton.residual, 1e-8 * r.newton.reference_residual);
+  EXPECT_NEAR(r.volume / r.rest_volume, 1.0, 0.01);
+  EXPECT_LE(asym, 0.05);
+  EXPECT_LE(r.max_penetration, 0.2);
+  auto sign = [](double v, int s) { return s == 0 || (s > 0 ? v > 0 : v < 0); };
+  EXPECT_TRUE(sign(dc.x(), e.centroid_x)) << "centroid x " << dc.x();
+  EXPECT_TRUE(sign(dc.z(), e.centroid_z)) << "centroid z " << dc.z();
+  EXPECT_TRUE(sign(dt.x(), e.tip_x)) << "tip x " << dt.x();
+  EXPECT_TRUE(sign(dt.z(), e.tip_z)) << "tip z " << dt.z();
+  EXPECT_TRUE(sign(dd.z(), e.dorsum_z)) << "dorsum z " << dd.z();
+}
+
+// +x is posterior, +z superior. GGP: forward and up; HG: down and back; STY: up and back; GGA: dorsum down;
+// SL: tip up and back. The other groups are run for convergence, volume, symmetry and contact only.
+INSTANTIATE_TEST_SUITE_P(Muscles, FullActivation,
+                         ::testing::Values(Expect{"GGP", -1, +1, -1, 0, 0}, Expect{"HG", +1, -1, 0, 0, 0},
+                                           Expect{"STY", +1, +1, 0, 0, 0}, Expect{"GGA", 0, 0, 0, 0, -1},
+                                           Expect{"SL", 0, 0, +1, +1, 0}, Expect{"GGM", 0, 0, 0, 0, 0},
+                                           Expect{"MH", 0, 0, 0, 0, 0}, Expect{"GH", 0, 0, 0, 0, 0},
+                                           Expect{"VERT", 0, 0, 0, 0, 0}, Expect{"TRANS", 0, 0, 0, 0, 0},
+                                           Expect{"IL", 0, 0, 0, 0, 0}),
+                         [](const auto& info) { return std::string(info.param.group); });
