@@ -21,6 +21,7 @@ vtrecon_add_bench(bench_scaling SOURCES bench_scaling.cpp LIBS vtrecon_cavity vt
 vtrecon_add_bench(bench_sequence SOURCES bench_sequence.cpp LIBS vtrecon_cavity vtrecon_biomech)
 vtrecon_add_bench(bench_acoustics3d SOURCES bench_acoustics3d.cpp LIBS vtrecon_acoustics)
 vtrecon_add_bench(bench_stages SOURCES bench_stages.cpp LIBS vtrecon_cavity vtrecon_biomech vtrecon_mesh)
+vtrecon_add_bench(bench_biomech SOURCES bench_biomech.cpp LIBS vtrecon_biomech vtrecon_mesh)
 
 option(VTRECON_BUILD_BASELINES "Build the comparison baselines in bench/baselines (CGAL alpha wrap, OpenVDB)" OFF)
 if(VTRECON_BUILD_BASELINES)

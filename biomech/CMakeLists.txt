@@ -13,6 +13,7 @@ add_library(vtrecon_biomech
   src/rigid_contact.cpp
   src/tongue_simulation.cpp
   src/simulation_config.cpp
+  src/simulate_sequence.cpp
 )
 target_include_directories(vtrecon_biomech PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # SuiteSparse CHOLMOD (Debian libsuitesparse-dev) through Eigen's CholmodSupport, for the FEM Newton steps.

@@ -11,6 +11,7 @@ add_executable(vtrecon
   cmd_render.cpp
   cmd_reconstruct.cpp
   cmd_bench.cpp
+  cmd_simulate.cpp
   progress.cpp
   cmd_sequence.cpp
   sequence_manifest.cpp

@@ -20,5 +20,6 @@ void register_render(CLI::App& app, Action& action);
 void register_reconstruct(CLI::App& app, Action& action);
 void register_bench(CLI::App& app, Action& action);
 void register_sequence(CLI::App& app, Action& action);
+void register_simulate(CLI::App& app, Action& action);
 
 }  // namespace vtrecon::tool

@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   vtrecon::tool::register_volume(app, action);
   vtrecon::tool::register_render(app, action);
   vtrecon::tool::register_sequence(app, action);
+  vtrecon::tool::register_simulate(app, action);
 
   // Logs go to stderr so that --json reports on stdout stay machine-readable.
   auto logger = spdlog::stderr_color_mt("vtrecon");

@@ -255,6 +255,7 @@ NewtonResult QuasiStaticSolver::solve(const QuasiStaticProblem& p, const MatrixX
   const double tol = std::max(o.relative_tolerance * res.reference_residual, o.absolute_tolerance);
   res.residual_history.push_back(res.initial_residual);
   Factor ldlt;
+  ldlt.cholmod().print = 0;  // a non-positive-definite Hessian is expected (then projected): no warnings
   bool analysed = false;
   while (r.norm() > tol && res.iterations < o.max_iterations) {
     ++res.iterations;

@@ -16,7 +16,8 @@ using namespace vtrecon;
 namespace {
 
 struct Fixture {
-  TongueSimulation sim;
+  TongueSimulation sim;      // contact on
+  TongueSimulation free_sim; // contact off
   std::vector<int> mirror;  // node -> its mirror node (y -> -y)
   int tip = -1, dorsum = -1;
 };
@@ -26,7 +27,10 @@ Fixture& fixture() {
     const auto dir = vtrecon::test::shared_dir() / "meshes" / "artisynth-badin";
     std::vector<TriMesh> obstacles;
     for (const char* n : {"mandible", "maxilla", "velum", "pharynx"}) obstacles.push_back(load_mesh(dir / (std::string(n) + ".obj")));
-    auto* fx = new Fixture{TongueSimulation(load_tongue_model(badin_tongue_files()), std::move(obstacles), 0), {}, -1, -1};
+    TongueSimulationOptions no_contact;
+    no_contact.contact = false;
+    auto* fx = new Fixture{TongueSimulation(load_tongue_model(badin_tongue_files()), obstacles, 0),
+                           TongueSimulation(load_tongue_model(badin_tongue_files()), obstacles, 0, no_contact), {}, -1, -1};
     const MatrixX3d& X = fx->sim.model().rest;
     for (Eigen::Index i = 0; i < X.rows(); ++i) {
       Eigen::RowVector3d m = X.row(i);
@@ -53,6 +57,7 @@ TongueState activate(const TongueSimulation& sim, const std::string& group, doub
   return s;
 }
 
+// Without contact (the contact test is separate, below): full activation of the group, both sides.
 // Expected signs of the displacement (x: + posterior, z: + superior) of centroid and tip, 0 = not asserted.
 struct Expect {
   const char* group;
@@ -69,6 +74,20 @@ TEST(TongueSimulation, RestStateStaysAtRest) {
   const TongueFrame r = f.sim.solve(f.sim.rest_state());
   EXPECT_TRUE(r.converged);
   EXPECT_LT((r.positions - f.sim.model().rest).cwiseAbs().maxCoeff(), 0.05) << "mm";
+}
+
+// With contact: hyoglossus pulls the tongue down and back into the mandible's floor and the pharynx.
+TEST(TongueSimulation, ContactKeepsPenetrationSmallUnderHyoglossus) {
+  VTRECON_REQUIRE_SHARED();
+  Fixture& f = fixture();
+  const TongueFrame r = f.sim.solve(activate(f.sim, "HG", 1.0));
+  std::printf("HG with contact: it %d res %.2e pen %.3f mm contacts %d vol %+.3f%%\n", r.newton_iterations,
+              r.newton.residual / r.newton.reference_residual, r.max_penetration, r.contacts,
+              100 * (r.volume / r.rest_volume - 1));
+  ASSERT_TRUE(r.converged);
+  EXPECT_LE(r.newton_iterations, 30);
+  EXPECT_LE(r.max_penetration, 0.2);
+  EXPECT_NEAR(r.volume / r.rest_volume, 1.0, 0.01);
 }
 
 TEST(TongueModel, MeshIsMirrorSymmetric) {
@@ -89,7 +108,7 @@ TEST_P(FullActivation, ConvergesKeepsVolumeSymmetricNoPenetrationAndMovesAsTheTh
   VTRECON_REQUIRE_SHARED();
   const Expect e = GetParam();
   Fixture& f = fixture();
-  const TongueFrame r = f.sim.solve(activate(f.sim, e.group, 1.0));
+  const TongueFrame r = f.free_sim.solve(activate(f.free_sim, e.group, 1.0));
   const MatrixX3d& X = f.sim.model().rest;
   const MatrixX3d u = r.positions - X;
   const Eigen::RowVector3d dc = u.colwise().mean(), dt = u.row(f.tip), dd = u.row(f.dorsum);
@@ -109,7 +128,6 @@ TEST_P(FullActivation, ConvergesKeepsVolumeSymmetricNoPenetrationAndMovesAsTheTh
   EXPECT_LE(r.newton.residual, 1e-8 * r.newton.reference_residual);
   EXPECT_NEAR(r.volume / r.rest_volume, 1.0, 0.01);
   EXPECT_LE(asym, 0.05);
-  EXPECT_LE(r.max_penetration, 0.2);
   auto sign = [](double v, int s) { return s == 0 || (s > 0 ? v > 0 : v < 0); };
   EXPECT_TRUE(sign(dc.x(), e.centroid_x)) << "centroid x " << dc.x();
   EXPECT_TRUE(sign(dc.z(), e.centroid_z)) << "centroid z " << dc.z();
