@@ -23,7 +23,8 @@ struct RigidContact::Impl {
 };
 
 RigidContact::RigidContact(std::vector<TriMesh> obstacles, TriMesh surface, std::vector<int> surface_nodes,
-                           const std::vector<int>& skip_nodes, const RigidContactOptions& options)
+                           const MatrixX3d& rest_nodes, const std::vector<int>& skip_nodes,
+                           const RigidContactOptions& options)
     : impl_(std::make_unique<Impl>()) {
   impl_->rest = obstacles;
   impl_->current = std::move(obstacles);
@@ -38,9 +39,7 @@ RigidContact::RigidContact(std::vector<TriMesh> obstacles, TriMesh surface, std:
   for (int n : impl_->surface_nodes) impl_->skip.push_back(n < static_cast<int>(skip_node.size()) && skip_node[static_cast<size_t>(n)]);
   impl_->build();
   impl_->rest_gap.assign(static_cast<size_t>(impl_->surface.num_vertices()), 0.0);
-  MatrixX3d rest(static_cast<Eigen::Index>(*std::max_element(impl_->surface_nodes.begin(), impl_->surface_nodes.end())) + 1, 3);
-  for (int v = 0; v < impl_->surface.num_vertices(); ++v) rest.row(impl_->surface_nodes[static_cast<size_t>(v)]) = impl_->surface.V.row(v);
-  std::vector<double> gaps = raw_gaps(rest);
+  std::vector<double> gaps = raw_gaps(rest_nodes);
   impl_->rest_gap = std::move(gaps);
 }
 

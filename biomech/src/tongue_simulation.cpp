@@ -93,7 +93,7 @@ TongueSimulation::TongueSimulation(TongueModel model, std::vector<TriMesh> obsta
   s.solver = std::make_unique<QuasiStaticSolver>(s.model.rest, s.model.hexes);
   if (!obstacles.empty() && s.model.surface.num_faces() > 0)
     s.contact = std::make_unique<RigidContact>(std::move(obstacles), s.model.surface, s.model.surface_nodes,
-                                               s.fixed_nodes, options.contact_options);
+                                               s.model.rest, s.fixed_nodes, options.contact_options);
 }
 TongueSimulation::~TongueSimulation() = default;
 TongueSimulation::TongueSimulation(TongueSimulation&&) noexcept = default;

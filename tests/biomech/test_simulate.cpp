@@ -72,11 +72,12 @@ TEST(SimulationConfig, UnknownMuscleNamesFileLineAndPath) {
   EXPECT_NE(e.find("name.json:6: /keyframes/1/muscles/GGX: unknown muscle \"GGX\", expected one of"), std::string::npos) << e;
 }
 
-// Two frames of a small SL activation: outputs exist, every frame's scene loads with the real scene reader, and the
+// Two frames of a small SL activation with the jaw opening 3 degrees (contact off: this tests the outputs): outputs exist, every frame's scene loads with the real scene reader, and the
 // tongue keeps tongue.obj's connectivity.
 TEST(Simulate, WritesFramesSequenceAndSimulationJson) {
   VTRECON_REQUIRE_SHARED();
-  const fs::path f = write_config("run", header() + "  \"muscles\": {\"SL\": 0.2}, \"jaw_deg\": 3\n}\n");
+  const fs::path f = write_config("run", header() + "  \"muscles\": {\"SL\": 0.2}, \"jaw_deg\": 3,\n"
+                                                    "  \"contact\": {\"enabled\": false}\n}\n");
   const fs::path out = f.parent_path() / "out";
   const SimulateSummary s = simulate_sequence(read_simulation_config(f), out);
   EXPECT_EQ(s.frames, 2);

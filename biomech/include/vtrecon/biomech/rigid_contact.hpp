@@ -31,8 +31,10 @@ class RigidContact {
  public:
   // obstacles: the rigid meshes (outward oriented), in mm. surface: the tongue surface over the FEM nodes
   // (surface_nodes[v] = node of vertex v); skip_nodes are never in contact.
+  // rest_nodes: the FEM rest positions (the rest overlaps are measured there).
   RigidContact(std::vector<TriMesh> obstacles, TriMesh surface, std::vector<int> surface_nodes,
-               const std::vector<int>& skip_nodes, const RigidContactOptions& options = {});
+               const MatrixX3d& rest_nodes, const std::vector<int>& skip_nodes,
+               const RigidContactOptions& options = {});
   ~RigidContact();
   RigidContact(RigidContact&&) noexcept;
   RigidContact& operator=(RigidContact&&) noexcept;
