@@ -81,3 +81,4 @@ void BM_Modal20(benchmark::State& state) {
 BENCHMARK(BM_Modal20)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
+BENCHMARK_MAIN();
