@@ -7,7 +7,8 @@ function(vtrecon_add_bench name)
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/common)
   target_compile_definitions(${name} PRIVATE
     VTRECON_SHARED_DIR="${VTRECON_SHARED_DIR}"
-    VTRECON_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    VTRECON_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    VTRECON_TOOL="$<TARGET_FILE:vtrecon>")
   vtrecon_warnings(${name})
 endfunction()
 

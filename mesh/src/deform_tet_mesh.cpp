@@ -1,5 +1,6 @@
 #include <vtrecon/mesh/deform_tet_mesh.hpp>
 
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
