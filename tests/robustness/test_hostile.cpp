@@ -30,7 +30,7 @@ namespace {
 
 constexpr int kTimeLimitSeconds = 60;
 
-struct Run {
+struct ToolRun {
   int code = -1;          // exit code; -1 when killed
   bool timed_out = false;
   std::string err;
@@ -61,8 +61,8 @@ pid_t start(const std::vector<std::string>& args, const fs::path& err_file) {
   return pid;
 }
 
-Run wait_for(pid_t pid, const fs::path& err_file, std::chrono::steady_clock::time_point t0) {
-  Run r;
+ToolRun wait_for(pid_t pid, const fs::path& err_file, std::chrono::steady_clock::time_point t0) {
+  ToolRun r;
   int status = 0;
   for (;;) {
     const pid_t w = waitpid(pid, &status, WNOHANG);
@@ -81,7 +81,7 @@ Run wait_for(pid_t pid, const fs::path& err_file, std::chrono::steady_clock::tim
   return r;
 }
 
-Run run_tool(const std::vector<std::string>& args, const fs::path& err_file) {
+ToolRun run_tool(const std::vector<std::string>& args, const fs::path& err_file) {
   const auto t0 = std::chrono::steady_clock::now();
   return wait_for(start(args, err_file), err_file, t0);
 }
@@ -129,7 +129,7 @@ void check_case(const std::string& name) {
   const fs::path dir = scratch_dir("hostile_" + name);
   const json spec = make_case(dir, name);
   const std::vector<std::string> args = spec.at("args").get<std::vector<std::string>>();
-  const Run r = run_tool(args, dir / "stderr.txt");
+  const ToolRun r = run_tool(args, dir / "stderr.txt");
   SCOPED_TRACE(name + ": stderr:\n" + r.err);
   ASSERT_FALSE(r.timed_out) << name << " ran longer than " << kTimeLimitSeconds << " s";
   const std::vector<int> expected = spec.at("exit").get<std::vector<int>>();
@@ -203,7 +203,7 @@ TEST(HostileProcess, ReadOnlyOutputFolder) {
   if (access(ro.c_str(), W_OK) == 0) ro = "/proc/self/fdinfo";
   std::vector<std::string> args = spec.at("args").get<std::vector<std::string>>();
   args.back() = ro.string();
-  const Run r = run_tool(args, dir / "stderr.txt");
+  const ToolRun r = run_tool(args, dir / "stderr.txt");
   EXPECT_EQ(r.code, 2) << r.err;
   const auto errors = error_lines(r.err);
   ASSERT_EQ(errors.size(), 1u) << r.err;
@@ -226,8 +226,8 @@ TEST(HostileProcess, TwoRunsOnTheSameOutputFolder) {
   while (!fs::exists(out / ".vtrecon.lock") && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30))
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   ASSERT_TRUE(fs::exists(out / ".vtrecon.lock"));
-  const Run second = run_tool(args, dir / "second.txt");
-  const Run r1 = wait_for(first, dir / "first.txt", t0);
+  const ToolRun second = run_tool(args, dir / "second.txt");
+  const ToolRun r1 = wait_for(first, dir / "first.txt", t0);
   EXPECT_EQ(r1.code, 0) << r1.err;
   EXPECT_EQ(second.code, 1) << second.err;
   const auto errors = error_lines(second.err);
@@ -291,7 +291,7 @@ TEST(HostileProcess, SigintDuringTetMeshExport) {
   }
   ASSERT_TRUE(exporting);
   kill(pid, SIGINT);
-  const Run r = wait_for(pid, dir / "stderr.txt", t0);
+  const ToolRun r = wait_for(pid, dir / "stderr.txt", t0);
   EXPECT_EQ(r.code, 1) << r.err;
   const auto errors = error_lines(r.err);
   ASSERT_EQ(errors.size(), 1u) << r.err;
