@@ -115,7 +115,7 @@ std::optional<Point2> find_free_seed(const PlaneSlice& slice, const std::vector<
 }
 
 Section detect(const ReconstructOptions& o, const EmbreeScene& bvh, const PlaneSlice& slice, const Point2& seed,
-               const std::vector<SealHint>& hints, double window_radius) {
+               const std::vector<SealHint>& hints, double window_radius, bool seal = true) {
   const BoundaryWindow window{seed, window_radius, false};
   switch (o.method) {
     case BoundaryMethod::gb: {
@@ -137,7 +137,9 @@ Section detect(const ReconstructOptions& o, const EmbreeScene& bvh, const PlaneS
     default: {
       GcOptions g = o.gc;
       g.window = window;
-      return detect_boundary_sealed(slice, seed, bvh, g, o.seal, hints);
+      SealOptions so = o.seal;
+      so.enabled = so.enabled && seal;
+      return detect_boundary_sealed(slice, seed, bvh, g, so, hints);
     }
   }
 }
@@ -246,7 +248,7 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
   std::optional<Eigen::Vector3d> previous_centroid;
   std::vector<SealHint> previous_seals;  // the seals of the plane before, in 3D: the virtual wall goes on
   // Slices the plane, seeds it from the neighbour (when free there) or the midline point, detects the boundary.
-  auto process = [&](const Plane& plane, PlaneSlice& slice, double window_radius) {
+  auto process = [&](const Plane& plane, PlaneSlice& slice, double window_radius, bool seal = true) {
     auto t = Clock::now();
     slice = slice_scene(bvh, plane).slice;
     r.times.slicing += since(t);
@@ -257,7 +259,7 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
     t = Clock::now();
     Section s;
     try {
-      s = detect(o, bvh, slice, seed, previous_seals, window_radius);
+      s = detect(o, bvh, slice, seed, previous_seals, window_radius, seal);
     } catch (const RunError& e) {
       s = Section{};
       s.diagnostics.method = boundary_method_name(o.method);
@@ -276,14 +278,17 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
   };
   for (size_t i = 0; i < n; ++i) {
     const GridPlane& gp = r.grid.planes[i];
-    Section s = process(gp.plane, r.slices[i], o.window_radius);
+    // Unsealed first, then the shifted retries (a plane inside a slit), and only then sealing on the plane itself:
+    // where walls exist a small shift closes the region without inventing any wall.
+    const bool retries = !o.leak_retry_shifts.empty();
+    Section s = process(gp.plane, r.slices[i], o.window_radius, !retries);
     s.s = gp.s;
     for (size_t k = 0; s.polygons.empty() && k < o.leak_retry_shifts.size(); ++k) {
       const double shift = o.leak_retry_shifts[k] * o.spacing;
       Plane moved = gp.plane;
       moved.origin += shift * moved.normal;
       PlaneSlice moved_slice;
-      Section retry = process(moved, moved_slice, o.window_radius);
+      Section retry = process(moved, moved_slice, o.window_radius, false);
       if (!retry.polygons.empty()) {
         r.warnings.push_back("plane " + std::to_string(i) + " (s = " + std::to_string(gp.s) + " mm) leaked: " +
                              s.diagnostics.message + "; moved by " + std::to_string(shift) + " mm along its normal");
@@ -292,6 +297,11 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
         r.slices[i] = std::move(moved_slice);
         r.shifted_planes.push_back(static_cast<int>(i));
       }
+    }
+    if (s.polygons.empty() && retries && o.seal.enabled) {
+      Section sealed = process(gp.plane, r.slices[i], o.window_radius, true);
+      sealed.s = gp.s;
+      s = std::move(sealed);
     }
     s.index = static_cast<int>(i);
     if (s.polygons.empty()) {

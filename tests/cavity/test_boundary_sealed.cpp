@@ -46,6 +46,7 @@ struct ShearedScene {
 GcOptions gc(double radius = 40) {
   GcOptions g;
   g.window = {{10, 10}, radius, false};
+  g.clearance_3d = true;
   return g;
 }
 

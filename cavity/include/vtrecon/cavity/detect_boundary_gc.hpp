@@ -35,8 +35,10 @@ struct GcOptions {
   // surface, EmbreeScene::closest_point) of at least r_min. A seam of width w that the plane crosses at angle a looks
   // w / sin(a) wide in the cut; in 3D it stays w, so seams narrower than 2 * r_min are never entered, whatever the
   // angle, and a plane lying inside a slit is not flooded through it. The disk keeps its in-plane radius, so the
-  // contour still reaches the cut where the walls are. Off: in-plane clearance only (the thesis' GC).
-  bool clearance_3d = true;
+  // contour still reaches the cut where the walls are. Off by default: on the default phantom it rejects disks
+  // along walls that meet the planes obliquely and the contour no longer reaches them (max distance 0.43 -> 4.8 mm);
+  // until the disks keep their reach there, it is a setting for scenes with grazing seams (gc.clearance_3d).
+  bool clearance_3d = false;
 };
 
 // Throws InputError for non-finite input, a seed outside the window or options out of range; RunError when the seed

@@ -56,8 +56,9 @@ struct ReconstructOptions {
   int max_skipped_planes = 2;
   // A section whose area exceeds this many times both neighbours', with no change in its polygon count, is detected
   // again in a window of area_jump_window_factor times the neighbours' extent around its seed (see reconstruct_frame.cpp).
-  // 2: a tract section doubles over one 2 mm step only where a branch opens, which changes the polygon count. 0: off.
-  double area_jump_ratio = 2.0;
+  // 2 is the value to use (a tract section doubles over one 2 mm step only where a branch opens, which changes the
+  // polygon count); off (0) by default until it is measured on the phantoms.
+  double area_jump_ratio = 0.0;
   double area_jump_window_factor = 1.5;
   SemiPolarGridOptions semi_polar;
   MidlineEstimateOptions midline_estimate;
