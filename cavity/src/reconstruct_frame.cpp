@@ -153,6 +153,9 @@ std::optional<Eigen::Vector2d> sealed_section_centre(const ReconstructOptions& o
   if (!seed) return std::nullopt;
   ReconstructOptions c = o;
   c.gc.find_enclosed = false;
+  // 3D clearances here even when the sections themselves are detected without them: the estimate must not slide
+  // into a seam a plane cuts obliquely (on Badin without it the line cuts through the tongue: 140 mm instead of 176).
+  c.gc.clearance_3d = true;
   try {
     const Section s = detect(c, bvh, slice, *seed, {}, o.window_radius);
     if (const SectionPolygon* mp = main_polygon(s)) return mp->centroid;
