@@ -108,6 +108,7 @@ struct Growth {
   std::vector<Point2> path;    // seed .. escaping disk
   std::vector<double> radius;  // their radii
   double narrowest = 0.0;
+  int wrapped_chain = -1;  // >= 0: the escape was round the end of this open chain (GcOptions::open_chain_sides)
 };
 
 // Marching squares on the signed distance to the union of disks (positive inside); rings have the inside on their
@@ -264,41 +265,69 @@ Section detect_gc(const PlaneSlice& slice, const Point2& seed, const GcOptions& 
   auto free_in_3d = [&](const Point2& c) {
     return !scene || !(scene->closest_point(slice.plane.to_3d(c), rmin).distance < rmin);
   };
+  // Which side of an open chain a disk touches (+1 left, -1 right, 0 at a vertex or a closed chain). An open chain
+  // is a surface the data stops on (a cropped bone, a one-sided sheet): air lies on one side of it only, so a region
+  // that touches both sides has gone round its end (or through a hole) into tissue or outside air.
+  auto open_side = [&](const Point2& c, int seg) -> int {
+    if (!opt.open_chain_sides || seg < 0) return 0;
+    const Segment2& sg = segs[seg];
+    if (slice.chains[sg.chain].closed) return 0;
+    const Point2 e = sg.b - sg.a;
+    const double t = (c - sg.a).dot(e) / e.squaredNorm();
+    if (!(t > 1e-6 && t < 1.0 - 1e-6)) return 0;
+    const double cr = e.x() * (c - sg.a).y() - e.y() * (c - sg.a).x();
+    return cr > 0 ? 1 : (cr < 0 ? -1 : 0);
+  };
+  std::vector<std::vector<signed char>> region_sides;  // per region, per chain: the side of an open chain touched
   auto grow = [&](const Point2& p0, double r0, int region) {
     Growth g;
     std::deque<int> queue;
     int parent = -1;
-    auto add = [&](const Point2& c, double r) {
+    if (static_cast<int>(region_sides.size()) <= region) region_sides.resize(region + 1);
+    std::vector<signed char>& side_of_chain = region_sides[region];  // the side this region first touched
+    side_of_chain.assign(slice.chains.size(), 0);
+    auto escape = [&](const Point2& c, double r) {
+      g.leaked = true;
+      g.leak_point = c;
+      double narrowest = r;
+      g.path = {c};
+      g.radius = {r};
+      for (int k = parent; k >= 0; k = disks[k].parent) {
+        g.path.push_back(disks[k].c);
+        g.radius.push_back(disks[k].r);
+        if (disks[k].r < narrowest) {
+          narrowest = disks[k].r;
+          g.leak_point = disks[k].c;
+        }
+      }
+      std::reverse(g.path.begin(), g.path.end());
+      std::reverse(g.radius.begin(), g.radius.end());
+      g.narrowest = narrowest;
+      return false;
+    };
+    auto add = [&](const Point2& c, double r, int seg) {
       if (!free_in_3d(c)) return true;  // inside a seam: no disk, but growth goes on elsewhere
       if (static_cast<int>(disks.size()) >= opt.max_disks)
         throw RunError("GC: more than max_disks = " + std::to_string(opt.max_disks) +
                        " disks in one plane; r_min = " + std::to_string(rmin) + " mm is too small for the window");
+      if (const int side = open_side(c, seg); side != 0) {
+        signed char& known = side_of_chain[segs[seg].chain];
+        if (known == 0) known = static_cast<signed char>(side);
+        else if (known != side) {
+          g.wrapped_chain = segs[seg].chain;
+          return escape(c, r);
+        }
+      }
       if (detail::window_clearance(win, c) <= r) {
         // Where it leaked: the narrowest disk on the chain of parents from the seed, i.e. the passage it escaped by.
-        g.leaked = true;
-        g.leak_point = c;
-        double narrowest = r;
-        g.path = {c};
-        g.radius = {r};
-        for (int k = parent; k >= 0; k = disks[k].parent) {
-          g.path.push_back(disks[k].c);
-          g.radius.push_back(disks[k].r);
-          if (disks[k].r < narrowest) {
-            narrowest = disks[k].r;
-            g.leak_point = disks[k].c;
-          }
-        }
-        std::reverse(g.path.begin(), g.path.end());
-        std::reverse(g.radius.begin(), g.radius.end());
-        g.narrowest = narrowest;
-        return false;
+        return escape(c, r);
       }
       disks.push_back({c, r, region, parent});
       index.add(static_cast<int>(disks.size()) - 1, disks.back());
       queue.push_back(static_cast<int>(disks.size()) - 1);
       return true;
     };
-    if (!add(p0, r0)) return g;
+    if (!add(p0, r0, grid.nearest(p0).segment)) return g;
     while (!queue.empty()) {
       const Disk d = disks[queue.front()];
       const int id = queue.front();
@@ -310,18 +339,20 @@ Section detect_gc(const PlaneSlice& slice, const Point2& seed, const GcOptions& 
         if (index.covered(b, disks)) continue;
         const auto nn = grid.nearest(b);
         double rb = nn.distance;
+        int seg = nn.segment;
         if (rb < rmin) {
           // Slide away from the nearest boundary point to free radius r_min: the disk still contains b, so it is
           // connected to its parent, and passages at least 2*r_min wide can be entered.
           if (nn.segment < 0 || rb <= 1e-12) continue;
           const Point2 b2 = nn.point + (b - nn.point) * (rmin * (1.0 + 1e-6) / rb);
           if (index.covered(b2, disks)) continue;
-          const double rb2 = grid.nearest(b2).distance;
-          if (rb2 < rmin) continue;
+          const auto nn2 = grid.nearest(b2);
+          if (nn2.distance < rmin) continue;
           b = b2;
-          rb = rb2;
+          rb = nn2.distance;
+          seg = nn2.segment;
         }
-        if (!add(b, rb)) return g;
+        if (!add(b, rb, seg)) return g;
       }
     }
     return g;
@@ -344,11 +375,18 @@ Section detect_gc(const PlaneSlice& slice, const Point2& seed, const GcOptions& 
     sec.diagnostics.leak_path = main.path;
     sec.diagnostics.leak_path_radius = main.radius;
     sec.diagnostics.leak_width = 2.0 * main.narrowest;
-    sec.diagnostics.message =
-        segs.empty() ? "GC: the plane cuts no articulator: the seed's disk reaches the window border"
-                     : "GC: the region grown from the seed reaches the window border through a passage wider "
-                       "than 2*r_min = " + std::to_string(2 * rmin) + " mm; its narrowest point is near " +
-                           detail::point_text(main.leak_point);
+    if (segs.empty())
+      sec.diagnostics.message = "GC: the plane cuts no articulator: the seed's disk reaches the window border";
+    else if (main.wrapped_chain >= 0)
+      sec.diagnostics.message =
+          "GC: the region grown from the seed reaches both sides of the open cut of articulator " +
+          std::to_string(slice.chains[main.wrapped_chain].articulator) +
+          " (it went round the end of a surface the data stops on) through a passage wider than 2*r_min = " +
+          std::to_string(2 * rmin) + " mm; its narrowest point is near " + detail::point_text(main.leak_point);
+    else
+      sec.diagnostics.message = "GC: the region grown from the seed reaches the window border through a passage "
+                                "wider than 2*r_min = " + std::to_string(2 * rmin) +
+                                " mm; its narrowest point is near " + detail::point_text(main.leak_point);
     sec.diagnostics.disks = static_cast<int>(disks.size());
     sec.diagnostics.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return sec;
@@ -404,6 +442,13 @@ Section detect_gc(const PlaneSlice& slice, const Point2& seed, const GcOptions& 
     }
     for (size_t k = 1; k < alive.size(); ++k)
       if (alive[k] && gap[k] > opt.enclosed_max_distance) alive[k] = 0;
+    // An enclosed region on the other side of an open chain the seed's region lies against is inside the tissue that
+    // surface bounds (a cropped bone's interior behind the palate), however close: dropped.
+    if (opt.open_chain_sides)
+      for (size_t k = 1; k < alive.size() && k < region_sides.size(); ++k)
+        for (size_t c = 0; alive[k] && c < region_sides[k].size(); ++c)
+          if (region_sides[k][c] != 0 && region_sides[0][c] != 0 && region_sides[k][c] != region_sides[0][c])
+            alive[k] = 0;
   }
 
   int kept = 0;

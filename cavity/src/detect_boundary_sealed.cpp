@@ -112,12 +112,16 @@ std::optional<Chord> bottleneck_chord(const SegmentGrid& walls, const Section& l
 }  // namespace
 
 Section detect_boundary_sealed(const PlaneSlice& slice, const Point2& seed, const EmbreeScene& scene,
-                               const GcOptions& gc, const SealOptions& o, const std::vector<SealHint>& hints) {
+                               const GcOptions& gc, const SealOptions& o, const std::vector<SealHint>& hints,
+                               bool impose_hints) {
   const auto t0 = std::chrono::steady_clock::now();
   if (!(o.max_bridge > 0) || !std::isfinite(o.max_bridge) || o.max_seals < 0 || !(o.hint_snap >= 0))
     throw InputError("seal: max_bridge_mm must be a positive number, max_seals >= 0 and hint_snap_mm >= 0");
-  Section sec = detect_boundary_gc(slice, seed, gc, scene);
-  if (!o.enabled || !sec.diagnostics.leaked) return sec;
+  std::optional<Section> unsealed;
+  if (!impose_hints || !o.enabled || hints.empty()) {
+    unsealed = detect_boundary_gc(slice, seed, gc, scene);
+    if (!o.enabled || !unsealed->diagnostics.leaked) return *unsealed;
+  }
 
   // Virtual walls carry an articulator index past every real one; their edges become kBridgeEdge at the end.
   int seal_label = scene.num_geometries();
@@ -128,6 +132,22 @@ Section detect_boundary_sealed(const PlaneSlice& slice, const Point2& seed, cons
   bool view_done = false;
   const SegmentGrid real_walls(detail::slice_segments(slice));
   const std::vector<Chord> neighbour = hint_chords(real_walls, slice.plane, hints, o.hint_snap);
+  // A chord passing closer than 2 * r_min to the seed would cut the seed's own disk: never a seal.
+  auto near_seed = [&](const Chord& c) {
+    return (detail::closest_on_segment(c.a, c.b, seed) - seed).norm() < 2.0 * gc.r_min;
+  };
+  auto add_seal = [&](const Chord& c) {
+    seals.push_back(c);
+    SlicePolyline wall;
+    wall.points = {c.a, c.b};
+    wall.closed = false;
+    wall.articulator = seal_label;
+    work.chains.push_back(std::move(wall));
+  };
+  if (impose_hints)
+    for (const Chord& c : neighbour)
+      if ((c.b - c.a).norm() <= o.max_bridge && !near_seed(c)) add_seal(c);
+  Section sec = unsealed && seals.empty() ? std::move(*unsealed) : detect_boundary_gc(work, seed, gc, scene);
   std::string why;
   for (int it = 0; it < o.max_seals && sec.diagnostics.leaked; ++it) {
     if (!view_done) {
@@ -138,10 +158,6 @@ Section detect_boundary_sealed(const PlaneSlice& slice, const Point2& seed, cons
     // The first candidate chord the escape route crosses, walking out from the seed.
     std::optional<Chord> pick;
     double first = std::numeric_limits<double>::infinity();
-    // A chord passing closer than 2 * r_min to the seed would cut the seed's own disk: never a seal.
-    auto near_seed = [&](const Chord& c) {
-      return (detail::closest_on_segment(c.a, c.b, seed) - seed).norm() < 2.0 * gc.r_min;
-    };
     for (const std::vector<Chord>* set : {&neighbour, static_cast<const std::vector<Chord>*>(&view)})
       for (const Chord& c : *set) {
         if ((c.b - c.a).norm() > o.max_bridge || near_seed(c)) continue;
@@ -178,12 +194,7 @@ Section detect_boundary_sealed(const PlaneSlice& slice, const Point2& seed, cons
       why = "the region escapes past the ends of the seal at " + detail::point_text(0.5 * (pick->a + pick->b));
       break;
     }
-    seals.push_back(*pick);
-    SlicePolyline wall;
-    wall.points = {pick->a, pick->b};
-    wall.closed = false;
-    wall.articulator = seal_label;
-    work.chains.push_back(std::move(wall));
+    add_seal(*pick);
     sec = detect_boundary_gc(work, seed, gc, scene);
   }
 

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <functional>
 #include <set>
 #include <vtrecon/cavity/drop_touching_polygons.hpp>
 #include <vtrecon/cavity/find_stretches.hpp>
@@ -86,9 +87,14 @@ std::optional<Point2> find_free_seed(const PlaneSlice& slice, const std::vector<
   // palate) would grow the region along the slit: the freest point nearby is taken instead, so the plane is seeded
   // in the body of the lumen the neighbour's centroid points at.
   const double comfortable = std::max(2.0 * o.gc.r_min, o.seed_min_clearance);  // used when > 0
+  // GC cannot place its first disk where the cut leaves less than r_min around the seed (a slit between the larynx
+  // and the pharynx wall, say): such a candidate is no seed at all, the next one is tried, then the rings.
+  const double needed = o.method == BoundaryMethod::gc ? o.gc.r_min : 0.0;
   for (const Point2& c : candidates) {
     if (inside_material(slice, c)) continue;
-    if (o.seed_min_clearance <= 0 || clearance(slice, c) >= comfortable) return c;
+    const double cl = clearance(slice, c);
+    if (!(cl > needed)) continue;
+    if (o.seed_min_clearance <= 0 || cl >= comfortable) return c;
     Point2 best = c;
     double best_clear = clearance(slice, c);
     const double step = std::max(0.25, 0.5 * o.gc.r_min);
@@ -115,7 +121,7 @@ std::optional<Point2> find_free_seed(const PlaneSlice& slice, const std::vector<
 }
 
 Section detect(const ReconstructOptions& o, const EmbreeScene& bvh, const PlaneSlice& slice, const Point2& seed,
-               const std::vector<SealHint>& hints, double window_radius, bool seal = true) {
+               const std::vector<SealHint>& hints, double window_radius, bool seal = true, bool impose = false) {
   const BoundaryWindow window{seed, window_radius, false};
   switch (o.method) {
     case BoundaryMethod::gb: {
@@ -139,9 +145,41 @@ Section detect(const ReconstructOptions& o, const EmbreeScene& bvh, const PlaneS
       g.window = window;
       SealOptions so = o.seal;
       so.enabled = so.enabled && seal;
-      return detect_boundary_sealed(slice, seed, bvh, g, so, hints);
+      return detect_boundary_sealed(slice, seed, bvh, g, so, hints, impose);
     }
   }
+}
+
+// The section grown from the first candidate seed that encloses a region. The neighbour's centroid comes first (the
+// tract continues from it); when its region leaks (a neighbour that ran into a pocket beside the tract hands on a
+// centroid outside the lumen), the midline point is tried. The first attempt's diagnostics are kept when all fail.
+Section detect_from_seeds(const ReconstructOptions& o, const EmbreeScene& bvh, const PlaneSlice& slice,
+                          const std::vector<Point2>& candidates, const std::vector<SealHint>& hints,
+                          double window_radius, bool seal, bool impose = false) {
+  std::vector<Point2> seeds;
+  for (size_t k = 0; k < candidates.size(); ++k) {
+    const std::optional<Point2> f = k == 0 ? find_free_seed(slice, candidates, o)
+                                           : find_free_seed(slice, {candidates[k]}, o);
+    if (!f) continue;
+    if (std::none_of(seeds.begin(), seeds.end(), [&](const Point2& q) { return (q - *f).norm() <= o.gc.r_min; }))
+      seeds.push_back(*f);
+  }
+  if (seeds.empty()) seeds.push_back(candidates.back());
+  Section first;
+  for (size_t k = 0; k < seeds.size(); ++k) {
+    Section s;
+    try {
+      s = detect(o, bvh, slice, seeds[k], hints, window_radius, seal, impose);
+    } catch (const RunError& e) {
+      s = Section{};
+      s.diagnostics.method = boundary_method_name(o.method);
+      s.diagnostics.message = e.what();
+    }
+    s.seed = seeds[k];
+    if (!s.polygons.empty()) return s;
+    if (k == 0) first = std::move(s);
+  }
+  return first;
 }
 
 // The centroid of the main polygon of the sealed GC section in `plane` seeded at `seed` (for the midline estimate:
@@ -216,6 +254,62 @@ SlicingGrid build_grid(const Scene& scene, const EmbreeScene& bvh, const Reconst
   }
 }
 
+// i such that the sections of planes i and i + 1 cross: a point of one lies on the far side of the other's plane.
+std::vector<int> crossing_pairs(const std::vector<Section>& sections) {
+  auto crosses = [](const Section& s, const Plane& other, double sign) {
+    for (const SectionPolygon& p : s.polygons)
+      for (const Point2& q : p.shape.outer)
+        if (sign * other.signed_distance(s.plane.to_3d(q)) > 1e-9) return true;
+    return false;
+  };
+  std::vector<int> out;
+  for (size_t i = 0; i + 1 < sections.size(); ++i) {
+    const Section& a = sections[i];
+    const Section& b = sections[i + 1];
+    if (crosses(a, b.plane, 1.0) || crosses(b, a.plane, -1.0)) out.push_back(static_cast<int>(i));
+  }
+  return out;
+}
+
+// Planes that cross inside the sections (the tract bends more sharply than its sections are wide, so consecutive
+// planes meet inside the cavity) are turned towards their neighbours: around each crossing pair, uncross_window
+// planes on either side take the mean normal of the uncross_window planes on either side of them, and are detected
+// again by `redetect`. Up to uncross_passes passes; a plane whose new section leaks keeps its old plane and section.
+void uncross_planes(FrameResult& r, const ReconstructOptions& o,
+                    const std::function<Section(size_t, const GridPlane&)>& redetect) {
+  const int n = static_cast<int>(r.sections.size());
+  const int w = o.uncross_window;
+  for (int pass = 0; pass < o.uncross_passes && w > 0; ++pass) {
+    const std::vector<int> crossing = crossing_pairs(r.sections);
+    if (crossing.empty()) return;
+    std::set<int> redo;
+    for (int c : crossing)
+      for (int k = std::max(0, c - w + 1); k <= std::min(n - 1, c + w); ++k) redo.insert(k);
+    std::vector<Eigen::Vector3d> normals;
+    for (int k : redo) {
+      Eigen::Vector3d m = Eigen::Vector3d::Zero();
+      for (int j = std::max(0, k - w); j <= std::min(n - 1, k + w); ++j) m += r.grid.planes[j].plane.normal;
+      normals.push_back(m.norm() > 1e-12 ? Eigen::Vector3d(m.normalized()) : r.grid.planes[k].plane.normal);
+    }
+    size_t q = 0;
+    int turned = 0;
+    for (int k : redo) {
+      GridPlane gp = r.grid.planes[k];
+      gp.plane = Plane::from_normal(gp.plane.origin, normals[q++], gp.plane.u);
+      Section s = redetect(static_cast<size_t>(k), gp);
+      if (s.polygons.empty() && !r.sections[k].polygons.empty()) continue;
+      r.grid.planes[k] = gp;
+      r.sections[k] = std::move(s);
+      ++turned;
+    }
+    r.warnings.push_back(std::to_string(crossing.size()) + " pairs of consecutive planes crossed inside the sections"
+                         " (first: planes " + std::to_string(crossing.front()) + " and " +
+                         std::to_string(crossing.front() + 1) + "); " + std::to_string(turned) +
+                         " planes turned towards their neighbours' mean normal and detected again (pass " +
+                         std::to_string(pass + 1) + ")");
+  }
+}
+
 }  // namespace
 
 EmbreeScene build_scene_bvh(const Scene& scene) {
@@ -251,26 +345,18 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
   std::optional<Eigen::Vector3d> previous_centroid;
   std::vector<SealHint> previous_seals;  // the seals of the plane before, in 3D: the virtual wall goes on
   // Slices the plane, seeds it from the neighbour (when free there) or the midline point, detects the boundary.
-  auto process = [&](const Plane& plane, PlaneSlice& slice, double window_radius, bool seal = true) {
+  auto process = [&](const Plane& plane, PlaneSlice& slice, double window_radius, bool seal = true,
+                     bool impose = false) {
     auto t = Clock::now();
     slice = slice_scene(bvh, plane).slice;
     r.times.slicing += since(t);
     std::vector<Point2> candidates;
     if (previous_centroid) candidates.push_back(plane.to_2d(*previous_centroid));
     candidates.push_back(Point2::Zero());
-    const Point2 seed = find_free_seed(slice, candidates, o).value_or(candidates.back());
     t = Clock::now();
-    Section s;
-    try {
-      s = detect(o, bvh, slice, seed, previous_seals, window_radius, seal);
-    } catch (const RunError& e) {
-      s = Section{};
-      s.diagnostics.method = boundary_method_name(o.method);
-      s.diagnostics.message = e.what();
-    }
+    Section s = detect_from_seeds(o, bvh, slice, candidates, previous_seals, window_radius, seal, impose);
     r.times.boundary += since(t);
     s.plane = plane;
-    s.seed = seed;
     for (const DroppedPolygon& d : drop_touching_polygons(s, o.min_polygon_gap)) {
       const Eigen::Vector3d c = plane.to_3d(d.centroid);
       r.warnings.push_back("side polygon of " + std::to_string(d.area) + " mm^2 at (" + std::to_string(c.x()) + ", " +
@@ -279,10 +365,36 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
     }
     return s;
   };
-  for (size_t i = 0; i < n; ++i) {
-    const GridPlane& gp = r.grid.planes[i];
-    // Unsealed first, then the shifted retries (a plane inside a slit), and only then sealing on the plane itself:
-    // where walls exist a small shift closes the region without inventing any wall.
+  // Coherence along the tract: a section that is enclosed but more than wall_continuation_ratio times larger than
+  // its sealed neighbour's (no more polygons, so no branch opened) has run past the neighbour's virtual wall into
+  // air beside the tract (the vestibule beyond the teeth, the space behind a missing pharynx wall). It is detected
+  // again with the neighbour's seals as walls from the start, and that section is kept when its area is closer to
+  // the neighbour's. Reported in warnings and reexamined_planes.
+  auto continue_virtual_wall = [&](size_t i, const GridPlane& gp, Section& s) {
+    const Section& prev = r.sections[i - 1];
+    if (!(o.wall_continuation_ratio > 0) || s.polygons.empty() || prev.polygons.empty() ||
+        prev.diagnostics.seals.empty() || s.polygons.size() > prev.polygons.size() ||
+        !(s.area > o.wall_continuation_ratio * prev.area))
+      return;
+    PlaneSlice slice;
+    Section again = process(s.plane, slice, o.window_radius, true, true);
+    if (again.polygons.empty()) return;
+    const double before = std::abs(std::log(s.area / prev.area)), after = std::abs(std::log(again.area / prev.area));
+    if (!(after < before)) return;
+    r.warnings.push_back("plane " + std::to_string(i) + " (s = " + std::to_string(gp.s) + " mm): area " +
+                         std::to_string(s.area) + " mm^2 is more than " + std::to_string(o.wall_continuation_ratio) +
+                         " times the previous plane's (" + std::to_string(prev.area) +
+                         "); its seals imposed as walls: area " + std::to_string(again.area) + " mm^2");
+    again.s = s.s;
+    again.index = s.index;
+    s = std::move(again);
+    r.slices[i] = std::move(slice);
+    r.reexamined_planes.push_back(static_cast<int>(i));
+  };
+  // One plane: unsealed first, then the shifted retries (a plane inside a slit), and only then sealing on the plane
+  // itself: where walls exist a small shift closes the region without inventing any wall. Fills r.slices[i].
+  auto detect_plane = [&](size_t i, const GridPlane& gp, bool& shifted) {
+    shifted = false;
     const bool retries = !o.leak_retry_shifts.empty();
     Section s = process(gp.plane, r.slices[i], o.window_radius, !retries);
     s.s = gp.s;
@@ -298,7 +410,7 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
         retry.s = gp.s + shift;
         s = std::move(retry);
         r.slices[i] = std::move(moved_slice);
-        r.shifted_planes.push_back(static_cast<int>(i));
+        shifted = true;
       }
     }
     if (s.polygons.empty() && retries && o.seal.enabled) {
@@ -307,15 +419,36 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
       s = std::move(sealed);
     }
     s.index = static_cast<int>(i);
-    if (s.polygons.empty()) {
-      r.leaked_planes.push_back(static_cast<int>(i));
-    } else if (const SectionPolygon* mp = main_polygon(s)) {
+    if (i > 0) continue_virtual_wall(i, gp, s);
+    return s;
+  };
+  // The neighbour state a plane is seeded from: the previous section's centroid and seals.
+  auto take_state_from = [&](const Section& s) {
+    if (const SectionPolygon* mp = s.polygons.empty() ? nullptr : main_polygon(s))
       previous_centroid = s.plane.to_3d(mp->centroid);
-    }
     previous_seals.clear();
     for (const GapBridge& g : s.diagnostics.seals) previous_seals.push_back({s.plane.to_3d(g.a), s.plane.to_3d(g.b)});
-    r.sections[i] = std::move(s);
+  };
+  std::vector<char> shifted(n, 0);
+  for (size_t i = 0; i < n; ++i) {
+    bool moved = false;
+    r.sections[i] = detect_plane(i, r.grid.planes[i], moved);
+    shifted[i] = moved ? 1 : 0;
+    take_state_from(r.sections[i]);
     if (progress) progress(0.9 * double(i + 1) / double(n));
+  }
+  uncross_planes(r, o, [&](size_t i, const GridPlane& gp) {
+    previous_centroid.reset();
+    previous_seals.clear();
+    if (i > 0) take_state_from(r.sections[i - 1]);
+    bool moved = false;
+    Section s = detect_plane(i, gp, moved);
+    shifted[i] = moved ? 1 : 0;
+    return s;
+  });
+  for (size_t i = 0; i < n; ++i) {
+    if (shifted[i]) r.shifted_planes.push_back(static_cast<int>(i));
+    if (r.sections[i].polygons.empty()) r.leaked_planes.push_back(static_cast<int>(i));
   }
 
   // A section far larger than both neighbours with the same number of polygons (no branch opening or closing to
@@ -369,17 +502,7 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
     for (const SectionPolygon& p : s.polygons)
       for (const Point2& q : p.shape.outer) extent = std::max(extent, q.norm());
   r.grid_check = check_grid(r.grid, std::max(extent, 1e-3));
-  for (size_t i = 0; i + 1 < n; ++i) {
-    const Section& a = r.sections[i];
-    const Section& b = r.sections[i + 1];
-    auto crosses = [](const Section& s, const Plane& other, double sign) {
-      for (const SectionPolygon& p : s.polygons)
-        for (const Point2& q : p.shape.outer)
-          if (sign * other.signed_distance(s.plane.to_3d(q)) > 1e-9) return true;
-      return false;
-    };
-    if (crosses(a, b.plane, 1.0) || crosses(b, a.plane, -1.0)) r.crossing_sections.push_back(static_cast<int>(i));
-  }
+  r.crossing_sections = crossing_pairs(r.sections);
   if (!r.crossing_sections.empty())
     r.warnings.push_back(std::to_string(r.crossing_sections.size()) +
                          " pairs of consecutive planes cross inside the detected sections (first: planes " +
@@ -407,7 +530,7 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
   }
 
   // Lofts and certifies one run; the result is the run's Stretch.
-  auto loft_run = [&](const PlaneRun& pr, bool refine) {
+  auto loft_run = [&](const PlaneRun& pr, bool refine, LoftMethod method) {
     Stretch st;
     st.first_plane = pr.first;
     st.last_plane = pr.last;
@@ -421,7 +544,7 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
     t0 = Clock::now();
     // The sections are our own data: a loft that rejects them is a failed run, reported, not bad user input.
     try {
-      if (o.loft == LoftMethod::tube) {
+      if (method == LoftMethod::tube) {
         TubeLoftOptions to = o.tube;
         to.certify = false;
         TubeLoftResult lr = loft_tube(run, to);
@@ -464,7 +587,7 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
         }
       }
     } catch (const Error& e) {
-      st.loft_error = std::string(loft_method_name(o.loft)) + " loft failed: " + e.what();
+      st.loft_error = std::string(loft_method_name(method)) + " loft failed: " + e.what();
       st.surface = TriMesh{};
     }
     r.times.loft += since(t0);
@@ -479,9 +602,9 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
     // Refinement is an accuracy step: when the refined loft of a run fails certification (seen on Badin: a side
     // branch ending on the run's last plane), the run's own sections are lofted instead, with a warning.
     auto loft_checked = [&](const PlaneRun& pr) {
-      Stretch st = loft_run(pr, o.loft == LoftMethod::branching && o.refine_events);
+      Stretch st = loft_run(pr, o.loft == LoftMethod::branching && o.refine_events, o.loft);
       if (!st.certified() && o.loft == LoftMethod::branching && o.refine_events) {
-        Stretch plain = loft_run(pr, false);
+        Stretch plain = loft_run(pr, false, o.loft);
         if (plain.certified()) {
           r.warnings.push_back("stretch of planes " + std::to_string(pr.first) + ".." + std::to_string(pr.last) +
                                ": the refined loft failed certification (" +
@@ -492,6 +615,23 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
                                "); lofted without inserted planes");
           plain.loft_diagnostics["refine_failed"] = true;
           return plain;
+        }
+      }
+      // Side branches are where a branching loft fails on real data (a side polygon touching the main one across a
+      // zero-thickness wall): the run is then lofted as one tube through its main polygons, which is certified far
+      // more often, with the branches named as left out (branching_fallback_to_tube).
+      if (!st.certified() && o.loft == LoftMethod::branching && o.branching_fallback_to_tube) {
+        Stretch tube = loft_run(pr, false, LoftMethod::tube);
+        if (tube.certified()) {
+          r.warnings.push_back("stretch of planes " + std::to_string(pr.first) + ".." + std::to_string(pr.last) +
+                               ": the branching loft failed certification (" +
+                               (!st.loft_error.empty() ? st.loft_error
+                                : st.certification && !st.certification->problems.empty()
+                                    ? st.certification->problems.front()
+                                    : std::string("no certification")) +
+                               "); lofted as one tube through the main polygons, side branches left out");
+          tube.loft_diagnostics["fallback"] = "tube";
+          return tube;
         }
       }
       return st;

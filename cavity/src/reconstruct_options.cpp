@@ -126,6 +126,10 @@ ReconstructOptions reconstruct_options_from_json(const nlohmann::json& j, const 
   f.integer("planes", o.planes, 0);
   f.number("end_inset_mm", o.end_inset);
   f.integer("max_skipped_planes", o.max_skipped_planes, 0);
+  f.integer("uncross_passes", o.uncross_passes, 0);
+  f.integer("uncross_window", o.uncross_window, 0);
+  f.number("wall_continuation_ratio", o.wall_continuation_ratio);
+  f.boolean("branching_fallback_to_tube", o.branching_fallback_to_tube);
   f.number("area_jump_ratio", o.area_jump_ratio);
   f.number("area_jump_window_factor", o.area_jump_window_factor, true);
   f.choice<BoundaryMethod>("method", o.method,
@@ -154,6 +158,7 @@ ReconstructOptions reconstruct_options_from_json(const nlohmann::json& j, const 
     g.boolean("find_enclosed", o.gc.find_enclosed);
     g.number("enclosed_max_distance_mm", o.gc.enclosed_max_distance, true);
     g.boolean("clearance_3d", o.gc.clearance_3d);
+    g.boolean("open_chain_sides", o.gc.open_chain_sides);
   }
   if (const auto* x = f.object("seal")) {
     Fields g(*x, where, f.path("seal"));
@@ -242,6 +247,10 @@ nlohmann::json to_json(const ReconstructOptions& o) {
       {"planes", o.planes},
       {"end_inset_mm", o.end_inset},
       {"max_skipped_planes", o.max_skipped_planes},
+      {"uncross_passes", o.uncross_passes},
+      {"uncross_window", o.uncross_window},
+      {"wall_continuation_ratio", o.wall_continuation_ratio},
+      {"branching_fallback_to_tube", o.branching_fallback_to_tube},
       {"area_jump_ratio", o.area_jump_ratio},
       {"area_jump_window_factor", o.area_jump_window_factor},
       {"method", boundary_method_name(o.method)},
@@ -259,7 +268,8 @@ nlohmann::json to_json(const ReconstructOptions& o) {
         {"snap_factor", o.gc.snap_factor},
         {"find_enclosed", o.gc.find_enclosed},
         {"enclosed_max_distance_mm", o.gc.enclosed_max_distance},
-        {"clearance_3d", o.gc.clearance_3d}}},
+        {"clearance_3d", o.gc.clearance_3d},
+        {"open_chain_sides", o.gc.open_chain_sides}}},
       {"seal",
        {{"enabled", o.seal.enabled},
         {"max_bridge_mm", o.seal.max_bridge},

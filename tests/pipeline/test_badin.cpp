@@ -22,6 +22,8 @@
 #include <vtrecon/cavity/reconstruct_frame.hpp>
 #include <vtrecon/geom/slice_mesh.hpp>
 #include <vtrecon/mesh/io.hpp>
+#include <vtrecon/mesh/self_intersections.hpp>
+#include <map>
 #include <vtrecon/mesh/scene_io.hpp>
 
 using namespace vtrecon;
@@ -38,10 +40,11 @@ struct Badin {
 std::filesystem::path badin_file() { return test::source_dir() / "meshes" / "artisynth_badin" / "scene.json"; }
 
 // hand_midline false: the scene's midline is removed and the grid is auto_midline (the issue's setting).
-Badin run_badin(bool hand_midline) {
+Badin run_badin(bool hand_midline, bool tube = false) {
   Badin x;
   x.scene = load_scene(badin_file());
   x.options = reconstruct_options_from_json(x.scene.reconstruction, badin_file().string());
+  if (tube) x.options.loft = LoftMethod::tube;
   if (!hand_midline) {
     x.scene.landmarks.midline.clear();
     x.options.grid = GridKind::auto_midline;
@@ -135,12 +138,15 @@ TEST(Badin, AutoMidlineConvergesFromTheTwoLandmarks) {
     if (std::abs(p.x() - 90) < 3) z_vault = std::max(z_vault, p.z());
   }
   std::cout << "[badin] midline length " << length << " mm, pharynx x " << max_x_pharynx << ", vault z " << z_vault
-            << ", crossing plane pairs " << r.crossing_sections.size() << "\n";
+            << ", crossing plane pairs " << r.crossing_sections.size() << ":";
+  for (int c : r.crossing_sections) std::cout << " " << c;
+  std::cout << "\n";
   EXPECT_NEAR(length, 176.0, 12.0);
   EXPECT_NEAR(max_x_pharynx, 138.0, 3.0);
   EXPECT_NEAR(z_vault, 116.5, 3.0);
-  // Measured: 6 pairs of consecutive planes cross inside the sections (the issue asks for none).
-  EXPECT_LE(r.crossing_sections.size(), 8u);
+  // Measured: no pair of consecutive planes crosses inside the sections (before uncross_planes: 11 pairs, at the
+  // pharynx-oral bend and behind the lips).
+  EXPECT_TRUE(r.crossing_sections.empty());
 }
 
 TEST(Badin, PlanesReconstructIntoOneCertifiedSurface) {
@@ -156,14 +162,14 @@ TEST(Badin, PlanesReconstructIntoOneCertifiedSurface) {
     if (s.polygons.empty())
       std::cout << "[badin]   plane " << s.index << " s " << s.s << " leaked (passage " << s.diagnostics.leak_width
                 << " mm): " << s.diagnostics.message << "\n";
-  // Measured: 76 of 88 (86 %; the issue asks for 95 %), in 2 stretches (one surface asked for), and neither is
-  // certified yet: the branching loft leaves 1-2 non-manifold edges where side polygons touch the main one.
-  EXPECT_GE(ok, 72);
+  // Measured: 88 of 89 (99 %; the issue asks for 95 %), in one stretch from the glottis to the lips, certified as
+  // a tube through the main polygons (the branching loft folds where side polygons touch the main one in the
+  // larynx); plane 34 leaks and is skipped by the loft.
+  EXPECT_GE(ok, 85);
   // Every plane without polygons says why, and a leak names the passage's width.
   for (const Section& s : r.sections)
     if (s.polygons.empty()) EXPECT_FALSE(s.diagnostics.message.empty()) << "plane " << s.index;
-  ASSERT_GE(r.stretches.size(), 1u);
-  ASSERT_LE(r.stretches.size(), 3u);
+  ASSERT_EQ(r.stretches.size(), 1u);
   int certified = 0;
   for (const Stretch& st : r.stretches) {
     certified += st.certified() ? 1 : 0;
@@ -176,7 +182,9 @@ TEST(Badin, PlanesReconstructIntoOneCertifiedSurface) {
     std::cout << "[badin]   self-intersecting pairs " << st.certification->check.self_intersections << "\n";
   }
   ASSERT_TRUE(r.certification.has_value());
-  EXPECT_GE(r.stretches[r.longest_stretch].last_plane - r.stretches[r.longest_stretch].first_plane + 1, 40);
+  EXPECT_TRUE(r.certification->certified());
+  EXPECT_EQ(r.stretches[0].first_plane, 0);
+  EXPECT_EQ(r.stretches[0].last_plane, n - 1);
   EXPECT_GE(seals, 60);
   (void)certified;
 }
@@ -186,14 +194,15 @@ TEST(Badin, AreasAndVolumeAgainstTheLumen) {
   const AreaFigures f = area_figures(badin_auto());
   std::cout << "[badin] vs lumen over " << f.compared << " planes: |area error| median " << f.median << ", p90 "
             << f.p90 << ", volume by sections ratio " << f.volume_ratio << "\n";
-  // Measured: median 1.00, p90 3.13, volume ratio 2.06 -- the sections are about twice the lumen: the model has
-  // no lateral pharynx walls and no cheeks, and the seals close the tract where the articulators end, not where
-  // the model's airway skin runs (targets: 0.15, 0.50, 0.8-1.2).
-  EXPECT_GE(f.compared, 70);
-  EXPECT_LE(f.median, 1.4);
-  EXPECT_LE(f.p90, 4.0);
-  EXPECT_GE(f.volume_ratio, 1.0);
-  EXPECT_LE(f.volume_ratio, 2.6);
+  // Measured: median 0.65, p90 1.68, volume ratio 1.62 (before the open-chain, seed and virtual-wall rules: 1.00,
+  // 3.13, 2.06). The sections are still larger than the lumen: the model's airway skin runs inside the space the
+  // articulators bound (narrower than the tongue-palate space in the oral cavity, no lateral pharynx walls), and
+  // no articulator marks where (targets: 0.15, 0.50, 0.8-1.2).
+  EXPECT_GE(f.compared, 78);
+  EXPECT_LE(f.median, 0.8);
+  EXPECT_LE(f.p90, 2.2);
+  EXPECT_GE(f.volume_ratio, 1.2);
+  EXPECT_LE(f.volume_ratio, 1.9);
 }
 
 TEST(Badin, WallsWhereTheModelHasThem) {
@@ -209,11 +218,11 @@ TEST(Badin, WallsWhereTheModelHasThem) {
             << c.reference_to_reconstruction.p95 << " mm; reconstruction (near) -> reference mean "
             << c.reconstruction_to_reference.mean << " p95 " << c.reconstruction_to_reference.p95
             << " mm; wall fraction " << w.wall_fraction << "\n";
-  // Measured on the longest stretch: its samples near an articulator lie 3.12 mm (p95 10.0) from the model's airway
-  // skin (target 0.5 / 2); reference -> reconstruction is over the whole reference, which the stretch covers only in
-  // part, so it is reported, not bounded.
-  EXPECT_LE(c.reconstruction_to_reference.mean, 4.0);
-  EXPECT_LE(c.reconstruction_to_reference.p95, 12.0);
+  // Measured on the one surface: its samples near an articulator lie 2.20 mm (p95 7.4) from the model's airway skin
+  // (target 0.5 / 2; before: 3.12 / 10.0); reference -> reconstruction covers the whole reference, side branches
+  // (the piriform fossae, left out by the tube) included, so it is reported, not bounded.
+  EXPECT_LE(c.reconstruction_to_reference.mean, 2.8);
+  EXPECT_LE(c.reconstruction_to_reference.p95, 9.5);
   EXPECT_GT(w.wall_fraction, 0.5);
   EXPECT_LT(w.wall_fraction, 1.0);
 }
@@ -223,7 +232,8 @@ TEST(Badin, DumpSections) {
   const char* dir = std::getenv("VTRECON_DUMP_SECTIONS");
   if (!dir) GTEST_SKIP() << "set VTRECON_DUMP_SECTIONS=DIR to write the sections";
   VTRECON_REQUIRE_SHARED();
-  const Badin& b = badin_auto();
+  static const Badin tube = std::getenv("VTRECON_DUMP_TUBE") ? run_badin(false, true) : Badin{};
+  const Badin& b = std::getenv("VTRECON_DUMP_TUBE") ? tube : badin_auto();
   const TriMesh lumen = load_mesh(test::shared_dir() / "meshes" / "artisynth-badin" / "airway_reference_lumen.obj");
   const MeshView lv{lumen.V.data(), lumen.num_vertices(), lumen.F.data(), lumen.num_faces()};
   for (size_t i = 0; i < b.result.sections.size(); ++i) {
@@ -251,4 +261,19 @@ TEST(Badin, DumpSections) {
     }
     std::ofstream(std::string(dir) + "/plane_" + std::to_string(i) + ".json") << j.dump();
   }
+  // Where the surface intersects itself: per pair, the plane nearest to the first face's centroid.
+  std::map<int, int> per_plane;
+  const TriMesh& m = b.result.surface;
+  for (const auto& [f, g] : find_self_intersections(m)) {
+    (void)g;
+    const Eigen::Vector3d c = (m.V.row(m.F(f, 0)) + m.V.row(m.F(f, 1)) + m.V.row(m.F(f, 2))).transpose() / 3.0;
+    int best = 0;
+    for (size_t i = 0; i < b.result.sections.size(); ++i)
+      if (std::abs(b.result.sections[i].plane.signed_distance(c)) <
+          std::abs(b.result.sections[best].plane.signed_distance(c)))
+        best = static_cast<int>(i);
+    ++per_plane[best];
+  }
+  std::ofstream out(std::string(dir) + "/self_intersections.txt");
+  for (const auto& [k, v] : per_plane) out << k << " " << v << "\n";
 }

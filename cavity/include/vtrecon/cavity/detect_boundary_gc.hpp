@@ -39,6 +39,14 @@ struct GcOptions {
   // along walls that meet the planes obliquely and the contour no longer reaches them (max distance 0.43 -> 4.8 mm);
   // until the disks keep their reach there, it is a setting for scenes with grazing seams (gc.clearance_3d).
   bool clearance_3d = false;
+  // An open chain in the cut is a surface the data stops on (a bone cropped at the top, a one-sided sheet such as a
+  // posterior pharynx wall): the air lies on one side of it. A region whose disks touch both sides of one open chain
+  // has gone round its end or through a hole, into tissue or outside air, and is treated as a leak (escape route
+  // from the seed to that disk) for sealing to close. Orientation-free: the side first touched, nearest the seed,
+  // is the air side, so inverted normals do not matter. On by default: closed meshes give closed chains and are
+  // unaffected; only a thin open sheet with air on both sides (an open velum as a sheet) is cut at its end, which is
+  // where the nasal branch would be ended anyway.
+  bool open_chain_sides = true;
 };
 
 // Throws InputError for non-finite input, a seed outside the window or options out of range; RunError when the seed

@@ -54,9 +54,11 @@ struct SealHint {
 // Returns the GC section of the sealed region. diagnostics.seals lists the seals used (plane coordinates; their
 // edges carry kBridgeEdge and they are also in diagnostics.bridges); a plane that still leaks has no polygons and
 // diagnostics.leaked, leak_point, leak_width (the passage's width) and message say where and how wide. Throws as
-// detect_boundary_gc does.
+// detect_boundary_gc does. With impose_hints, the neighbour's seals (hint 1) are walls from the start, before any
+// leak: the virtual wall continues into a plane whose region, enclosed but far larger than its neighbour's, has run
+// past it into air beside the tract (reconstruct_frame's wall_continuation_ratio).
 Section detect_boundary_sealed(const PlaneSlice& slice, const Point2& seed, const EmbreeScene& scene,
                                const GcOptions& gc, const SealOptions& options = {},
-                               const std::vector<SealHint>& hints = {});
+                               const std::vector<SealHint>& hints = {}, bool impose_hints = false);
 
 }  // namespace vtrecon

@@ -54,6 +54,21 @@ struct ReconstructOptions {
   // about the tract's radius, so the surface does not cut corners at the bend); more, and the tract is lofted in
   // stretches. The skipped planes stay listed in leaked_planes with their reasons.
   int max_skipped_planes = 2;
+  // Planes whose sections cross their neighbour's plane (a bend sharper than the sections are wide) are turned to the
+  // mean normal of uncross_window planes on either side and detected again, up to uncross_passes times. 2 planes
+  // either side average the normal over 8 mm at the default 2 mm spacing, about the tract's radius: it spreads a
+  // bend's turn over the planes the section's width needs without moving the planes off the midline. 0 disables.
+  int uncross_passes = 3;
+  // A section enclosed but more than this many times larger than its sealed neighbour's is detected again with the
+  // neighbour's seals as walls (the virtual wall continues; kept when its area is then closer to the neighbour's).
+  // 1.5: between planes 2 mm apart a tract section changes by far less except where a branch opens, which adds
+  // a polygon (the rule then does not apply, nor where the previous plane had no seal). 0 disables.
+  double wall_continuation_ratio = 1.5;
+  // When the branching loft of a run fails certification, loft the run as one tube through its main polygons (side
+  // branches are then left out, and a warning says so) rather than give no surface. True: a certified tube is what
+  // the solvers downstream need; the branching result stays available with the option off.
+  bool branching_fallback_to_tube = true;
+  int uncross_window = 2;
   // A section whose area exceeds this many times both neighbours', with no change in its polygon count, is detected
   // again in a window of area_jump_window_factor times the neighbours' extent around its seed (see reconstruct_frame.cpp).
   // 2 is the value to use (a tract section doubles over one 2 mm step only where a branch opens, which changes the
