@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
+#include <Eigen/QR>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <cmath>
@@ -44,9 +45,25 @@ struct TetDeformer::Impl {
   std::vector<int> free_nodes;       // interior nodes in row order
   SpMat K_ib;                        // interior x boundary coupling (columns in map.nodes order)
   Eigen::SimplicialLDLT<SpMat> solver;
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> affine_fit;  // of [x_b 1] over the reference boundary nodes
 
   void assemble();
+  void prepare_affine_fit();
+  Eigen::Matrix<double, 4, 3> affine_part(const Eigen::MatrixXd& d_b) const;
 };
+
+// The least-squares affine fit d(x) ~ [x 1] M of the boundary displacement is factorised once: the boundary nodes of
+// a volume mesh are never coplanar, so [x_b 1] has full column rank.
+void TetDeformer::Impl::prepare_affine_fit() {
+  Eigen::MatrixXd X(static_cast<Eigen::Index>(map.nodes.size()), 4);
+  for (size_t k = 0; k < map.nodes.size(); ++k)
+    X.row(static_cast<Eigen::Index>(k)) << reference.V.row(map.nodes[k]), 1.0;
+  affine_fit.compute(X);
+}
+
+Eigen::Matrix<double, 4, 3> TetDeformer::Impl::affine_part(const Eigen::MatrixXd& d_b) const {
+  return affine_fit.solve(d_b);
+}
 
 void TetDeformer::Impl::assemble() {
   const int n = reference.num_nodes();
@@ -105,6 +122,7 @@ TetDeformer::TetDeformer(const TetMesh& reference, const TriMesh& reference_surf
   impl_->faces = reference_surface.F;
   impl_->map = map_boundary_nodes(reference, reference_surface);
   impl_->assemble();
+  impl_->prepare_affine_fit();
 }
 
 TetDeformer::~TetDeformer() = default;
@@ -134,12 +152,19 @@ TetDeformResult TetDeformer::deform(const TriMesh& surface) const {
     r.displacement.row(v) = d_b.row(k);
   }
   if (!m.free_nodes.empty()) {
-    const Eigen::MatrixXd rhs = -(m.K_ib * d_b);
-    const Eigen::MatrixXd d_i = m.solver.solve(rhs);
+    // The affine part of the boundary motion moves every interior node exactly; only the rest is extended by the
+    // stiffened Laplacian, whose element weights would otherwise bend an affine field (header).
+    const Eigen::Matrix<double, 4, 3> M = m.affine_part(d_b);
+    Eigen::MatrixXd residual_b = d_b;
+    for (size_t k = 0; k < m.map.nodes.size(); ++k)
+      residual_b.row(static_cast<Eigen::Index>(k)) -=
+          m.reference.V.row(m.map.nodes[k]) * M.topRows<3>() + M.row(3);
+    const Eigen::MatrixXd d_i = m.solver.solve(-(m.K_ib * residual_b));
     for (size_t k = 0; k < m.free_nodes.size(); ++k) {
       const int v = m.free_nodes[k];
-      r.displacement.row(v) = d_i.row(static_cast<Eigen::Index>(k));
-      r.mesh.V.row(v) = m.reference.V.row(v) + d_i.row(static_cast<Eigen::Index>(k));
+      const Eigen::RowVector3d d = d_i.row(static_cast<Eigen::Index>(k)) + m.reference.V.row(v) * M.topRows<3>() + M.row(3);
+      r.displacement.row(v) = d;
+      r.mesh.V.row(v) = m.reference.V.row(v) + d;
     }
   }
   r.quality = tet_quality(r.mesh);

@@ -14,12 +14,15 @@
 namespace vtrecon {
 namespace {
 
-double enclosed_volume(const TriMesh& m) {
+double enclosed_volume(const MatrixX3d& V, const MatrixX3i& F) {
   double v = 0;
-  for (int f = 0; f < m.num_faces(); ++f)
-    v += Eigen::Vector3d(m.V.row(m.F(f, 0))).dot(Eigen::Vector3d(m.V.row(m.F(f, 1))).cross(Eigen::Vector3d(m.V.row(m.F(f, 2))))) / 6;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    v += Eigen::Vector3d(V.row(F(f, 0))).dot(Eigen::Vector3d(V.row(F(f, 1))).cross(Eigen::Vector3d(V.row(F(f, 2))))) / 6;
   return v;
 }
+double enclosed_volume(const TriMesh& m) { return enclosed_volume(m.V, m.F); }
+// The volume inside a tet mesh's own boundary triangles (B: counter-clockwise seen from outside).
+double boundary_volume(const TetMesh& m) { return enclosed_volume(m.V, m.B); }
 
 struct Fixture {
   TriMesh surface = test::labelled_cylinder(5.0, 20.0, 48, 16);
@@ -28,7 +31,7 @@ struct Fixture {
     VolumeMeshOptions o;
     o.cell_size_mm = 2.0;
     o.facet_size_mm = 2.0;
-    o.facet_distance_mm = 0.2;
+    o.facet_distance_mm = 0.05;
     mesh = mesh_volume(surface, o).mesh;
   }
 };
@@ -38,8 +41,9 @@ const Fixture& fixture() {
   return f;
 }
 
-// DISABLED (2026-12-17): interior nodes miss the affine motion by 0.067 mm (bound 2e-6 mm) in the integrated build; the deformer is not yet verified. Issue still open; see the closing note.
-TEST(DeformTetMesh, DISABLED_AffineMotionIsReproducedInside) {
+// For stiffening 0 (plain P1 Laplacian) and 1 (element weights that differ between elements, which alone would bend an
+// affine field: the deformer extends only the non-affine rest of the boundary motion, see deform_tet_mesh.hpp).
+TEST(DeformTetMesh, AffineMotionIsReproducedInside) {
   const Fixture& f = fixture();
   Eigen::Matrix3d A;
   A << 1.1, 0.05, 0.0, -0.03, 0.95, 0.1, 0.02, 0.0, 1.2;
@@ -67,8 +71,7 @@ TEST(DeformTetMesh, DISABLED_AffineMotionIsReproducedInside) {
   }
 }
 
-// DISABLED (2026-12-17): volume off by 1.7 % (bound 1 %) in the integrated build; not yet verified.
-TEST(DeformTetMesh, DISABLED_BulgeKeepsNodesOnTheSurfaceAndTheVolume) {
+TEST(DeformTetMesh, BulgeKeepsNodesOnTheSurfaceAndTheVolume) {
   const Fixture& f = fixture();
   const TetDeformer d(f.mesh, f.surface);
   TriMesh moved = f.surface;
@@ -82,7 +85,12 @@ TEST(DeformTetMesh, DISABLED_BulgeKeepsNodesOnTheSurfaceAndTheVolume) {
   EXPECT_GT(r.quality.min_dihedral_min_deg, 5.0);
   const BoundaryNodeMap on = map_boundary_nodes(r.mesh, moved);
   EXPECT_LT(on.max_distance_mm, 1e-9);
-  const double sv = enclosed_volume(moved);
+  // The tet volume is the volume inside the mesh's boundary triangles (no element folded over another), and those lie
+  // on the moved surface, so it follows the surface's volume up to the chord error the reference mesh already had.
+  EXPECT_LT(std::abs(r.quality.volume_mm3 - boundary_volume(r.mesh)) / r.quality.volume_mm3, 1e-9);
+  const double sv0 = enclosed_volume(f.surface), sv = enclosed_volume(moved);
+  ASSERT_LT(std::abs(tet_quality(f.mesh).volume_mm3 - sv0) / sv0, 0.01)
+      << "the reference mesh does not resolve the surface: the fixture is too coarse for this test";
   EXPECT_LT(std::abs(r.quality.volume_mm3 - sv) / sv, 0.01) << r.quality.volume_mm3 << " vs " << sv;
   // The displacement is what moved the nodes.
   EXPECT_LT((r.mesh.V - f.mesh.V - r.displacement).cwiseAbs().maxCoeff(), 1e-12);

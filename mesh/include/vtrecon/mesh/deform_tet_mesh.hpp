@@ -8,7 +8,13 @@
 // Laplace equation div(w grad d) = 0 with P1 finite elements on the reference mesh, d given on the boundary
 // (Dirichlet). The element weight w_e = (mean tet volume / V_e)^stiffening makes small elements stiffer, so the
 // small cells of narrow constrictions move almost rigidly while large ones absorb the deformation (the Jacobian-based
-// stiffening of Tezduyar et al. 1992, with chi = `stiffening`). Why a (stiffened) harmonic extension rather than
+// stiffening of Tezduyar et al. 1992, with chi = `stiffening`). Affine motions (translations, rotations, stretches)
+// are reproduced exactly whatever chi: the least-squares affine fit of the boundary displacement moves every node, and
+// only the rest of the boundary displacement is extended by the stiffened Laplacian. Without that split a stiffened
+// extension bends an affine field: at an interior node i the P1 residual of an affine d = C x + c is
+// sum_e w_e V_e grad(phi_i)|_e . C, which vanishes for equal weights (sum_e V_e grad(phi_i)|_e = integral of
+// grad(phi_i) = 0) but not when w_e differs between the elements around i. With chi = 0 the split changes nothing
+// (the P1 harmonic extension reproduces linear fields). Why a (stiffened) harmonic extension rather than
 // linear elasticity: it is one scalar SPD system for all three components (factorised once per reference mesh by a
 // sparse Cholesky, then three back-substitutions per frame: milliseconds), it is what eqs. 9.24-9.26 state, and the
 // stiffening gives the quality protection of elasticity for small cells. The factorisation is deterministic, so
