@@ -100,13 +100,16 @@ TEST(ReadPhysicalNames, LabelNamesRoundTrip) {
   EXPECT_EQ(surface_label_from_name("Inlet"), -1);
 }
 
-// DISABLED (2026-12-17): vtrecon quality --json printed no JSON in the integrated build (parse error at line 1); not yet investigated. Issue still open; see the closing note.
-TEST(ReadPhysicalNames, DISABLED_QualityReportsTheGmshWallByName) {
+// stdout (the JSON) and stderr go to separate files: run() would send both to its log (a second "> log" after
+// "> quality.json" takes stdout away from quality.json, which then stays empty).
+TEST(ReadPhysicalNames, QualityReportsTheGmshWallByName) {
   const fs::path d = test::scratch_dir("physical_names_quality");
-  const fs::path msh = gmsh_cylinder(d, "msh41"), out = d / "quality.json";
-  ASSERT_EQ(run("'" + test::tool_path().string() + "' quality --json '" + msh.string() + "' > '" + out.string() + "'",
-                d / "quality.log"), 0)
-      << slurp(d / "quality.log");
+  const fs::path msh = gmsh_cylinder(d, "msh41"), out = d / "quality.json", log = d / "quality.log";
+  ASSERT_EQ(std::system(("'" + test::tool_path().string() + "' quality --json '" + msh.string() + "' > '" +
+                         out.string() + "' 2> '" + log.string() + "'")
+                            .c_str()),
+            0)
+      << slurp(log);
   const nlohmann::json q = nlohmann::json::parse(slurp(out));
   const std::string text = q.dump();
   EXPECT_NE(text.find("wall_0"), std::string::npos) << text;
