@@ -60,12 +60,13 @@ json frames_report(const std::vector<FrameState>& frames) {
   return list;
 }
 
-json connectivity_summary(const std::vector<FrameState>& frames) {
+// Frames grouped by one hash of their surface info ("connectivity_sha256": faces; "labels_sha256": face labels).
+json hash_groups(const std::vector<FrameState>& frames, const std::string& key) {
   std::map<std::string, std::vector<int>> groups;
   for (const FrameState& f : frames)
-    if (f.ok) groups[f.info.value("connectivity_sha256", std::string())].push_back(f.index);
+    if (f.ok) groups[f.info.value(key, std::string())].push_back(f.index);
   json g = json::array();
-  for (const auto& [hash, idx] : groups) g.push_back({{"connectivity_sha256", hash}, {"frames", idx}});
+  for (const auto& [hash, idx] : groups) g.push_back({{key, hash}, {"frames", idx}});
   return {{"identical", groups.size() <= 1}, {"groups", g}};
 }
 
@@ -104,7 +105,8 @@ int run_sequence(const SequenceRunOptions& o) {
   std::vector<int> failed;
   for (const FrameState& f : frames)
     if (!f.ok) failed.push_back(f.index);
-  report["connectivity"] = connectivity_summary(frames);
+  report["connectivity"] = hash_groups(frames, "connectivity_sha256");
+  report["labels"] = hash_groups(frames, "labels_sha256");
   if (o.volume) {
     json v = run_volume_stage(frames, o, manifest);
     timing["volume"] = v["timing"];

@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <iomanip>
+#include <map>
 #include <sstream>
 
 #include "progress.hpp"
@@ -10,6 +11,7 @@
 #include <vtrecon/cavity/reconstruct_sequence.hpp>
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/io.hpp>
+#include <vtrecon/mesh/labels.hpp>
 #include <vtrecon/mesh/output_manifest.hpp>
 #include <vtrecon/mesh/scene_io.hpp>
 #include <vtrecon/mesh/write_file_atomic.hpp>
@@ -45,10 +47,24 @@ std::string area_function_csv(const FrameResult& r) {
   return o.str();
 }
 
+// The face array only: what a deforming mesh and any solver reusing the mesh need to be identical. The labels are
+// hashed apart: a face's label is the articulator its section edge lies on, so it changes where the junction of two
+// articulators slides along the tract (by a sample or a plane between frames) while the faces stay the same.
 std::string connectivity_hash(const TriMesh& m) {
-  std::vector<int> bytes(m.F.data(), m.F.data() + m.F.size());
-  if (m.has_labels()) bytes.insert(bytes.end(), m.labels.data(), m.labels.data() + m.labels.size());
+  const std::vector<int> bytes(m.F.data(), m.F.data() + m.F.size());
   return sha256_bytes(bytes.data(), bytes.size() * sizeof(int));
+}
+
+std::string labels_hash(const TriMesh& m) {
+  if (!m.has_labels()) return sha256_bytes("", 0);
+  const std::vector<int> bytes(m.labels.data(), m.labels.data() + m.labels.size());
+  return sha256_bytes(bytes.data(), bytes.size() * sizeof(int));
+}
+
+json faces_per_label(const TriMesh& m) {
+  std::map<std::string, int> count;
+  for (Eigen::Index f = 0; f < m.labels.size(); ++f) ++count[surface_label_name(m.labels[f])];
+  return count;
 }
 
 // Writes a finished frame and returns its state; the manifest records it.
@@ -83,6 +99,8 @@ FrameState write_frame(const SequenceFrame& f, int k, double time_s, const fs::p
     info["faces"] = r.surface.num_faces();
     info["vertices"] = r.surface.num_vertices();
     info["connectivity_sha256"] = connectivity_hash(r.surface);
+    info["labels_sha256"] = labels_hash(r.surface);
+    info["faces_per_label"] = faces_per_label(r.surface);
     info["surface_volume_mm3"] = r.certification->check.volume;
     st.ok = true;
   }

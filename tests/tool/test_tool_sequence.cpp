@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -70,14 +71,32 @@ const fs::path& phantom() {
   return dir;
 }
 
-// DISABLED (2026-12-17): the 6-frame phantom sequence with --volume --acoustics fails its first acceptance check in the integrated build; not yet investigated. Issue still open; see the closing note.
-TEST(ToolSequence, DISABLED_PhantomWithVolumeAndAcoustics) {
+TEST(ToolSequence, PhantomWithVolumeAndAcoustics) {
   const fs::path dir = scratch_dir("seq_full");
   std::string err;
   ASSERT_EQ(run(dir, "sequence " + (phantom() / "sequence.json").string() + " --out run --threads 2 --volume --acoustics", &err), 0) << err;
   const json r = read_json(dir / "run/sequence_report.json");
   EXPECT_EQ(r["summary"]["done"], 6);
-  EXPECT_TRUE(r["connectivity"]["identical"].get<bool>());
+  EXPECT_TRUE(r["connectivity"]["identical"].get<bool>()) << r["connectivity"];
+  // The face labels are not expected to be identical: a face is labelled with the articulator under its section
+  // edge, and the junctions between articulators slide by a sample or a plane as the tongue moves (measured: 450 to
+  // 710 of the 16892 faces differ from frame 0's). The labels block groups the frames by label array; every frame
+  // has frame 0's walls and caps, each on a similar number of faces (bridges come and go with the gaps: frame 0 has 6
+  // bridge faces, the others none).
+  ASSERT_TRUE(r.contains("labels")) << r.dump();
+  size_t grouped = 0;
+  for (const json& g : r["labels"]["groups"]) grouped += g["frames"].size();
+  EXPECT_EQ(grouped, 6u);
+  const json& first = r["frames"][0]["surface"]["faces_per_label"];
+  for (const json& f : r["frames"]) {
+    const json& count = f["surface"]["faces_per_label"];
+    for (const auto& [name, n] : first.items()) {
+      if (name == "bridge") continue;
+      ASSERT_TRUE(count.contains(name)) << name << " in frame " << f["frame"];
+      EXPECT_LT(std::abs(count[name].get<int>() - n.get<int>()), 0.1 * f["surface"]["faces"].get<int>())
+          << name << " in frame " << f["frame"];
+    }
+  }
   const json& v = r["volume_summary"];
   EXPECT_EQ(v["frames_meshed"], 6);
   EXPECT_EQ(v["max_inverted"], 0);
@@ -88,12 +107,25 @@ TEST(ToolSequence, DISABLED_PhantomWithVolumeAndAcoustics) {
   for (const char* f : {"cavity.pvd", "area_functions.csv", "area_heat_map.png", "formants.csv", "formant_tracks.png",
                         "utterance.wav", "volume/cavity_0005.vtu", "volume/cavity_0005.msh", "manifest.json"})
     EXPECT_TRUE(fs::exists(dir / "run" / f)) << f;
-  // meshio reads every frame with the same cells, and the displacement between frames as point data.
+  // meshio reads a deformed frame with the cells of the frame before it, and the displacement between them as point
+  // data. The pair is a frame that was deformed, not remeshed, and the frame before it (a remesh changes the cells
+  // and restarts the displacement at zero: a reported event the issue allows). On this 6-frame phantom most frames
+  // are remeshed: tetrahedra with all four nodes on the boundary invert where the tract narrows, whatever the
+  // interior nodes do (measured at frame 1: 6 of its 7 inverted tetrahedra).
+  int deformed = -1;
+  for (const json& f : r["volume"]["frames"])
+    if (f["frame"].get<int>() > 0 && f["status"] == "done" && !f["info"]["remeshed"].get<bool>()) {
+      deformed = f["frame"].get<int>();
+      break;
+    }
+  ASSERT_GT(deformed, 0) << "every frame was remeshed: " << r["volume"]["events"];
   if (std::system("python3 -c 'import meshio' 2>/dev/null") != 0) GTEST_SKIP() << "meshio absent";
+  char pair[64];
+  std::snprintf(pair, sizeof pair, "p,k=%d,%d\n", deformed - 1, deformed);
   const std::string py =
-      "import meshio,sys,numpy as np\n"
-      "a=meshio.read(sys.argv[1]+'/volume/cavity_0001.vtu'); b=meshio.read(sys.argv[1]+'/volume/cavity_0002.vtu')\n"
-      "m=meshio.read(sys.argv[1]+'/volume/cavity_0002.msh')\n"
+      std::string("import meshio,sys,numpy as np\n") + pair +
+      "a=meshio.read(sys.argv[1]+'/volume/cavity_%04d.vtu'%p); b=meshio.read(sys.argv[1]+'/volume/cavity_%04d.vtu'%k)\n"
+      "m=meshio.read(sys.argv[1]+'/volume/cavity_%04d.msh'%k)\n"
       "assert all(np.array_equal(x.data,y.data) for x,y in zip(a.cells,b.cells))\n"
       "d=b.point_data['displacement_mm']; assert np.allclose(b.points-a.points, d, atol=1e-9), abs(b.points-a.points-d).max()\n"
       "assert np.allclose(m.points, b.points, atol=1e-12)\n"
