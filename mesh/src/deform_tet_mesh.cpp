@@ -162,7 +162,8 @@ TetDeformResult TetDeformer::deform(const TriMesh& surface) const {
     const Eigen::MatrixXd d_i = m.solver.solve(-(m.K_ib * residual_b));
     for (size_t k = 0; k < m.free_nodes.size(); ++k) {
       const int v = m.free_nodes[k];
-      const Eigen::RowVector3d d = d_i.row(static_cast<Eigen::Index>(k)) + m.reference.V.row(v) * M.topRows<3>() + M.row(3);
+      const Eigen::RowVector3d d =
+          d_i.row(static_cast<Eigen::Index>(k)) + m.reference.V.row(v) * M.topRows<3>() + M.row(3);
       r.displacement.row(v) = d;
       r.mesh.V.row(v) = m.reference.V.row(v) + d;
     }

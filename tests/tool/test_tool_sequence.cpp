@@ -119,7 +119,9 @@ TEST(ToolSequence, PhantomWithVolumeAndAcoustics) {
       break;
     }
   ASSERT_GT(deformed, 0) << "every frame was remeshed: " << r["volume"]["events"];
-  if (std::system("python3 -c 'import meshio' 2>/dev/null") != 0) GTEST_SKIP() << "meshio absent";
+  // Debian's python3-meshio (scripts/install_deps.sh), as test_volume_export reads it: a python3 earlier on PATH
+  // (a pyenv shim) may lack it.
+  if (std::system("/usr/bin/python3 -c 'import meshio' 2>/dev/null") != 0) GTEST_SKIP() << "meshio absent";
   char pair[64];
   std::snprintf(pair, sizeof pair, "p,k=%d,%d\n", deformed - 1, deformed);
   const std::string py =
@@ -131,7 +133,7 @@ TEST(ToolSequence, PhantomWithVolumeAndAcoustics) {
       "assert np.allclose(m.points, b.points, atol=1e-12)\n"
       "print('ok', len(b.points))\n";
   std::ofstream(dir / "check.py") << py;
-  EXPECT_EQ(std::system(("python3 '" + (dir / "check.py").string() + "' '" + (dir / "run").string() + "'").c_str()), 0);
+  EXPECT_EQ(std::system(("/usr/bin/python3 '" + (dir / "check.py").string() + "' '" + (dir / "run").string() + "'").c_str()), 0);
 }
 
 TEST(ToolSequence, CorruptedFrameFailsAloneWithExitOne) {
