@@ -290,7 +290,10 @@ int run(const Options& opt) {
   if (opt.acoustics) {
     // The 1D client reads the area function just written, exactly as `vtrecon acoustics DIR` would.
     const acoustics::AcousticsOptions ao;
-    const acoustics::AreaFunction af = acoustics::load_area_function(out);
+    acoustics::AreaFunction af = acoustics::load_area_function(out);
+    // formants.json names its input relative to the output directory, where it sits next to it: `out` is the
+    // temporary staging directory (its name has the process id), renamed when the run ends.
+    af.source = "area_function.csv";
     const acoustics::AcousticsResult ar = acoustics::analyse_tract(af, ao);
     acoustics::write_acoustics_outputs(ar, ao, out);
     report["acoustics"] = acoustics::formants_to_json(ar, ao);

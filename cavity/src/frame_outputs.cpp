@@ -68,6 +68,14 @@ nlohmann::json walls_json(const FrameResult& r) {
   return w;
 }
 
+// Each plane's boundary-detection time (SectionDiagnostics::seconds), in plane order. Kept here, with the other
+// timings, rather than in sections.json, which must be byte-identical on any thread count (tests/robustness).
+nlohmann::json boundary_seconds_per_plane(const FrameResult& r) {
+  nlohmann::json t = nlohmann::json::array();
+  for (const Section& s : r.sections) t.push_back(s.diagnostics.seconds);
+  return t;
+}
+
 }  // namespace
 
 nlohmann::json frame_report_json(const FrameResult& r, const ReconstructOptions& ro) {
@@ -82,7 +90,8 @@ nlohmann::json frame_report_json(const FrameResult& r, const ReconstructOptions&
       {"loft", r.loft_diagnostics},
       {"times_s", {{"bvh", r.times.bvh}, {"grid", r.times.grid}, {"slicing", r.times.slicing},
                    {"boundary", r.times.boundary}, {"refine", r.times.refine}, {"loft", r.times.loft},
-                   {"certify", r.times.certify}, {"total", r.times.total + r.times.bvh}}},
+                   {"certify", r.times.certify}, {"total", r.times.total + r.times.bvh},
+                   {"boundary_per_plane", boundary_seconds_per_plane(r)}}},
       {"leaks", leaks_json(r)},
       {"shifted_planes", r.shifted_planes},
       {"reexamined_planes", r.reexamined_planes},

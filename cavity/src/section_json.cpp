@@ -101,8 +101,8 @@ nlohmann::json to_json(const Section& s, const std::vector<std::string>& names) 
             {"message", d.message},
             {"rays_cast", d.rays_cast},
             {"rays_bridged", d.rays_bridged},
-            {"disks", d.disks},
-            {"seconds", d.seconds}}}};
+            {"disks", d.disks}}}};  // d.seconds goes to report.json (times_s): sections.json is byte-identical
+                                      // whatever the machine and thread count
 }
 
 Section section_from_json(const nlohmann::json& j, const std::vector<std::string>& names, const std::string& where) {

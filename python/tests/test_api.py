@@ -45,13 +45,10 @@ def test_report_and_sections_match_the_clis(cli_phantom, py_phantom):
     rep = py_phantom.report
     for key in ("planes", "leaked_planes", "options", "surface", "shifted_planes", "warnings"):
         assert rep[key] == cli[key], key
-    def untimed(sections):  # everything but the per-plane detection time
-        for s in sections:
-            s["diagnostics"].pop("seconds")
-        return sections
+    # sections.json carries no timing (the per-plane detection times are in report.json times_s): equal as they are.
     with open(cli_phantom / "sections.json") as f:
-        cli_sections = untimed(json.load(f)["sections"])
-    py_sections = untimed(py_phantom.sections)
+        cli_sections = json.load(f)["sections"]
+    py_sections = py_phantom.sections
     assert py_sections == cli_sections and len(py_sections) > 50
     assert {"polygons", "plane", "area_mm2"} <= set(py_sections[10])
 

@@ -1,7 +1,8 @@
 // Byte-identical outputs whatever the thread count: the built vtrecon runs the same job pinned to one core and
 // to two (taskset; TBB, Embree and llvmpipe size their thread pools by the affinity mask) and every output file
 // must be equal byte for byte -- surfaces, sections, area function, pictures, acoustics, tetrahedra. report.json
-// differs by its timings and is left out. (On a one-core machine both runs use one thread and the test is weaker.)
+// holds every timing (times_s, the per-plane ones included) and is left out. (On a one-core machine both runs use
+// one thread and the test is weaker.)
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -55,8 +56,8 @@ bool two_cores() { return std::thread::hardware_concurrency() >= 2; }
 }  // namespace
 
 // Surfaces, sections, area function, every picture and the acoustics of the default phantom.
-// DISABLED (2026-12-17): formants.json differs between one and two threads (same size: a value, perhaps a timing, differs); not yet investigated. Issue still open; see the closing note.
-TEST(Determinism, DISABLED_ReconstructionPicturesAndAcousticsOnOneAndTwoThreads) {
+// (formants.json once named its input by the staging directory, sections.json held per-plane times: both fixed.)
+TEST(Determinism, ReconstructionPicturesAndAcousticsOnOneAndTwoThreads) {
   const fs::path dir = scratch_dir("determinism_frame");
   const std::string scene = (source_dir() / "meshes" / "phantom_default" / "scene.json").string();
   for (const char* n : {"one", "two"}) {
