@@ -252,7 +252,13 @@ NewtonResult QuasiStaticSolver::solve(const QuasiStaticProblem& p, const MatrixX
   Eigen::VectorXd r = restrict_to_free(ev.gradient, map, nfree);
   res.initial_residual = r.norm();
   res.reference_residual = std::max(res.initial_residual, force_scale);
-  const double tol = std::max(o.relative_tolerance * res.reference_residual, o.absolute_tolerance);
+  // Without loads (a body at rest) the reference is itself rounding error: no step reduces it, so the tolerance is
+  // never below the rounding error of the residual (NewtonOptions::roundoff_factor).
+  res.roundoff_residual = std::numeric_limits<double>::epsilon() * x.cwiseAbs().maxCoeff() *
+                          free_hessian(ev.hessian, map, nfree).norm();
+  const double tol = std::max({o.relative_tolerance * res.reference_residual, o.absolute_tolerance,
+                               o.roundoff_factor * res.roundoff_residual});
+  res.tolerance = tol;
   res.residual_history.push_back(res.initial_residual);
   Factor ldlt;
   ldlt.cholmod().print = 0;  // a non-positive-definite Hessian is expected (then projected): no warnings

@@ -43,6 +43,7 @@ json frame_record(int index, double time, const TongueState& s, const TongueFram
           {"converged", f.converged}, {"newton_iterations", f.newton_iterations},
           {"continuation_steps", f.continuation_steps}, {"residual_N", f.newton.residual},
           {"initial_residual_N", f.newton.initial_residual}, {"reference_residual_N", f.newton.reference_residual},
+          {"tolerance_N", f.newton.tolerance},
           {"volume_mm3", f.volume}, {"rest_volume_mm3", f.rest_volume},
           {"volume_change_percent", 100 * (f.volume / f.rest_volume - 1)},
           {"max_penetration_mm", f.max_penetration}, {"contacts", f.contacts}, {"muscle_forces_N", mf},

@@ -111,6 +111,8 @@ TEST(QuasiStatic, CantileverMatchesEulerBernoulliWithinTwoPercent) {
   EXPECT_NEAR(ratio, 1.0, 0.02);
 }
 
+// Disabled on purpose: prints docs/biomech.md's cantilever mesh-convergence table (25 solves, ~40 s; no assertion
+// beyond convergence). Run: test_biomech_fem --gtest_also_run_disabled_tests --gtest_filter=QuasiStatic.DISABLED_CantileverTable
 TEST(QuasiStatic, DISABLED_CantileverTable) {
   for (double nu : {0.0, 0.3, 0.45, 0.49, 0.499})
     for (auto [nx, ny] : std::vector<std::pair<int, int>>{{20, 2}, {40, 2}, {40, 4}, {80, 4}, {80, 8}})

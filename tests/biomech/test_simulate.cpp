@@ -74,8 +74,8 @@ TEST(SimulationConfig, UnknownMuscleNamesFileLineAndPath) {
 
 // Two frames of a small SL activation with the jaw opening 3 degrees (contact off: this tests the outputs): outputs exist, every frame's scene loads with the real scene reader, and the
 // tongue keeps tongue.obj's connectivity.
-// DISABLED (2026-12-17): a frame fails to converge in the integrated build (simulate exits 1); contact and continuation not yet verified. Issue still open; see the closing note.
-TEST(Simulate, DISABLED_WritesFramesSequenceAndSimulationJson) {
+// (Frame 0 is the rest state: it converges at once, its residual being rounding error; NewtonOptions::roundoff_factor.)
+TEST(Simulate, WritesFramesSequenceAndSimulationJson) {
   VTRECON_REQUIRE_SHARED();
   const fs::path f = write_config("run", header() + "  \"muscles\": {\"SL\": 0.2}, \"jaw_deg\": 3,\n"
                                                     "  \"contact\": {\"enabled\": false}\n}\n");
@@ -91,6 +91,13 @@ TEST(Simulate, DISABLED_WritesFramesSequenceAndSimulationJson) {
   std::ifstream in(out / "simulation.json");
   const nlohmann::json j = nlohmann::json::parse(in);
   ASSERT_EQ(j["frames"].size(), 2u);
+  for (const auto& fr : j["frames"])
+    std::printf("frame %d: converged %d, %d Newton iterations, %d continuation steps, residual %.3g N (tolerance "
+                "%.3g N), volume %+.3f %%\n", fr["index"].get<int>(), fr["converged"].get<bool>(),
+                fr["newton_iterations"].get<int>(), fr["continuation_steps"].get<int>(), fr["residual_N"].get<double>(),
+                fr["tolerance_N"].get<double>(), fr["volume_change_percent"].get<double>());
+  EXPECT_TRUE(j["frames"][0]["converged"].get<bool>());
+  EXPECT_EQ(j["frames"][0]["newton_iterations"].get<int>(), 0);  // the rest state is its own solution
   EXPECT_TRUE(j["frames"][1]["converged"].get<bool>());
   EXPECT_GT(j["frames"][1]["muscle_forces_N"]["SL"].get<double>(), 0);
   EXPECT_NEAR(j["frames"][1]["volume_change_percent"].get<double>(), 0, 1);

@@ -68,13 +68,21 @@ class FullActivation : public ::testing::TestWithParam<Expect> {};
 
 }  // namespace
 
-// DISABLED (2026-12-17): the rest state moves with contact on in the integrated build; the rest-overlap fix is not yet verified. Issue still open; see the closing note.
-TEST(TongueSimulation, DISABLED_RestStateStaysAtRest) {
+// With contact on, the rest posture is an equilibrium: the Badin meshes overlap at rest, and each node's rest
+// penetration is its contact's zero (rigid_contact.hpp), so the penalty exerts no force there. The residual at
+// rest is rounding error (about 2e-12 N), which the solver's tolerance floor accepts (NewtonOptions::roundoff_factor).
+TEST(TongueSimulation, RestStateStaysAtRest) {
   VTRECON_REQUIRE_SHARED();
   Fixture& f = fixture();
   const TongueFrame r = f.sim.solve(f.sim.rest_state());
+  const double moved = (r.positions - f.sim.model().rest).cwiseAbs().maxCoeff();
+  std::printf("rest with contact: it %d steps %d |r0| %.3g N roundoff %.3g N tol %.3g N contacts %d pen %.3g mm "
+              "moved %.3g mm\n", r.newton_iterations, r.continuation_steps, r.newton.initial_residual,
+              r.newton.roundoff_residual, r.newton.tolerance, r.contacts, r.max_penetration, moved);
   EXPECT_TRUE(r.converged);
-  EXPECT_LT((r.positions - f.sim.model().rest).cwiseAbs().maxCoeff(), 0.05) << "mm";
+  EXPECT_EQ(r.continuation_steps, 1);
+  EXPECT_LE(r.newton.initial_residual, r.newton.tolerance) << "the rest posture is not an equilibrium";
+  EXPECT_LT(moved, 0.05) << "mm";
 }
 
 // With contact: hyoglossus pulls the tongue down and back into the mandible's floor and the pharynx.

@@ -59,6 +59,11 @@ struct NewtonOptions {
   int max_iterations = 30;            // the bound for one frame
   double relative_tolerance = 1e-8;   // converged when |r| <= relative_tolerance * max(|r0|, force_scale)
   double absolute_tolerance = 1e-12;  // N; floor for a problem without loads
+  // The residual cannot be computed more exactly than its rounding error, about eps |x|_inf |K|_F (a relative error
+  // eps in the coordinates changes the forces by K dx); the tolerance is never below roundoff_factor times that.
+  // 16: above the measured rounding error of an unloaded body at rest (0.1 of the estimate for the Badin tongue),
+  // and 16 eps |x| |K|_F is far below any loaded problem's relative tolerance (the tongue: 1e-11 N against 1e-7 N).
+  double roundoff_factor = 16;
   double armijo = 1e-4;               // sufficient-decrease constant of the line search (Nocedal & Wright)
   int max_line_search_halvings = 30;  // then the smallest step is taken
   // Largest node displacement of one step, mm (0: no cap). A few mm: an element is ~5 mm, contact margins 1 mm.
@@ -72,6 +77,8 @@ struct NewtonResult {
   double initial_residual = 0;        // N, 2-norm over free dofs
   double residual = 0;                // N
   double reference_residual = 0;      // N, max(|r0|, force scale): the tolerance is relative to this
+  double roundoff_residual = 0;       // N, eps |x|_inf |K|_F at the start: the residual's rounding error
+  double tolerance = 0;               // N, the residual it had to reach
   double energy = 0;                  // N mm
   int line_search_halvings = 0;       // total over the iterations
   int regularised_steps = 0;          // steps that needed the projected Hessian
