@@ -53,6 +53,10 @@ struct QuasiStaticSolver::Impl {
   void add_line_forces(const QuasiStaticProblem& p, const MatrixX3d& x, bool derivatives, Evaluation& ev) const;
   void add_contacts(const QuasiStaticProblem& p, const MatrixX3d& x, bool derivatives,
                     const std::vector<Contact>* frozen, Evaluation& ev) const;
+  // The start with the prescribed nodes moved and the free nodes following by the linear response; false when the
+  // prescribed nodes do not move or the prediction is no better than moving them alone.
+  bool predict_start(const QuasiStaticProblem& p, const MatrixX3d& start, const MatrixX3d& moved,
+                     const std::vector<int>& map, int nfree, MatrixX3d& predicted) const;
 };
 
 void QuasiStaticSolver::Impl::add_elements(const QuasiStaticProblem& p, const MatrixX3d& x, bool derivatives,
@@ -231,6 +235,34 @@ Eigen::VectorXd shifted_direction(Eigen::SparseMatrix<double> K, const Eigen::Ve
 
 }  // namespace
 
+// Moving only the prescribed nodes to their targets squashes the elements next to them (a 3 degree jaw opening
+// from rest inverts one, and Newton cannot start). The tangent predictor of incremental Dirichlet loading lifts
+// the prescribed increment du_p into the free nodes: K_ff du_f = -K_fp du_p, with K the element-wise positive part
+// of the Hessian at the start (always factorable). Used when it is admissible and its energy is lower.
+bool QuasiStaticSolver::Impl::predict_start(const QuasiStaticProblem& p, const MatrixX3d& start,
+                                            const MatrixX3d& moved, const std::vector<int>& map, int nfree,
+                                            MatrixX3d& predicted) const {
+  const MatrixX3d du = moved - start;
+  if (du.cwiseAbs().maxCoeff() == 0 || nfree == 0) return false;
+  const Evaluation ev = evaluate(p, start, true, true);
+  if (!std::isfinite(ev.energy)) return false;
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(nfree);
+  for (const auto& t : ev.hessian) {
+    const int r = map[static_cast<size_t>(t.row())];
+    if (r >= 0 && map[static_cast<size_t>(t.col())] < 0) b(r) += t.value() * du(t.col() / 3, t.col() % 3);
+  }
+  Factor f;
+  f.cholmod().print = 0;
+  bool analysed = false;
+  Eigen::VectorXd y;
+  if (!try_direction(free_hessian(ev.hessian, map, nfree), b, f, analysed, y)) return false;  // y = -K_ff^-1 b
+  predicted = moved;
+  for (size_t i = 0; i < map.size(); ++i)
+    if (map[i] >= 0) predicted(static_cast<Eigen::Index>(i / 3), static_cast<Eigen::Index>(i % 3)) += y(map[i]);
+  const double e = evaluate(p, predicted, false).energy;
+  return std::isfinite(e) && !(e >= evaluate(p, moved, false).energy);
+}
+
 NewtonResult QuasiStaticSolver::solve(const QuasiStaticProblem& p, const MatrixX3d& start,
                                       const NewtonOptions& o) const {
   NewtonResult res;
@@ -241,6 +273,11 @@ NewtonResult QuasiStaticSolver::solve(const QuasiStaticProblem& p, const MatrixX
         x(p.fixed_nodes[k], i) = p.fixed_positions(static_cast<Eigen::Index>(k), i);
   const std::vector<int> map = free_dof_map(x.rows(), p);
   const int nfree = static_cast<int>(std::count_if(map.begin(), map.end(), [](int m) { return m >= 0; }));
+  MatrixX3d predicted;
+  if (o.predict_prescribed && impl_->predict_start(p, start, x, map, nfree, predicted)) {
+    x = std::move(predicted);
+    res.predicted_start = true;
+  }
   double force_scale = 0;
   for (const LineForce& s : p.line_forces) force_scale += s.tension * s.tension;
   if (p.nodal_loads.rows() == x.rows()) force_scale += p.nodal_loads.squaredNorm();

@@ -157,3 +157,27 @@ INSTANTIATE_TEST_SUITE_P(Muscles, FullActivation,
                                            Expect{"VERT", 0, 0, 0, 0, 0}, Expect{"TRANS", 0, 0, 0, 0, 0},
                                            Expect{"IL", 0, 0, 0, 0, 0}),
                          [](const auto& info) { return std::string(info.param.group); });
+
+// A jaw opening from rest moves the 59 jaw attachment nodes at once (up to 5.0 mm at 3 degrees): with only them
+// moved an element next to them inverts, the start has no finite energy and Newton cannot start (the frame took
+// continuation in 4 steps, 50 iterations). The linear prediction of the prescribed motion for the free nodes
+// (NewtonOptions::predict_prescribed) lets it converge directly (measured: 20 iterations).
+TEST(TongueSimulation, JawOpeningConvergesWithoutContinuation) {
+  VTRECON_REQUIRE_SHARED();
+  Fixture& f = fixture();
+  TongueState s = activate(f.free_sim, "SL", 0.2);
+  s.jaw_deg = 3;
+  const QuasiStaticProblem p = f.free_sim.problem(s);
+  double jaw_move = 0;
+  for (size_t k = 0; k < p.fixed_nodes.size(); ++k)
+    jaw_move = std::max(jaw_move, (p.fixed_positions.row(static_cast<Eigen::Index>(k)) - p.rest.row(p.fixed_nodes[k])).norm());
+  const TongueFrame r = f.free_sim.solve(s);
+  std::printf("SL 0.2, jaw 3 deg (attachment moves %.2f mm), no contact: predicted %d it %d steps %d res %.2e "
+              "vol %+.3f%%\n", jaw_move, r.newton.predicted_start, r.newton_iterations, r.continuation_steps,
+              r.newton.residual / r.newton.reference_residual, 100 * (r.volume / r.rest_volume - 1));
+  ASSERT_TRUE(r.converged);
+  EXPECT_TRUE(r.newton.predicted_start);
+  EXPECT_EQ(r.continuation_steps, 1);
+  EXPECT_LE(r.newton_iterations, 30);
+  EXPECT_NEAR(r.volume / r.rest_volume, 1.0, 0.01);
+}

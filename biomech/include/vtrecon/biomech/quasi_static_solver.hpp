@@ -61,13 +61,19 @@ struct NewtonOptions {
   double absolute_tolerance = 1e-12;  // N; floor for a problem without loads
   // The residual cannot be computed more exactly than its rounding error, about eps |x|_inf |K|_F (a relative error
   // eps in the coordinates changes the forces by K dx); the tolerance is never below roundoff_factor times that.
-  // 16: above the measured rounding error of an unloaded body at rest (0.1 of the estimate for the Badin tongue),
-  // and 16 eps |x| |K|_F is far below any loaded problem's relative tolerance (the tongue: 1e-11 N against 1e-7 N).
+  // 16: above the measured rounding error of an unloaded body at rest (Badin tongue: 2.0e-12 N, 0.15 of the
+  // estimate), and far below a loaded problem's relative tolerance (the tongue: a 2.2e-10 N floor at rest against
+  // 2.4e-8 N for SL at 0.2).
   double roundoff_factor = 16;
   double armijo = 1e-4;               // sufficient-decrease constant of the line search (Nocedal & Wright)
   int max_line_search_halvings = 30;  // then the smallest step is taken
   // Largest node displacement of one step, mm (0: no cap). A few mm: an element is ~5 mm, contact margins 1 mm.
   double max_step_mm = 3;
+  // When the prescribed nodes move from the start, the free nodes first follow by the linear response (the tangent
+  // predictor of incremental Dirichlet loading) rather than staying: moving only the prescribed nodes can invert
+  // the elements next to them (the tongue's jaw attachment at a 3 degree opening). On by default: without it such a
+  // frame needs continuation.
+  bool predict_prescribed = true;
 };
 
 struct NewtonResult {
@@ -79,6 +85,7 @@ struct NewtonResult {
   double reference_residual = 0;      // N, max(|r0|, force scale): the tolerance is relative to this
   double roundoff_residual = 0;       // N, eps |x|_inf |K|_F at the start: the residual's rounding error
   double tolerance = 0;               // N, the residual it had to reach
+  bool predicted_start = false;       // Newton started from the linear prediction of the prescribed motion
   double energy = 0;                  // N mm
   int line_search_halvings = 0;       // total over the iterations
   int regularised_steps = 0;          // steps that needed the projected Hessian
