@@ -68,13 +68,21 @@ class FullActivation : public ::testing::TestWithParam<Expect> {};
 
 }  // namespace
 
-// DISABLED (2026-12-17): the rest state moves with contact on in the integrated build; the rest-overlap fix is not yet verified. Issue still open; see the closing note.
-TEST(TongueSimulation, DISABLED_RestStateStaysAtRest) {
+// With contact on, the rest posture is an equilibrium: the Badin meshes overlap at rest, and each node's rest
+// penetration is its contact's zero (rigid_contact.hpp), so the penalty exerts no force there. The residual at
+// rest is rounding error (about 2e-12 N), which the solver's tolerance floor accepts (NewtonOptions::roundoff_factor).
+TEST(TongueSimulation, RestStateStaysAtRest) {
   VTRECON_REQUIRE_SHARED();
   Fixture& f = fixture();
   const TongueFrame r = f.sim.solve(f.sim.rest_state());
+  const double moved = (r.positions - f.sim.model().rest).cwiseAbs().maxCoeff();
+  std::printf("rest with contact: it %d steps %d |r0| %.3g N roundoff %.3g N tol %.3g N contacts %d pen %.3g mm "
+              "moved %.3g mm\n", r.newton_iterations, r.continuation_steps, r.newton.initial_residual,
+              r.newton.roundoff_residual, r.newton.tolerance, r.contacts, r.max_penetration, moved);
   EXPECT_TRUE(r.converged);
-  EXPECT_LT((r.positions - f.sim.model().rest).cwiseAbs().maxCoeff(), 0.05) << "mm";
+  EXPECT_EQ(r.continuation_steps, 1);
+  EXPECT_LE(r.newton.initial_residual, r.newton.tolerance) << "the rest posture is not an equilibrium";
+  EXPECT_LT(moved, 0.05) << "mm";
 }
 
 // With contact: hyoglossus pulls the tongue down and back into the mandible's floor and the pharynx.
@@ -149,3 +157,27 @@ INSTANTIATE_TEST_SUITE_P(Muscles, FullActivation,
                                            Expect{"VERT", 0, 0, 0, 0, 0}, Expect{"TRANS", 0, 0, 0, 0, 0},
                                            Expect{"IL", 0, 0, 0, 0, 0}),
                          [](const auto& info) { return std::string(info.param.group); });
+
+// A jaw opening from rest moves the 59 jaw attachment nodes at once (up to 5.0 mm at 3 degrees): with only them
+// moved an element next to them inverts, the start has no finite energy and Newton cannot start (the frame took
+// continuation in 4 steps, 50 iterations). The linear prediction of the prescribed motion for the free nodes
+// (NewtonOptions::predict_prescribed) lets it converge directly (measured: 20 iterations).
+TEST(TongueSimulation, JawOpeningConvergesWithoutContinuation) {
+  VTRECON_REQUIRE_SHARED();
+  Fixture& f = fixture();
+  TongueState s = activate(f.free_sim, "SL", 0.2);
+  s.jaw_deg = 3;
+  const QuasiStaticProblem p = f.free_sim.problem(s);
+  double jaw_move = 0;
+  for (size_t k = 0; k < p.fixed_nodes.size(); ++k)
+    jaw_move = std::max(jaw_move, (p.fixed_positions.row(static_cast<Eigen::Index>(k)) - p.rest.row(p.fixed_nodes[k])).norm());
+  const TongueFrame r = f.free_sim.solve(s);
+  std::printf("SL 0.2, jaw 3 deg (attachment moves %.2f mm), no contact: predicted %d it %d steps %d res %.2e "
+              "vol %+.3f%%\n", jaw_move, r.newton.predicted_start, r.newton_iterations, r.continuation_steps,
+              r.newton.residual / r.newton.reference_residual, 100 * (r.volume / r.rest_volume - 1));
+  ASSERT_TRUE(r.converged);
+  EXPECT_TRUE(r.newton.predicted_start);
+  EXPECT_EQ(r.continuation_steps, 1);
+  EXPECT_LE(r.newton_iterations, 30);
+  EXPECT_NEAR(r.volume / r.rest_volume, 1.0, 0.01);
+}
