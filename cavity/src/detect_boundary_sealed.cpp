@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -89,24 +90,32 @@ std::vector<Chord> hint_chords(const SegmentGrid& walls, const Plane& plane, con
   return out;
 }
 
-// The route's bottleneck: the narrowest disk, closed from its nearest wall point to the nearest one opposite.
-std::optional<Chord> bottleneck_chord(const SegmentGrid& walls, const Section& leaked, double max_bridge) {
+// The route's bottleneck: the narrowest disk whose closing chord (from its nearest wall point to the nearest one
+// opposite) is acceptable to `usable` (it must not cut the seed's own disk). Where the tract is narrower than the
+// gap it escapes by (a constricted pharynx beside a wide slit), the narrowest disk is the tract itself, next to the
+// seed; the narrowest disk farther out is then the gap's mouth.
+std::optional<Chord> bottleneck_chord(const SegmentGrid& walls, const Section& leaked, double max_bridge,
+                                      const std::function<bool(const Chord&)>& usable) {
   const auto& path = leaked.diagnostics.leak_path;
   const auto& rad = leaked.diagnostics.leak_path_radius;
   if (path.empty() || rad.size() != path.size()) return std::nullopt;
   // The escaping disk itself touches the window, not a wall, and the seed's own disk cannot be sealed off from the
   // seed: look at the disks between them.
   if (path.size() < 3) return std::nullopt;
-  size_t k = 1;
-  for (size_t i = 1; i + 1 < path.size(); ++i)
-    if (rad[i] < rad[k]) k = i;
-  const auto n1 = walls.nearest(path[k], max_bridge);
-  if (n1.segment < 0 || n1.distance <= 1e-12) return std::nullopt;
-  const Point2 away = (n1.point - path[k]) / n1.distance;
-  const auto n2 = nearest_opposite(walls, path[k], away, max_bridge);
-  if (n2.segment < 0) return std::nullopt;
-  return Chord{n1.point, n2.point, walls.segments()[n1.segment].articulator,
-               walls.segments()[n2.segment].articulator, "bottleneck"};
+  std::vector<size_t> order;
+  for (size_t i = 1; i + 1 < path.size(); ++i) order.push_back(i);
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return rad[a] < rad[b]; });
+  for (size_t k : order) {
+    const auto n1 = walls.nearest(path[k], max_bridge);
+    if (n1.segment < 0 || n1.distance <= 1e-12) continue;
+    const Point2 away = (n1.point - path[k]) / n1.distance;
+    const auto n2 = nearest_opposite(walls, path[k], away, max_bridge);
+    if (n2.segment < 0) continue;
+    const Chord c{n1.point, n2.point, walls.segments()[n1.segment].articulator,
+                  walls.segments()[n2.segment].articulator, "bottleneck"};
+    if (usable(c)) return c;
+  }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -133,8 +142,9 @@ Section detect_boundary_sealed(const PlaneSlice& slice, const Point2& seed, cons
   const SegmentGrid real_walls(detail::slice_segments(slice));
   const std::vector<Chord> neighbour = hint_chords(real_walls, slice.plane, hints, o.hint_snap);
   // A chord passing closer than 2 * r_min to the seed would cut the seed's own disk: never a seal.
+  const double seed_keep = 2.0 * gc.r_min;
   auto near_seed = [&](const Chord& c) {
-    return (detail::closest_on_segment(c.a, c.b, seed) - seed).norm() < 2.0 * gc.r_min;
+    return (detail::closest_on_segment(c.a, c.b, seed) - seed).norm() < seed_keep;
   };
   auto add_seal = [&](const Chord& c) {
     seals.push_back(c);
@@ -169,8 +179,7 @@ Section detect_boundary_sealed(const PlaneSlice& slice, const Point2& seed, cons
       }
     if (!pick) {
       const SegmentGrid walls(detail::slice_segments(work));
-      pick = bottleneck_chord(walls, sec, o.max_bridge);
-      if (pick && near_seed(*pick)) pick.reset();
+      pick = bottleneck_chord(walls, sec, o.max_bridge, [&](const Chord& c) { return !near_seed(c); });
       if (pick && (pick->b - pick->a).norm() > o.max_bridge) {
         why = "the narrowest passage of the escape route is " + std::to_string((pick->b - pick->a).norm()) +
               " mm wide at " + detail::point_text(0.5 * (pick->a + pick->b)) + ", more than max_bridge_mm = " +

@@ -11,6 +11,7 @@
 #include <vtrecon/cavity/validate_landmarks.hpp>
 #include <vtrecon/error.hpp>
 #include <vtrecon/geom/slice_mesh.hpp>
+#include <vtrecon/mesh/self_intersections.hpp>
 
 namespace vtrecon {
 namespace {
@@ -254,6 +255,87 @@ SlicingGrid build_grid(const Scene& scene, const EmbreeScene& bvh, const Reconst
   }
 }
 
+// Distance from p to the closed ring `ring`.
+double ring_distance(const std::vector<Point2>& ring, const Point2& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < ring.size(); ++i) {
+    const Point2& a = ring[i];
+    const Point2 ab = ring[(i + 1) % ring.size()] - a;
+    const double len2 = ab.squaredNorm();
+    const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, (a + t * ab - p).norm());
+  }
+  return best;
+}
+
+// True when a seal of `s` runs through the inside of the neighbour's main region (projected into s's plane) farther
+// than `tolerance` from its border. A wall that continues from the neighbour lies along that region's border; a
+// neighbour's seal that, projected onto a turned plane and snapped to its walls, cuts across the tract does not.
+bool seal_cuts_section(const Section& s, const Section& neighbour, double tolerance) {
+  const SectionPolygon* nm = main_polygon(neighbour);
+  if (!nm) return false;
+  std::vector<Point2> ring;
+  for (const Point2& q : nm->shape.outer) ring.push_back(s.plane.to_2d(neighbour.plane.to_3d(q)));
+  for (const GapBridge& g : s.diagnostics.seals)
+    for (int k = 1; k < 10; ++k) {
+      const Point2 p = g.a + (0.1 * k) * (g.b - g.a);
+      if (contains(ring, p) && ring_distance(ring, p) > tolerance) return true;
+    }
+  return false;
+}
+
+// The neighbour's main outline, projected into `slice`'s plane, added as virtual walls (articulator index `label`)
+// where this plane has no wall of its own: pieces of the outline within `near` mm of a real cut are left out, so the
+// region still reaches the real walls wherever they exist.
+void add_outline_walls(PlaneSlice& slice, const Section& neighbour, double near, int label) {
+  const SectionPolygon* nm = main_polygon(neighbour);
+  if (!nm) return;
+  const PlaneSlice real = slice;
+  std::vector<Point2> ring;
+  for (const Point2& q : nm->shape.outer) ring.push_back(slice.plane.to_2d(neighbour.plane.to_3d(q)));
+  const size_t n = ring.size();
+  std::vector<char> keep(n);
+  for (size_t k = 0; k < n; ++k) keep[k] = clearance(real, 0.5 * (ring[k] + ring[(k + 1) % n])) > near ? 1 : 0;
+  // Runs of kept edges become open chains; start after a dropped edge so a run is not split at index 0.
+  size_t start = 0;
+  while (start < n && keep[start]) ++start;
+  if (start == n) {
+    SlicePolyline c;
+    c.points = ring;
+    c.closed = true;
+    c.articulator = label;
+    slice.chains.push_back(std::move(c));
+    return;
+  }
+  SlicePolyline cur;
+  for (size_t step = 1; step <= n; ++step) {
+    const size_t k = (start + step) % n;
+    if (keep[k]) {
+      if (cur.points.empty()) cur.points.push_back(ring[k]);
+      cur.points.push_back(ring[(k + 1) % n]);
+    } else if (!cur.points.empty()) {
+      cur.articulator = label;
+      slice.chains.push_back(std::move(cur));
+      cur = SlicePolyline{};
+    }
+  }
+  if (!cur.points.empty()) {
+    cur.articulator = label;
+    slice.chains.push_back(std::move(cur));
+  }
+}
+
+// Edges on virtual walls of index `label` become bridge edges.
+void relabel_as_bridge(Section& s, int label) {
+  for (SectionPolygon& p : s.polygons) {
+    for (int& l : p.shape.outer_labels)
+      if (l == label) l = kBridgeEdge;
+    for (auto& hl : p.shape.hole_labels)
+      for (int& l : hl)
+        if (l == label) l = kBridgeEdge;
+  }
+}
+
 // i such that the sections of planes i and i + 1 cross: a point of one lies on the far side of the other's plane.
 std::vector<int> crossing_pairs(const std::vector<Section>& sections) {
   auto crosses = [](const Section& s, const Plane& other, double sign) {
@@ -346,10 +428,12 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
   std::vector<SealHint> previous_seals;  // the seals of the plane before, in 3D: the virtual wall goes on
   // Slices the plane, seeds it from the neighbour (when free there) or the midline point, detects the boundary.
   auto process = [&](const Plane& plane, PlaneSlice& slice, double window_radius, bool seal = true,
-                     bool impose = false) {
+                     bool impose = false, const Section* outline_from = nullptr) {
     auto t = Clock::now();
     slice = slice_scene(bvh, plane).slice;
     r.times.slicing += since(t);
+    const size_t real_chains = slice.chains.size();
+    if (outline_from) add_outline_walls(slice, *outline_from, o.seal.hint_snap, bvh.num_geometries());
     std::vector<Point2> candidates;
     if (previous_centroid) candidates.push_back(plane.to_2d(*previous_centroid));
     candidates.push_back(Point2::Zero());
@@ -357,6 +441,10 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
     Section s = detect_from_seeds(o, bvh, slice, candidates, previous_seals, window_radius, seal, impose);
     r.times.boundary += since(t);
     s.plane = plane;
+    if (outline_from) {
+      slice.chains.resize(real_chains);  // the virtual walls are not part of the cut
+      relabel_as_bridge(s, bvh.num_geometries());
+    }
     for (const DroppedPolygon& d : drop_touching_polygons(s, o.min_polygon_gap)) {
       const Eigen::Vector3d c = plane.to_3d(d.centroid);
       r.warnings.push_back("side polygon of " + std::to_string(d.area) + " mm^2 at (" + std::to_string(c.x()) + ", " +
@@ -378,7 +466,7 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
       return;
     PlaneSlice slice;
     Section again = process(s.plane, slice, o.window_radius, true, true);
-    if (again.polygons.empty()) return;
+    if (again.polygons.empty() || seal_cuts_section(again, prev, o.seal.hint_snap)) return;
     const double before = std::abs(std::log(s.area / prev.area)), after = std::abs(std::log(again.area / prev.area));
     if (!(after < before)) return;
     r.warnings.push_back("plane " + std::to_string(i) + " (s = " + std::to_string(gp.s) + " mm): area " +
@@ -417,6 +505,19 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
       Section sealed = process(gp.plane, r.slices[i], o.window_radius, true);
       sealed.s = gp.s;
       s = std::move(sealed);
+    }
+    // Last resort: a plane that sees no wall on part of the tract (inside a wide gap between structures, where
+    // no seal has two wall ends to join) is closed by the previous section's outline where this plane has no wall.
+    if (s.polygons.empty() && o.outline_fill && i > 0 && !r.sections[i - 1].polygons.empty()) {
+      Section filled = process(gp.plane, r.slices[i], o.window_radius, true, false, &r.sections[i - 1]);
+      if (!filled.polygons.empty()) {
+        r.warnings.push_back("plane " + std::to_string(i) + " (s = " + std::to_string(gp.s) + " mm) leaked: " +
+                             s.diagnostics.message + "; closed by the previous section's outline where it has no "
+                             "wall (bridge)");
+        filled.s = gp.s;
+        s = std::move(filled);
+        r.outline_filled_planes.push_back(static_cast<int>(i));
+      }
     }
     s.index = static_cast<int>(i);
     if (i > 0) continue_virtual_wall(i, gp, s);
@@ -530,7 +631,7 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
   }
 
   // Lofts and certifies one run; the result is the run's Stretch.
-  auto loft_run = [&](const PlaneRun& pr, bool refine, LoftMethod method) {
+  auto loft_run = [&](const PlaneRun& pr, bool refine, LoftMethod method, const std::set<int>& excluded = {}) {
     Stretch st;
     st.first_plane = pr.first;
     st.last_plane = pr.last;
@@ -539,7 +640,7 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
     // The run's reconstructed sections; leaked planes inside it (at most max_skipped_planes in a row) are skipped.
     std::vector<Section> kept_sections;
     for (int i = pr.first; i <= pr.last; ++i)
-      if (!r.sections[i].polygons.empty()) kept_sections.push_back(r.sections[i]);
+      if (!r.sections[i].polygons.empty() && !excluded.count(i)) kept_sections.push_back(r.sections[i]);
     const std::span<const Section> run(kept_sections);
     t0 = Clock::now();
     // The sections are our own data: a loft that rejects them is a failed run, reported, not bad user input.
@@ -598,6 +699,49 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
     }
     return st;
   };
+  // The tube loft of a run; where it folds (a main polygon with thin necks next to a simple one), the sections on
+  // either side of the folding strips are left out and the tube lofted again, as leaked planes are (never more than
+  // max_skipped_planes in a row, never the run's ends), up to 4 rounds. The planes left out are named.
+  auto loft_tube_dropping_folds = [&](const PlaneRun& pr) {
+    std::set<int> excluded;
+    Stretch st = loft_run(pr, false, LoftMethod::tube);
+    for (int round = 0; round < 4 && st.loft_error.empty() && !st.certified(); ++round) {
+      if (!st.certification || st.certification->check.self_intersections <= 0) break;
+      std::vector<int> planes;  // the run's lofted planes, in loft order
+      for (int i = pr.first; i <= pr.last; ++i)
+        if (!r.sections[i].polygons.empty() && !excluded.count(i)) planes.push_back(i);
+      const int strips = static_cast<int>(planes.size()) - 1, faces_per_strip = 2 * o.tube.samples;
+      std::set<int> add;
+      for (const auto& [f, g] : find_self_intersections(st.surface))
+        for (int face : {f, g}) {
+          const int k = face / faces_per_strip;
+          if (k >= strips) continue;  // a cap
+          for (int p : {planes[k], planes[k + 1]})
+            if (p != pr.first && p != pr.last) add.insert(p);
+        }
+      std::set<int> next = excluded;
+      next.insert(add.begin(), add.end());
+      // A gap in the loft no longer than max_skipped_planes, counting the leaked planes in it.
+      int run_gap = 0, worst = 0;
+      for (int i = pr.first; i <= pr.last; ++i) {
+        run_gap = (r.sections[i].polygons.empty() || next.count(i)) ? run_gap + 1 : 0;
+        worst = std::max(worst, run_gap);
+      }
+      if (add.empty() || worst > o.max_skipped_planes) break;
+      Stretch again = loft_run(pr, false, LoftMethod::tube, next);
+      excluded = std::move(next);
+      st = std::move(again);
+    }
+    if (!excluded.empty()) {
+      std::string list;
+      for (int i : excluded) list += (list.empty() ? "" : ", ") + std::to_string(i);
+      st.loft_diagnostics["tube_planes_left_out"] = std::vector<int>(excluded.begin(), excluded.end());
+      r.warnings.push_back("tube loft of planes " + std::to_string(pr.first) + ".." + std::to_string(pr.last) +
+                           ": planes " + list + " left out where the tube folded" +
+                           (st.certified() ? "" : " (still not certified)"));
+    }
+    return st;
+  };
   if (o.loft != LoftMethod::none) {
     // Refinement is an accuracy step: when the refined loft of a run fails certification (seen on Badin: a side
     // branch ending on the run's last plane), the run's own sections are lofted instead, with a warning.
@@ -621,7 +765,7 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
       // zero-thickness wall): the run is then lofted as one tube through its main polygons, which is certified far
       // more often, with the branches named as left out (branching_fallback_to_tube).
       if (!st.certified() && o.loft == LoftMethod::branching && o.branching_fallback_to_tube) {
-        Stretch tube = loft_run(pr, false, LoftMethod::tube);
+        Stretch tube = loft_tube_dropping_folds(pr);
         if (tube.certified()) {
           r.warnings.push_back("stretch of planes " + std::to_string(pr.first) + ".." + std::to_string(pr.last) +
                                ": the branching loft failed certification (" +

@@ -130,6 +130,7 @@ ReconstructOptions reconstruct_options_from_json(const nlohmann::json& j, const 
   f.integer("uncross_window", o.uncross_window, 0);
   f.number("wall_continuation_ratio", o.wall_continuation_ratio);
   f.boolean("branching_fallback_to_tube", o.branching_fallback_to_tube);
+  f.boolean("outline_fill", o.outline_fill);
   f.number("area_jump_ratio", o.area_jump_ratio);
   f.number("area_jump_window_factor", o.area_jump_window_factor, true);
   f.choice<BoundaryMethod>("method", o.method,
@@ -251,6 +252,7 @@ nlohmann::json to_json(const ReconstructOptions& o) {
       {"uncross_window", o.uncross_window},
       {"wall_continuation_ratio", o.wall_continuation_ratio},
       {"branching_fallback_to_tube", o.branching_fallback_to_tube},
+      {"outline_fill", o.outline_fill},
       {"area_jump_ratio", o.area_jump_ratio},
       {"area_jump_window_factor", o.area_jump_window_factor},
       {"method", boundary_method_name(o.method)},

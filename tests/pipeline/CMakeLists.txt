@@ -15,3 +15,10 @@ vtrecon_add_test(test_badin
   SOURCES
     test_badin.cpp
   LIBS vtrecon_cavity)
+
+# Issue 15's defect phantoms (gaps, grazing seam, vestibule, open sheet, hole and non-manifold edges, missing wall
+# patch) through the pipeline from the two landmarks.
+vtrecon_add_test(test_defect_phantoms
+  SOURCES
+    test_defect_phantoms.cpp
+  LIBS vtrecon_cavity vtrecon_biomech)

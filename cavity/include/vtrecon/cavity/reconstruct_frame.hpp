@@ -50,10 +50,12 @@ struct ReconstructOptions {
   // where it ended up, and a warning names it). Empty: no retries.
   std::vector<double> leak_retry_shifts = {0.25, -0.25, 0.45, -0.45};
   // A plane that still leaks after sealing and retries is left out of the loft, which joins its neighbours
-  // directly, when no more than this many consecutive planes leaked (2: at 2 mm spacing the loft spans at most 6 mm,
-  // about the tract's radius, so the surface does not cut corners at the bend); more, and the tract is lofted in
-  // stretches. The skipped planes stay listed in leaked_planes with their reasons.
-  int max_skipped_planes = 2;
+  // directly, when no more than this many consecutive planes leaked; more, and the tract is lofted in stretches.
+  // 5: at 2 mm spacing the loft then spans up to 12 mm, an 8 mm gap between structures (the widest real models
+  // bring, issue 15) with a plane either side: planes inside such a gap see no wall on that side at all, and the
+  // loft across it is the interpolation of the walls either side. A loft that cuts a corner at a bend folds and is
+  // caught by certification. The skipped planes stay listed in leaked_planes with their reasons.
+  int max_skipped_planes = 5;
   // Planes whose sections cross their neighbour's plane (a bend sharper than the sections are wide) are turned to the
   // mean normal of uncross_window planes on either side and detected again, up to uncross_passes times. 2 planes
   // either side average the normal over 8 mm at the default 2 mm spacing, about the tract's radius: it spreads a
@@ -68,6 +70,12 @@ struct ReconstructOptions {
   // branches are then left out, and a warning says so) rather than give no surface. True: a certified tube is what
   // the solvers downstream need; the branching result stays available with the option off.
   bool branching_fallback_to_tube = true;
+  // A plane that still leaks after every seal (inside a wide gap between structures it sees no wall at all on one
+  // side, so no seal has two wall ends to join) is closed by the previous section's outline, projected into it,
+  // where it has no wall of its own (further than seal.hint_snap_mm from its cut): the wall is interpolated along
+  // the tract from the last plane that had it. Those edges are bridges; the planes are listed in
+  // outline_filled_planes. True: without it such a plane has no section and the loft has to skip it.
+  bool outline_fill = true;
   int uncross_window = 2;
   // A section whose area exceeds this many times both neighbours', with no change in its polygon count, is detected
   // again in a window of area_jump_window_factor times the neighbours' extent around its seed (see reconstruct_frame.cpp).
@@ -171,6 +179,7 @@ struct FrameResult {
   nlohmann::json loft_diagnostics = nlohmann::json::object();
   std::string loft_error;           // why the loft could not be built (then `surface` is empty)
   std::vector<int> shifted_planes;  // planes moved by a leak retry
+  std::vector<int> outline_filled_planes;  // planes closed by the previous section's outline (outline_fill)
   std::vector<int> reexamined_planes;  // planes detected again after an unexplained area jump (and replaced)
   std::vector<std::string> warnings;
   StageTimes times;
