@@ -210,21 +210,23 @@ std::vector<Ring2> trace_union(const std::vector<Disk>& disks, const std::vector
 }  // namespace
 
 namespace {
-Section detect_gc(const PlaneSlice& slice, const Point2& seed, const GcOptions& opt, const EmbreeScene* scene);
+Section detect_gc(const PlaneSlice& slice, const Point2& seed, const GcOptions& opt, const EmbreeScene* scene,
+                  const EmbreeScene* probe);
 }
 
 Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const GcOptions& opt) {
-  return detect_gc(slice, seed, opt, nullptr);
+  return detect_gc(slice, seed, opt, nullptr, nullptr);
 }
 
 Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const GcOptions& opt,
                            const EmbreeScene& scene) {
-  return detect_gc(slice, seed, opt, opt.clearance_3d ? &scene : nullptr);
+  return detect_gc(slice, seed, opt, opt.clearance_3d ? &scene : nullptr, opt.enclosed_clearance_3d ? &scene : nullptr);
 }
 
 namespace {
 
-Section detect_gc(const PlaneSlice& slice, const Point2& seed, const GcOptions& opt, const EmbreeScene* scene) {
+Section detect_gc(const PlaneSlice& slice, const Point2& seed, const GcOptions& opt, const EmbreeScene* scene,
+                  const EmbreeScene* probe) {
   const auto t0 = std::chrono::steady_clock::now();
   detail::validate_slice(slice, "GC");
   detail::validate_point(seed, "seed", "GC");
@@ -429,6 +431,18 @@ Section detect_gc(const PlaneSlice& slice, const Point2& seed, const GcOptions& 
         const int region = static_cast<int>(alive.size());
         alive.push_back(1);
         if (grow(p, r, region).leaked) alive[region] = 0;  // outside air: its disks stay to mark it explored
+        // A side cavity that is a seam the plane cuts obliquely (0.5 mm wide in 3D, several mm in the cut) is a
+        // sliver of false air: every disk of it is at least twice as wide in the cut as its 3D clearance, and that
+        // clearance is under r_min. Dropped. A thin cavity the plane cuts square (an interdental space) is kept:
+        // there the cut shows its true width.
+        if (alive[region] && probe) {
+          bool real = false;
+          for (size_t k = disks.size(); k-- > 0 && disks[k].region == region && !real;) {
+            const double d3 = probe->closest_point(slice.plane.to_3d(disks[k].c), rmin).distance;
+            real = !(d3 < rmin) || disks[k].r <= 2.0 * d3;
+          }
+          if (!real) alive[region] = 0;
+        }
       }
     }
     // A side cavity opens beside the tract (piriform fossae behind the aryepiglottic folds, sublingual cavity under

@@ -160,6 +160,7 @@ ReconstructOptions reconstruct_options_from_json(const nlohmann::json& j, const 
     g.number("enclosed_max_distance_mm", o.gc.enclosed_max_distance, true);
     g.boolean("clearance_3d", o.gc.clearance_3d);
     g.boolean("open_chain_sides", o.gc.open_chain_sides);
+    g.boolean("enclosed_clearance_3d", o.gc.enclosed_clearance_3d);
   }
   if (const auto* x = f.object("seal")) {
     Fields g(*x, where, f.path("seal"));
@@ -271,7 +272,8 @@ nlohmann::json to_json(const ReconstructOptions& o) {
         {"find_enclosed", o.gc.find_enclosed},
         {"enclosed_max_distance_mm", o.gc.enclosed_max_distance},
         {"clearance_3d", o.gc.clearance_3d},
-        {"open_chain_sides", o.gc.open_chain_sides}}},
+        {"open_chain_sides", o.gc.open_chain_sides},
+        {"enclosed_clearance_3d", o.gc.enclosed_clearance_3d}}},
       {"seal",
        {{"enabled", o.seal.enabled},
         {"max_bridge_mm", o.seal.max_bridge},

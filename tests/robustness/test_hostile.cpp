@@ -218,7 +218,10 @@ TEST(HostileProcess, ReadOnlyOutputFolder) {
 TEST(HostileProcess, TwoRunsOnTheSameOutputFolder) {
   const fs::path dir = scratch_dir("hostile_concurrent");
   const json spec = working_case(dir);
-  const std::vector<std::string> args = spec.at("args").get<std::vector<std::string>>();
+  std::vector<std::string> args = spec.at("args").get<std::vector<std::string>>();
+  // --volume keeps the first run busy for seconds after it takes the folder (the surface alone takes 0.4 s, and
+  // the second run could start after the first had finished); the second stops before any work either way.
+  args.push_back("--volume");
   const fs::path out = spec.at("out").get<std::string>();
   const auto t0 = std::chrono::steady_clock::now();
   const pid_t first = start(args, dir / "first.txt");

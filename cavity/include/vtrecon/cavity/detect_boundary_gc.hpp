@@ -47,6 +47,12 @@ struct GcOptions {
   // unaffected; only a thin open sheet with air on both sides (an open velum as a sheet) is cut at its end, which is
   // where the nasal branch would be ended anyway.
   bool open_chain_sides = true;
+  // With find_enclosed and a 3D scene: an enclosed side region is dropped when every disk of it is at least twice as
+  // wide in the cut as its 3D clearance and that clearance is under r_min (a seam cut obliquely: a sliver of false
+  // air). Off by default: on the seam defect phantom rotated 45 degrees it takes the maximum distance from 6.6 mm to
+  // 0.66 mm, but on the default phantom it also drops part of a thin side branch (mean 0.021 -> 0.026 mm, volume
+  // -0.19 % -> -0.32 %).
+  bool enclosed_clearance_3d = false;
 };
 
 // Throws InputError for non-finite input, a seed outside the window or options out of range; RunError when the seed
