@@ -353,6 +353,16 @@ std::vector<RingConflict> ring_conflicts(const std::vector<Ring2>& rings, double
   return out;
 }
 
+void relabel_as_bridge(std::vector<SectionPolygon>& polygons, int label) {
+  for (SectionPolygon& p : polygons) {
+    for (int& l : p.shape.outer_labels)
+      if (l == label) l = kBridgeEdge;
+    for (auto& hl : p.shape.hole_labels)
+      for (int& l : hl)
+        if (l == label) l = kBridgeEdge;
+  }
+}
+
 std::vector<GapBridge> bridges_from_labels(const std::vector<SectionPolygon>& polygons) {
   std::vector<GapBridge> out;
   auto scan = [&](const Ring2& r, const std::vector<int>& l) {

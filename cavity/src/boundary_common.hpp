@@ -179,6 +179,9 @@ bool inside_articulator(const PlaneSlice& slice, int articulator, const Point2& 
 // Groups CCW outer rings and CW holes into polygons with holes (each hole to the smallest outer containing it).
 std::vector<SectionPolygon> assemble_polygons(std::vector<Ring2> rings, std::vector<std::vector<int>> labels);
 
+// Edges labelled `label` (a virtual wall's articulator index) become kBridgeEdge, on outer rings and holes.
+void relabel_as_bridge(std::vector<SectionPolygon>& polygons, int label);
+
 // Turns runs of kBridgeEdge edges of the section's polygons into GapBridge records.
 std::vector<GapBridge> bridges_from_labels(const std::vector<SectionPolygon>& polygons);
 

@@ -207,13 +207,7 @@ Section detect_boundary_sealed(const PlaneSlice& slice, const Point2& seed, cons
     sec = detect_boundary_gc(work, seed, gc, scene);
   }
 
-  for (SectionPolygon& p : sec.polygons) {
-    for (int& l : p.shape.outer_labels)
-      if (l == seal_label) l = kBridgeEdge;
-    for (auto& hl : p.shape.hole_labels)
-      for (int& l : hl)
-        if (l == seal_label) l = kBridgeEdge;
-  }
+  detail::relabel_as_bridge(sec.polygons, seal_label);
   sec.diagnostics.bridges = detail::bridges_from_labels(sec.polygons);
   for (const Chord& c : seals) {
     GapBridge g;

@@ -13,6 +13,8 @@
 #include <vtrecon/geom/slice_mesh.hpp>
 #include <vtrecon/mesh/self_intersections.hpp>
 
+#include "boundary_common.hpp"
+
 namespace vtrecon {
 namespace {
 
@@ -325,15 +327,11 @@ void add_outline_walls(PlaneSlice& slice, const Section& neighbour, double near,
   }
 }
 
-// Edges on virtual walls of index `label` become bridge edges.
-void relabel_as_bridge(Section& s, int label) {
-  for (SectionPolygon& p : s.polygons) {
-    for (int& l : p.shape.outer_labels)
-      if (l == label) l = kBridgeEdge;
-    for (auto& hl : p.shape.hole_labels)
-      for (int& l : hl)
-        if (l == label) l = kBridgeEdge;
-  }
+// Why a stretch is not certified, in one phrase.
+std::string stretch_problem(const Stretch& st) {
+  if (!st.loft_error.empty()) return st.loft_error;
+  if (st.certification && !st.certification->problems.empty()) return st.certification->problems.front();
+  return "no certification";
 }
 
 // i such that the sections of planes i and i + 1 cross: a point of one lies on the far side of the other's plane.
@@ -443,7 +441,7 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
     s.plane = plane;
     if (outline_from) {
       slice.chains.resize(real_chains);  // the virtual walls are not part of the cut
-      relabel_as_bridge(s, bvh.num_geometries());
+      detail::relabel_as_bridge(s.polygons, bvh.num_geometries());
     }
     for (const DroppedPolygon& d : drop_touching_polygons(s, o.min_polygon_gap)) {
       const Eigen::Vector3d c = plane.to_3d(d.centroid);
@@ -752,10 +750,7 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
         if (plain.certified()) {
           r.warnings.push_back("stretch of planes " + std::to_string(pr.first) + ".." + std::to_string(pr.last) +
                                ": the refined loft failed certification (" +
-                               (!st.loft_error.empty() ? st.loft_error
-                                : st.certification && !st.certification->problems.empty()
-                                    ? st.certification->problems.front()
-                                    : std::string("no certification")) +
+                               stretch_problem(st) +
                                "); lofted without inserted planes");
           plain.loft_diagnostics["refine_failed"] = true;
           return plain;
@@ -769,10 +764,7 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
         if (tube.certified()) {
           r.warnings.push_back("stretch of planes " + std::to_string(pr.first) + ".." + std::to_string(pr.last) +
                                ": the branching loft failed certification (" +
-                               (!st.loft_error.empty() ? st.loft_error
-                                : st.certification && !st.certification->problems.empty()
-                                    ? st.certification->problems.front()
-                                    : std::string("no certification")) +
+                               stretch_problem(st) +
                                "); lofted as one tube through the main polygons, side branches left out");
           tube.loft_diagnostics["fallback"] = "tube";
           return tube;
@@ -786,10 +778,7 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
       // it) is retried without that end plane, then without the first one; the first certified is kept and the
       // planes given up are named. A stretch that still fails is reported as failed, with its first reason.
       if (!st.certified() && pr.size() > 2) {
-        const std::string reason = !st.loft_error.empty() ? st.loft_error
-                                   : st.certification && !st.certification->problems.empty()
-                                       ? st.certification->problems.front()
-                                       : std::string("no certification");
+        const std::string reason = stretch_problem(st);
         for (const PlaneRun& shorter : {PlaneRun{pr.first, pr.last - 1}, PlaneRun{pr.first + 1, pr.last}}) {
           Stretch retry = loft_checked(shorter);
           if (!retry.certified()) continue;
@@ -812,10 +801,7 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
       if (!st_ref.certified())
         r.warnings.push_back("stretch of planes " + std::to_string(pr.first) + ".." + std::to_string(pr.last) +
                              " not certified: " +
-                             (!st_ref.loft_error.empty() ? st_ref.loft_error
-                              : st_ref.certification && !st_ref.certification->problems.empty()
-                                  ? st_ref.certification->problems.front()
-                                  : std::string("no certification")));
+                             stretch_problem(st_ref));
     }
     if (r.longest_stretch >= 0) {
       const Stretch& best = r.stretches[r.longest_stretch];

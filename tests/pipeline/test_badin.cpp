@@ -15,6 +15,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "section_dump.hpp"
 #include "test_paths.hpp"
 #include <vtrecon/cavity/compare_near_walls.hpp>
 #include <vtrecon/cavity/compare_surfaces.hpp>
@@ -299,27 +300,10 @@ TEST(Badin, DumpSections) {
   const MeshView lv{lumen.V.data(), lumen.num_vertices(), lumen.F.data(), lumen.num_faces()};
   for (size_t i = 0; i < b.result.sections.size(); ++i) {
     const Section& s = b.result.sections[i];
-
-    nlohmann::json j;
-    j["area"] = s.area;
+    nlohmann::json j = test::section_dump_json(s, b.result.slices[i]);
     j["lumen"] = b.vs_lumen.sections[i].truth_area;
-    j["seed"] = {s.seed.x(), s.seed.y()};
-    for (const SlicePolyline& c : b.result.slices[i].chains) {
-      nlohmann::json pts = nlohmann::json::array();
-      for (const Point2& p : c.points) pts.push_back({p.x(), p.y()});
-      j["chains"].push_back({{"a", c.articulator}, {"closed", c.closed}, {"p", pts}});
-    }
-    for (const SectionPolygon& p : s.polygons) {
-      nlohmann::json pts = nlohmann::json::array();
-      for (const Point2& q : p.shape.outer) pts.push_back({q.x(), q.y()});
-      j["polys"].push_back(pts);
-    }
-    for (const GapBridge& g : s.diagnostics.seals) j["seals"].push_back({g.a.x(), g.a.y(), g.b.x(), g.b.y()});
-    for (const SlicePolyline& c : slice_mesh(lv, s.plane, 99).slice.chains) {
-      nlohmann::json pts = nlohmann::json::array();
-      for (const Point2& p : c.points) pts.push_back({p.x(), p.y()});
-      j["lumen_chains"].push_back(pts);
-    }
+    for (const SlicePolyline& c : slice_mesh(lv, s.plane, 99).slice.chains)
+      j["lumen_chains"].push_back(test::points_json(c.points));
     std::ofstream(std::string(dir) + "/plane_" + std::to_string(i) + ".json") << j.dump();
   }
   // Where the surface intersects itself: per pair, the plane whose midline point is nearest to the first face.

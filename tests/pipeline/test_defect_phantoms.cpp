@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "section_dump.hpp"
 #include <vtrecon/biomech/make_phantom.hpp>
 #include <vtrecon/cavity/compare_surfaces.hpp>
 #include <vtrecon/cavity/reconstruct_frame.hpp>
@@ -164,26 +165,8 @@ TEST(DefectPhantom, DumpGapSections) {
   const EmbreeScene bvh = build_scene_bvh(ph.scene);
   const FrameResult r = reconstruct_frame(ph.scene, bvh, o);
   for (size_t i = 0; i < r.sections.size(); ++i) {
-    const Section& s = r.sections[i];
-    nlohmann::json j;
-    j["area"] = s.area;
+    nlohmann::json j = test::section_dump_json(r.sections[i], r.slices[i]);
     j["lumen"] = 0.0;
-    j["seed"] = {s.seed.x(), s.seed.y()};
-    j["message"] = s.diagnostics.message;
-    for (const SlicePolyline& c : r.slices[i].chains) {
-      nlohmann::json pts = nlohmann::json::array();
-      for (const Point2& p : c.points) pts.push_back({p.x(), p.y()});
-      j["chains"].push_back({{"a", c.articulator}, {"closed", c.closed}, {"p", pts}});
-    }
-    for (const SectionPolygon& p : s.polygons) {
-      nlohmann::json pts = nlohmann::json::array();
-      for (const Point2& q : p.shape.outer) pts.push_back({q.x(), q.y()});
-      j["polys"].push_back(pts);
-    }
-    for (const GapBridge& g : s.diagnostics.seals) j["seals"].push_back({g.a.x(), g.a.y(), g.b.x(), g.b.y()});
-    nlohmann::json path = nlohmann::json::array();
-    for (const Point2& p : s.diagnostics.leak_path) path.push_back({p.x(), p.y()});
-    j["leak_path"] = path;
     std::ofstream(std::string(dir) + "/plane_" + std::to_string(i) + ".json") << j.dump();
   }
 }
