@@ -20,6 +20,8 @@ supp="$PWD/tests/sanitizers"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:suppressions=$supp/asan.supp"
 export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$supp/ubsan.supp"
-# Test executables not built here are listed by ctest as <target>_NOT_BUILT: left out.
+# Test executables not built here are listed by ctest as <target>_NOT_BUILT: left out; so is the install test,
+# which needs every target (it runs in the main build).
 echo "ASan+UBSan suite: ${targets[*]}"
-ctest --test-dir build-asan --output-on-failure -j "$jobs" -E '_NOT_BUILT$'
+if [ "$tests" = "all" ]; then exclude='_NOT_BUILT$'; else exclude='_NOT_BUILT$|^package_install$'; fi
+ctest --test-dir build-asan --output-on-failure -j "$jobs" -E "$exclude"
