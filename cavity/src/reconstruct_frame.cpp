@@ -10,6 +10,7 @@
 #include <vtrecon/cavity/find_stretches.hpp>
 #include <vtrecon/cavity/validate_landmarks.hpp>
 #include <vtrecon/error.hpp>
+#include <vtrecon/geom/point_segment.hpp>
 #include <vtrecon/geom/slice_mesh.hpp>
 #include <vtrecon/mesh/self_intersections.hpp>
 
@@ -260,13 +261,8 @@ SlicingGrid build_grid(const Scene& scene, const EmbreeScene& bvh, const Reconst
 // Distance from p to the closed ring `ring`.
 double ring_distance(const std::vector<Point2>& ring, const Point2& p) {
   double best = std::numeric_limits<double>::infinity();
-  for (size_t i = 0; i < ring.size(); ++i) {
-    const Point2& a = ring[i];
-    const Point2 ab = ring[(i + 1) % ring.size()] - a;
-    const double len2 = ab.squaredNorm();
-    const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-    best = std::min(best, (a + t * ab - p).norm());
-  }
+  for (size_t i = 0; i < ring.size(); ++i)
+    best = std::min(best, point_segment_distance(p, ring[i], ring[(i + 1) % ring.size()]));
   return best;
 }
 

@@ -22,6 +22,7 @@
 #include <vtrecon/cavity/compare_sections.hpp>
 #include <vtrecon/cavity/find_stretches.hpp>
 #include <vtrecon/cavity/reconstruct_frame.hpp>
+#include <vtrecon/geom/point_segment.hpp>
 #include <vtrecon/geom/slice_mesh.hpp>
 #include <vtrecon/mesh/io.hpp>
 #include <vtrecon/mesh/self_intersections.hpp>
@@ -266,12 +267,9 @@ TEST(Badin, TenthOfAMillimetreOfTongueMotionMovesTheSurfaceByAboutThat) {
       for (const Point2& q : mp.shape.outer) {
         double best = 1e300;
         for (const SectionPolygon& ap : a.polygons)
-          for (size_t k = 0; k < ap.shape.outer.size(); ++k) {
-            const Point2& u = ap.shape.outer[k];
-            const Point2& v = ap.shape.outer[(k + 1) % ap.shape.outer.size()];
-            const double t = std::clamp((q - u).dot(v - u) / std::max((v - u).squaredNorm(), 1e-300), 0.0, 1.0);
-            best = std::min(best, (u + t * (v - u) - q).norm());
-          }
+          for (size_t k = 0; k < ap.shape.outer.size(); ++k)
+            best = std::min(best, point_segment_distance(q, ap.shape.outer[k],
+                                                         ap.shape.outer[(k + 1) % ap.shape.outer.size()]));
         far = std::max(far, best);
       }
     if (far > worst_steady) std::cout << "[badin]   plane " << i << " outline moved up to " << far << " mm\n";
