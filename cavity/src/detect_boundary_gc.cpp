@@ -36,7 +36,7 @@ class DiskIndex {
     nx_ = std::max(1, static_cast<int>(std::ceil(box.sizes().x() / cell)));
     ny_ = std::max(1, static_cast<int>(std::ceil(box.sizes().y() / cell)));
     head_.assign(static_cast<size_t>(nx_) * ny_, -1);
-    full_.assign(static_cast<size_t>(nx_) * ny_, 0);
+    full_.assign(static_cast<size_t>(nx_) * ny_, -1);
   }
   void add(int id, const Disk& d) {
     const double rr = shrunk(d.r);
@@ -52,13 +52,13 @@ class DiskIndex {
       const double fy = std::max(std::abs(y0 - d.c.y()), std::abs(y1 - d.c.y()));
       for (int i = i0; i <= i1; ++i) {
         const int c = j * nx_ + i;
-        if (full_[c]) continue;
+        if (full_[c] >= 0) continue;
         const double x0 = box_.min().x() + i * cell_ - margin, x1 = box_.min().x() + (i + 1) * cell_ + margin;
         const double nxd = std::max({x0 - d.c.x(), 0.0, d.c.x() - x1});
         if (nxd * nxd + ny * ny >= rr2) continue;  // the closed cell misses the open disk
         const double fx = std::max(std::abs(x0 - d.c.x()), std::abs(x1 - d.c.x()));
         if (fx * fx + fy * fy < rr2) {
-          full_[c] = 1;  // every corner inside: the convex disk holds the whole cell
+          full_[c] = id;  // every corner inside: the convex disk holds the whole cell
           continue;
         }
         next_.push_back(head_[c]);
@@ -67,17 +67,19 @@ class DiskIndex {
       }
     }
   }
-  bool covered(const Point2& p, const std::vector<Disk>& disks) const {
+  bool covered(const Point2& p, const std::vector<Disk>& disks) const { return covering(p, disks) >= 0; }
+  // A disk that holds p (the one that filled its cell, else the newest listed one), or -1.
+  int covering(const Point2& p, const std::vector<Disk>& disks) const {
     // Disks lie inside the window, so a point outside its box is in none of them.
-    if (!box_.contains(p)) return false;
+    if (!box_.contains(p)) return -1;
     const int c = cell_of(p);
-    if (full_[c]) return true;
+    if (full_[c] >= 0) return full_[c];
     for (int k = head_[c]; k >= 0; k = next_[k]) {
       const Disk& d = disks[item_[k]];
       const double rr = shrunk(d.r);
-      if ((p - d.c).squaredNorm() < rr * rr) return true;
+      if ((p - d.c).squaredNorm() < rr * rr) return item_[k];
     }
-    return false;
+    return -1;
   }
 
  private:
@@ -99,7 +101,7 @@ class DiskIndex {
   double cell_;
   int nx_, ny_;
   std::vector<int> head_, next_, item_;  // per cell the newest listed disk; per listing the next one and the disk
-  std::vector<char> full_;
+  std::vector<int> full_;  // per cell: a disk that holds all of it, or -1
 };
 
 struct Growth {
@@ -281,6 +283,7 @@ Section detect_gc(const PlaneSlice& slice, const Point2& seed, const GcOptions& 
     return cr > 0 ? 1 : (cr < 0 ? -1 : 0);
   };
   std::vector<std::vector<signed char>> region_sides;  // per region, per chain: the side of an open chain touched
+  std::vector<char> outside{0};  // per region: it reached the window (outside air)
   auto grow = [&](const Point2& p0, double r0, int region) {
     Growth g;
     std::deque<int> queue;
@@ -338,7 +341,14 @@ Section detect_gc(const PlaneSlice& slice, const Point2& seed, const GcOptions& 
       const Point2* dirs = &directions[(id % 2) * K];  // staggered samples between neighbouring disks
       for (int k = 0; k < K; ++k) {
         Point2 b = d.c + d.r * dirs[k];
-        if (index.covered(b, disks)) continue;
+        if (const int other = index.covering(b, disks); other >= 0) {
+          // Touching a region already found to reach the window: this one reaches it too, through that one.
+          if (disks[other].region != region && outside[disks[other].region]) {
+            escape(b, d.r);
+            return g;
+          }
+          continue;
+        }
         const auto nn = grid.nearest(b);
         double rb = nn.distance;
         int seg = nn.segment;
@@ -430,7 +440,11 @@ Section detect_gc(const PlaneSlice& slice, const Point2& seed, const GcOptions& 
         if (r < rmin) continue;
         const int region = static_cast<int>(alive.size());
         alive.push_back(1);
-        if (grow(p, r, region).leaked) alive[region] = 0;  // outside air: its disks stay to mark it explored
+        outside.push_back(0);
+        if (grow(p, r, region).leaked) {  // outside air: its disks stay to mark it explored
+          alive[region] = 0;
+          outside[region] = 1;
+        }
         // A side cavity that is a seam the plane cuts obliquely (0.5 mm wide in 3D, several mm in the cut) is a
         // sliver of false air: every disk of it is at least twice as wide in the cut as its 3D clearance, and that
         // clearance is under r_min. Dropped. A thin cavity the plane cuts square (an interdental space) is kept:

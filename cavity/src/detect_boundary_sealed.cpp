@@ -90,31 +90,39 @@ std::vector<Chord> hint_chords(const SegmentGrid& walls, const Plane& plane, con
   return out;
 }
 
-// The route's bottleneck: the narrowest disk whose closing chord (from its nearest wall point to the nearest one
-// opposite) is acceptable to `usable` (it must not cut the seed's own disk). Where the tract is narrower than the
-// gap it escapes by (a constricted pharynx beside a wide slit), the narrowest disk is the tract itself, next to the
-// seed; the narrowest disk farther out is then the gap's mouth.
+// The closing chord of the route's disk k: from its nearest wall point to the nearest one opposite.
+std::optional<Chord> disk_chord(const SegmentGrid& walls, const Point2& centre, double max_bridge) {
+  const auto n1 = walls.nearest(centre, max_bridge);
+  if (n1.segment < 0 || n1.distance <= 1e-12) return std::nullopt;
+  const Point2 away = (n1.point - centre) / n1.distance;
+  const auto n2 = nearest_opposite(walls, centre, away, max_bridge);
+  if (n2.segment < 0) return std::nullopt;
+  return Chord{n1.point, n2.point, walls.segments()[n1.segment].articulator, walls.segments()[n2.segment].articulator,
+               "neck"};
+}
+
+// The route's bottleneck: each disk between the seed's and the escaping one gives the passage's width there, the
+// length of its closing chord (a disk's own radius is no measure: disks sit anywhere across a slit, so their radii
+// vary by a third along a slit of constant width). Of the chords acceptable to `usable` (they must not cut the
+// seed's own disk), the first one walking out from the seed that is within SealOptions::neck_tolerance of the
+// narrowest: where the passage first narrows to its width. Where the tract is narrower than the gap it escapes by
+// (a constricted pharynx beside a wide slit), the narrowest chord is the tract itself, next to the seed, and is not
+// acceptable; the narrowest farther out is then the gap's mouth.
 std::optional<Chord> bottleneck_chord(const SegmentGrid& walls, const Section& leaked, double max_bridge,
-                                      const std::function<bool(const Chord&)>& usable) {
+                                      double tolerance, const std::function<bool(const Chord&)>& usable) {
   const auto& path = leaked.diagnostics.leak_path;
-  const auto& rad = leaked.diagnostics.leak_path_radius;
-  if (path.empty() || rad.size() != path.size()) return std::nullopt;
   // The escaping disk itself touches the window, not a wall, and the seed's own disk cannot be sealed off from the
   // seed: look at the disks between them.
   if (path.size() < 3) return std::nullopt;
-  std::vector<size_t> order;
-  for (size_t i = 1; i + 1 < path.size(); ++i) order.push_back(i);
-  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return rad[a] < rad[b]; });
-  for (size_t k : order) {
-    const auto n1 = walls.nearest(path[k], max_bridge);
-    if (n1.segment < 0 || n1.distance <= 1e-12) continue;
-    const Point2 away = (n1.point - path[k]) / n1.distance;
-    const auto n2 = nearest_opposite(walls, path[k], away, max_bridge);
-    if (n2.segment < 0) continue;
-    const Chord c{n1.point, n2.point, walls.segments()[n1.segment].articulator,
-                  walls.segments()[n2.segment].articulator, "bottleneck"};
-    if (usable(c)) return c;
-  }
+  std::vector<Chord> chords;
+  double narrowest = std::numeric_limits<double>::infinity();
+  for (size_t i = 1; i + 1 < path.size(); ++i)
+    if (const auto c = disk_chord(walls, path[i], max_bridge); c && usable(*c)) {
+      chords.push_back(*c);
+      narrowest = std::min(narrowest, (c->b - c->a).norm());
+    }
+  for (const Chord& c : chords)
+    if ((c.b - c.a).norm() <= (1.0 + tolerance) * narrowest) return c;
   return std::nullopt;
 }
 
@@ -124,8 +132,10 @@ Section detect_boundary_sealed(const PlaneSlice& slice, const Point2& seed, cons
                                const GcOptions& gc, const SealOptions& o, const std::vector<SealHint>& hints,
                                bool impose_hints) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (!(o.max_bridge > 0) || !std::isfinite(o.max_bridge) || o.max_seals < 0 || !(o.hint_snap >= 0))
-    throw InputError("seal: max_bridge_mm must be a positive number, max_seals >= 0 and hint_snap_mm >= 0");
+  if (!(o.max_bridge > 0) || !std::isfinite(o.max_bridge) || o.max_seals < 0 || !(o.hint_snap >= 0) ||
+      !(o.neck_tolerance >= 0) || !(o.neck_preference >= 1))
+    throw InputError("seal: max_bridge_mm must be a positive number, max_seals >= 0, hint_snap_mm >= 0, "
+                     "neck_tolerance >= 0 and neck_preference >= 1");
   std::optional<Section> unsealed;
   if (!impose_hints || !o.enabled || hints.empty()) {
     unsealed = detect_boundary_gc(slice, seed, gc, scene);
@@ -177,9 +187,20 @@ Section detect_boundary_sealed(const PlaneSlice& slice, const Point2& seed, cons
           pick = c;
         }
       }
+    const SegmentGrid walls(detail::slice_segments(work));
+    const auto neck =
+        bottleneck_chord(walls, sec, o.max_bridge, o.neck_tolerance, [&](const Chord& c) { return !near_seed(c); });
+    // A neighbour's seal is the virtual wall carried along the tract and stays. The neck replaces a view chord only
+    // where it lies no farther from the seed (by their midpoints): a seal is never moved out beyond the opening the
+    // seed sees, to a narrower place in the air beyond it (between the tongue's side and the teeth, into the
+    // vestibule), which would take that air into the tract.
+    auto reach = [&](const Chord& c) { return (0.5 * (c.a + c.b) - seed).norm(); };
+    auto width = [](const Chord& c) { return (c.b - c.a).norm(); };
+    if (pick && neck && std::string(pick->source) == "view" && o.neck_preference * width(*neck) <= width(*pick) &&
+        width(*neck) <= o.max_bridge && reach(*neck) <= reach(*pick))
+      pick = neck;
     if (!pick) {
-      const SegmentGrid walls(detail::slice_segments(work));
-      pick = bottleneck_chord(walls, sec, o.max_bridge, [&](const Chord& c) { return !near_seed(c); });
+      pick = neck;
       if (pick && (pick->b - pick->a).norm() > o.max_bridge) {
         why = "the narrowest passage of the escape route is " + std::to_string((pick->b - pick->a).norm()) +
               " mm wide at " + detail::point_text(0.5 * (pick->a + pick->b)) + ", more than max_bridge_mm = " +
@@ -216,6 +237,7 @@ Section detect_boundary_sealed(const PlaneSlice& slice, const Point2& seed, cons
     g.articulator_a = c.articulator_a == seal_label ? -1 : c.articulator_a;
     g.articulator_b = c.articulator_b == seal_label ? -1 : c.articulator_b;
     g.width = (c.b - c.a).norm();
+    g.kind = c.source;
     sec.diagnostics.seals.push_back(g);
   }
   if (sec.diagnostics.leaked) {

@@ -171,6 +171,8 @@ ReconstructOptions reconstruct_options_from_json(const nlohmann::json& j, const 
     g.number("view_jump_abs_mm", o.seal.view.jump_abs, true);
     g.number("view_jump_rel", o.seal.view.jump_rel, true);
     g.number("hint_snap_mm", o.seal.hint_snap);
+    g.number("neck_tolerance", o.seal.neck_tolerance);
+    g.number("neck_preference", o.seal.neck_preference, true);
   }
   if (const auto* x = f.object("los")) {
     Fields g(*x, where, f.path("los"));
@@ -281,7 +283,9 @@ nlohmann::json to_json(const ReconstructOptions& o) {
         {"view_rays", o.seal.view.rays},
         {"view_jump_abs_mm", o.seal.view.jump_abs},
         {"view_jump_rel", o.seal.view.jump_rel},
-        {"hint_snap_mm", o.seal.hint_snap}}},
+        {"hint_snap_mm", o.seal.hint_snap},
+        {"neck_tolerance", o.seal.neck_tolerance},
+        {"neck_preference", o.seal.neck_preference}}},
       {"los",
        {{"rays", o.los.rays},
         {"max_distance_mm", o.los.max_distance},

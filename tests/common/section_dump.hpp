@@ -23,7 +23,10 @@ inline nlohmann::json section_dump_json(const Section& s, const PlaneSlice& slic
   for (const SlicePolyline& c : slice.chains)
     j["chains"].push_back({{"a", c.articulator}, {"closed", c.closed}, {"p", points_json(c.points)}});
   for (const SectionPolygon& p : s.polygons) j["polys"].push_back(points_json(p.shape.outer));
-  for (const GapBridge& g : s.diagnostics.seals) j["seals"].push_back({g.a.x(), g.a.y(), g.b.x(), g.b.y()});
+  for (const GapBridge& g : s.diagnostics.seals) {
+    j["seals"].push_back({g.a.x(), g.a.y(), g.b.x(), g.b.y()});
+    j["seal_kinds"].push_back(g.kind);
+  }
   j["leak_path"] = points_json(s.diagnostics.leak_path);
   return j;
 }

@@ -165,13 +165,14 @@ TEST(Badin, PlanesReconstructIntoOneCertifiedSurface) {
     if (s.polygons.empty())
       std::cout << "[badin]   plane " << s.index << " s " << s.s << " leaked (passage " << s.diagnostics.leak_width
                 << " mm): " << s.diagnostics.message << "\n";
-  // Measured: 88 of 89 (99 %; the issue asks for 95 %), in one stretch from the glottis to the lips, certified as
-  // a tube through the main polygons (the branching loft folds where side polygons touch the main one in the
-  // larynx); plane 34 leaks and is skipped by the loft.
+  // Measured: 89 of 89 (the issue asks for 95 %), in one stretch from the glottis to the lips, certified as lofted
+  // by the branching loft (before the neck rules of detect_boundary_sealed it folded where side polygons touch the
+  // main one, and the run fell back to a tube through the main polygons).
   EXPECT_GE(ok, 85);
   // Every plane without polygons says why, and a leak names the passage's width.
-  for (const Section& s : r.sections)
+  for (const Section& s : r.sections) {
     if (s.polygons.empty()) EXPECT_FALSE(s.diagnostics.message.empty()) << "plane " << s.index;
+  }
   ASSERT_EQ(r.stretches.size(), 1u);
   int certified = 0;
   for (const Stretch& st : r.stretches) {
@@ -197,15 +198,15 @@ TEST(Badin, AreasAndVolumeAgainstTheLumen) {
   const AreaFigures f = area_figures(badin_auto());
   std::cout << "[badin] vs lumen over " << f.compared << " planes: |area error| median " << f.median << ", p90 "
             << f.p90 << ", volume by sections ratio " << f.volume_ratio << "\n";
-  // Measured: median 0.65, p90 1.68, volume ratio 1.62 (before the open-chain, seed and virtual-wall rules: 1.00,
-  // 3.13, 2.06). The sections are still larger than the lumen: the model's airway skin runs inside the space the
+  // Measured: median 0.55, p90 1.45, volume ratio 1.49 (before the neck rules of detect_boundary_sealed: 0.65,
+  // 1.68, 1.62; before the open-chain, seed and virtual-wall rules: 1.00, 3.13, 2.06). The sections are still larger than the lumen: the model's airway skin runs inside the space the
   // articulators bound (narrower than the tongue-palate space in the oral cavity, no lateral pharynx walls), and
   // no articulator marks where (targets: 0.15, 0.50, 0.8-1.2).
   EXPECT_GE(f.compared, 78);
-  EXPECT_LE(f.median, 0.8);
-  EXPECT_LE(f.p90, 2.6);
+  EXPECT_LE(f.median, 0.65);
+  EXPECT_LE(f.p90, 1.8);
   EXPECT_GE(f.volume_ratio, 1.2);
-  EXPECT_LE(f.volume_ratio, 1.9);
+  EXPECT_LE(f.volume_ratio, 1.7);
 }
 
 TEST(Badin, WallsWhereTheModelHasThem) {
@@ -221,8 +222,9 @@ TEST(Badin, WallsWhereTheModelHasThem) {
             << c.reference_to_reconstruction.p95 << " mm; reconstruction (near) -> reference mean "
             << c.reconstruction_to_reference.mean << " p95 " << c.reconstruction_to_reference.p95
             << " mm; wall fraction " << w.wall_fraction << "\n";
-  // Measured on the one surface: its samples near an articulator lie 2.20 mm (p95 7.4) from the model's airway skin
-  // (target 0.5 / 2; before: 3.12 / 10.0); reference -> reconstruction covers the whole reference, side branches
+  // Measured on the one surface (branching, no tube fallback since the neck rules): its samples near an articulator
+  // lie 2.45 mm (p95 8.3) from the model's airway skin (target 0.5 / 2; with the tube fallback before: 2.20 / 7.4;
+  // before that 3.12 / 10.0); reference -> reconstruction covers the whole reference, side branches
   // (the piriform fossae, left out by the tube) included, so it is reported, not bounded.
   EXPECT_LE(c.reconstruction_to_reference.mean, 2.8);
   EXPECT_LE(c.reconstruction_to_reference.p95, 9.5);
@@ -279,12 +281,12 @@ TEST(Badin, TenthOfAMillimetreOfTongueMotionMovesTheSurfaceByAboutThat) {
             << " mm\n";
   std::cout << "[badin] tongue moved 0.1 mm: surface moved mean " << c.mean << " p95 " << c.p95 << " max " << c.max
             << " mm; planes whose seal count changed " << changed_seals << "\n";
-  // Measured: NOT stable yet. The surface moves by 1.0 mm on average (p95 6.3, max 18 mm) and 9 planes change
-  // their seal count; even planes that keep theirs move by up to 15 mm where a seal carried from a neighbour lands
-  // elsewhere (the escape route decides which candidate chord is crossed first, and it jumps). The issue asks for
-  // about 0.1 mm away from reported events; the bounds guard the figures measured on 2026-12-17.
-  EXPECT_LE(c.mean, 1.5);
-  EXPECT_LE(c.p95, 8.0);
+  // Measured: mean 0.12 mm, p95 0.55, max 6.8 mm, 1 plane changes its seal count (before the neck rules of
+  // detect_boundary_sealed: 1.0, 6.3, 18 mm and 9 planes: the seal carried from a neighbour landed elsewhere when
+  // the escape route jumped between candidate chords). The issue asks for about 0.1 mm away from reported events:
+  // the mean is there, the tail is not; the bounds guard the figures measured on 2026-12-17.
+  EXPECT_LE(c.mean, 0.3);
+  EXPECT_LE(c.p95, 1.2);
 }
 
 // Development aid (skipped unless VTRECON_DUMP_SECTIONS names a folder): each plane's cut, region and seals as JSON.

@@ -18,6 +18,7 @@
 #include <vtrecon/biomech/make_phantom.hpp>
 #include <vtrecon/cavity/compare_surfaces.hpp>
 #include <vtrecon/cavity/reconstruct_frame.hpp>
+#include <vtrecon/geom/slice_mesh.hpp>
 
 using namespace vtrecon;
 
@@ -95,13 +96,16 @@ TEST(DefectPhantom, GapsOfTwoFourAndEightMillimetres) {
   d.gap = true;
   const Figures f = run_defect(d);
   // Measured: every plane (the 5 inside the 8 mm pharynx-velum gap see no velum wall at all and are closed by the
-  // previous section's outline, outline_fill), one certified surface, mean 0.20 mm, volume +2.1 %: the seal of
-  // the 2 mm tongue-pharynx slit sits at its far end, so the slit is taken as air (targets: 0.05 mm, 0.5 %).
+  // previous section's outline, outline_fill), one certified surface, mean 0.055 mm, max 3.4 mm, volume +0.007 %
+  // (before the neck rules of detect_boundary_sealed: 0.20 mm, 8.0 mm, +2.1 %, the 2 mm slit taken as air up to
+  // its far end). Volume target met; mean and max not yet (0.05, 1 mm): the slit's mouth is rounded, and the
+  // neck's chord sits one disk inside it.
   EXPECT_EQ(f.reconstructed, f.planes);
   EXPECT_EQ(f.stretches, 1);
   ASSERT_TRUE(f.certified);
-  EXPECT_LE(f.mean, 0.25);
-  EXPECT_LE(std::abs(f.volume_error), 0.03);
+  EXPECT_LE(f.mean, 0.07);
+  EXPECT_LE(f.max, 4.5);
+  EXPECT_LE(std::abs(f.volume_error), 0.005);
 }
 
 // A 1.5 mm slit joins a closed pocket to the mouth: the pocket is outside air.
@@ -150,23 +154,32 @@ TEST(DefectPhantom, TenthOfAMillimetreOfTongueMotionMovesTheSurfaceByAboutThat) 
   EXPECT_LE(c.max, 0.4);
 }
 
-// Development aid (skipped unless VTRECON_DUMP_SECTIONS names a folder): the gap phantom's cuts, regions and seals
-// per plane as JSON (scripts/plot_section_dumps.py draws them).
-TEST(DefectPhantom, DumpGapSections) {
+// Development aid (skipped unless VTRECON_DUMP_SECTIONS names a folder): a defect phantom's cuts, regions and seals
+// per plane as JSON, with the truth's cut as "lumen_chains" (scripts/plot_section_dumps.py draws them).
+// VTRECON_DUMP_DEFECT picks the defect: gap (default), vestibule, wall_patch (vowel /i/), seam, open_sheet.
+TEST(DefectPhantom, DumpSections) {
   const char* dir = std::getenv("VTRECON_DUMP_SECTIONS");
   if (!dir) GTEST_SKIP() << "set VTRECON_DUMP_SECTIONS=DIR to write the sections";
+  const std::string defect = std::getenv("VTRECON_DUMP_DEFECT") ? std::getenv("VTRECON_DUMP_DEFECT") : "gap";
   PhantomOptions po;
-  po.area_function = area_function_preset("a");
-  po.defects.gap = true;
+  po.area_function = area_function_preset(defect == "wall_patch" ? "i" : "a");
+  po.defects.gap = defect == "gap";
+  po.defects.vestibule = defect == "vestibule";
+  po.defects.wall_patch = defect == "wall_patch";
+  po.defects.seam = defect == "seam";
+  if (defect == "open_sheet") po.defects.open_sheet = "pharynx";
   PhantomResult ph = make_phantom(po);
   ph.scene.landmarks.midline.clear();
   ReconstructOptions o;
   o.grid = GridKind::auto_midline;
   const EmbreeScene bvh = build_scene_bvh(ph.scene);
   const FrameResult r = reconstruct_frame(ph.scene, bvh, o);
+  const MeshView tv{ph.cavity.V.data(), ph.cavity.num_vertices(), ph.cavity.F.data(), ph.cavity.num_faces()};
   for (size_t i = 0; i < r.sections.size(); ++i) {
     nlohmann::json j = test::section_dump_json(r.sections[i], r.slices[i]);
+    const PlaneSlice cut = slice_mesh(tv, r.sections[i].plane, 99).slice;
     j["lumen"] = 0.0;
+    for (const SlicePolyline& c : cut.chains) j["lumen_chains"].push_back(test::points_json(c.points));
     std::ofstream(std::string(dir) + "/plane_" + std::to_string(i) + ".json") << j.dump();
   }
 }

@@ -21,7 +21,7 @@ Section rectangle_section(int index, double s_mm, double scale = 1.0) {
   p.shape.outer_labels = {0, kBridgeEdge, 1, 1};
   s.polygons.push_back(p);
   s.diagnostics.method = "CF";
-  s.diagnostics.bridges.push_back({{10 * scale, -5 * scale}, {10 * scale, 5 * scale}, 0, 1, 10 * scale});
+  s.diagnostics.bridges.push_back({{10 * scale, -5 * scale}, {10 * scale, 5 * scale}, 0, 1, 10 * scale, ""});
   update_measures(s);
   return s;
 }

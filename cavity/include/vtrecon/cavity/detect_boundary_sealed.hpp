@@ -44,6 +44,18 @@ struct SealOptions {
   }();
   // mm: a neighbouring plane's seal end is put back on the nearest wall within this distance (hint 1).
   double hint_snap = 3.0;
+  // A passage is sealed where it first narrows to its width, walking out from the seed: at the first disk of the
+  // escape route whose radius is within this fraction of the route's narrowest (usable) disk. A slit of constant
+  // width has equal disks all along it, and the narrowest by a rounding error lies anywhere, often at its far end,
+  // which takes the slit itself as air. 0.15: above the few percent a tessellated wall makes a straight slit's
+  // width vary along it, well below the factor of ~2 between a slit and the tract it leaves.
+  double neck_tolerance = 0.15;
+  // The seed's line of sight gives the chord across a wide opening whose walls diverge (no narrowest place); seen
+  // obliquely, a slit's view chord runs diagonally along it. When the escape route's narrowest passage is at most
+  // 1/neck_preference times as wide as the first view chord it crosses, the passage is sealed there instead. 2: a
+  // slit cut obliquely gives chords several times its width; an opening without a neck gives a bottleneck about as
+  // wide as the view chord, and keeps it.
+  double neck_preference = 2.0;
 };
 
 // A seal of a neighbouring plane, in 3D (mm).

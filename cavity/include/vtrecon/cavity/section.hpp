@@ -14,6 +14,9 @@ struct GapBridge {
   Point2 a = Point2::Zero(), b = Point2::Zero();
   int articulator_a = -1, articulator_b = -1;
   double width = 0.0;  // mm
+  // Seals only: how the chord was chosen: "view" (the seed's line of sight across an opening), "neck" (the
+  // narrowest passage of the escape route), "neighbour" (a neighbouring plane's seal: the virtual wall continued).
+  std::string kind;
 };
 
 struct SectionDiagnostics {
