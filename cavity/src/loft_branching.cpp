@@ -448,14 +448,12 @@ void partition_star(Poly& centre, int centre_side, std::vector<Poly>& neighbours
   }
 }
 
-}  // namespace
+// ---------------------------------------------------------------------------------------------------------------
+// Step 0: input. Sections cleaned (and simplified) into the loft's plane data.
+// ---------------------------------------------------------------------------------------------------------------
 
-BranchingLoftResult loft_branching(std::span<const Section> sections, const BranchingLoftOptions& options) {
-  const auto t_start = std::chrono::steady_clock::now();
-  BranchingLoftResult result;
-  BranchingLoftDiagnostics& diag = result.diagnostics;
-  if (sections.size() < 2)
-    throw InputError("loft_branching: " + std::to_string(sections.size()) + " sections; expected at least 2");
+void validate_options(size_t sections, const BranchingLoftOptions& options) {
+  if (sections < 2) throw InputError("loft_branching: " + std::to_string(sections) + " sections; expected at least 2");
   if (!(options.min_overlap_fraction >= 0.0 && options.min_overlap_fraction < 1.0))
     throw InputError("loft_branching: min_overlap_fraction = " + std::to_string(options.min_overlap_fraction) +
                      "; expected a value in [0, 1)");
@@ -465,466 +463,644 @@ BranchingLoftResult loft_branching(std::span<const Section> sections, const Bran
   if (!(options.simplify_tolerance >= 0.0) || !std::isfinite(options.simplify_tolerance))
     throw InputError("loft_branching: simplify_tolerance = " + std::to_string(options.simplify_tolerance) +
                      " mm; expected a finite value >= 0");
-  const int S = static_cast<int>(sections.size());
-  diag.sections = S;
+}
 
-  // --- input ---
-  std::vector<PlaneData> planes(S);
-  std::vector<Eigen::Vector3d> centroids(S);
+// Simplifies the polygon's rings, kept only when the simplified rings are still simple and apart: a chord across
+// a narrow neck could touch the contour's other side (the overlap booleans then see no polygon at all).
+void simplify_polygon(Poly& p, double tolerance, BranchingLoftDiagnostics& diag) {
+  detail::CleanRing outer = p.outer;
+  std::vector<detail::CleanRing> holes = p.holes;
+  simplify_ring(outer, tolerance);
+  for (detail::CleanRing& h : holes) simplify_ring(h, tolerance);
+  std::vector<const Ring2*> rings{&outer.pts};
+  for (const detail::CleanRing& h : holes) rings.push_back(&h.pts);
+  if (rings_are_simple(rings)) {
+    p.outer = std::move(outer);
+    p.holes = std::move(holes);
+  } else {
+    ++diag.unsimplified_polygons;
+  }
+}
+
+Poly read_polygon(const PolygonWithHoles2& sh, const std::string& ctx, const BranchingLoftOptions& options,
+                  BranchingLoftDiagnostics& diag) {
+  if (!sh.hole_labels.empty() && sh.hole_labels.size() != sh.holes.size())
+    throw InputError(ctx + ": " + std::to_string(sh.hole_labels.size()) + " hole label arrays for " +
+                     std::to_string(sh.holes.size()) + " holes; expected one per hole or none");
+  Poly p;
+  p.outer = detail::clean_ring(sh.outer, sh.outer_labels, true, ctx + " outer contour");
+  for (size_t h = 0; h < sh.holes.size(); ++h)
+    p.holes.push_back(detail::clean_ring(sh.holes[h], sh.hole_labels.empty() ? std::vector<int>{} : sh.hole_labels[h],
+                                         false, ctx + " hole " + std::to_string(h)));
+  if (options.simplify_tolerance > 0) simplify_polygon(p, options.simplify_tolerance, diag);
+  p.shape.outer = p.outer.pts;
+  for (const auto& h : p.holes) p.shape.holes.push_back(h.pts);
+  p.area = area(p.shape);
+  if (!(p.area > 0)) throw InputError(ctx + ": holes cover the outer contour; expected a positive area");
+  p.centroid = vtrecon::centroid(p.shape);
+  p.box = box_of(p.outer.pts);
+  return p;
+}
+
+// Every plane of the loft, the area-weighted centroid of each, and the direction of the sequence.
+struct Stack {
+  std::vector<PlaneData> planes;
+  std::vector<Eigen::Vector3d> centroids;
+  int dir = 1;
+};
+
+// Section i: its polygons, the plane's coincidence tolerance (relative to its coordinates) and its centroid.
+PlaneData read_section(const Section& s, int i, const BranchingLoftOptions& options, BranchingLoftDiagnostics& diag,
+                       Eigen::Vector3d& centroid) {
+  PlaneData pd;
+  pd.plane = s.plane;
+  double scale = 1.0, total = 0.0;
+  Point2 c = Point2::Zero();
+  for (size_t k = 0; k < s.polygons.size(); ++k) {
+    const std::string ctx = "section " + std::to_string(i) + " polygon " + std::to_string(k);
+    Poly p = read_polygon(s.polygons[k].shape, ctx, options, diag);
+    scale = std::max(scale, p.box.max().cwiseAbs().maxCoeff());
+    scale = std::max(scale, p.box.min().cwiseAbs().maxCoeff());
+    c += p.area * p.centroid;
+    total += p.area;
+    pd.polys.push_back(std::move(p));
+  }
+  if (pd.polys.empty())
+    throw InputError("section " + std::to_string(i) + ": no polygon; expected at least one per section");
+  pd.eps = 1e-7 * scale;
+  centroid = s.plane.to_3d(c / total);
+  diag.polygons += static_cast<int>(pd.polys.size());
+  return pd;
+}
+
+Stack read_sections(std::span<const Section> sections, const BranchingLoftOptions& options,
+                    BranchingLoftDiagnostics& diag) {
+  const int S = static_cast<int>(sections.size());
+  Stack st;
+  st.planes.resize(S);
+  st.centroids.resize(S);
   std::vector<Plane> plane_list(S);
   for (int i = 0; i < S; ++i) {
-    const Section& s = sections[i];
-    PlaneData& pd = planes[i];
-    pd.plane = s.plane;
-    plane_list[i] = s.plane;
-    double scale = 1.0, total = 0.0;
-    Point2 c = Point2::Zero();
-    for (size_t k = 0; k < s.polygons.size(); ++k) {
-      const PolygonWithHoles2& sh = s.polygons[k].shape;
-      const std::string ctx = "section " + std::to_string(i) + " polygon " + std::to_string(k);
-      if (!sh.hole_labels.empty() && sh.hole_labels.size() != sh.holes.size())
-        throw InputError(ctx + ": " + std::to_string(sh.hole_labels.size()) + " hole label arrays for " +
-                         std::to_string(sh.holes.size()) + " holes; expected one per hole or none");
-      Poly p;
-      p.outer = detail::clean_ring(sh.outer, sh.outer_labels, true, ctx + " outer contour");
-      for (size_t h = 0; h < sh.holes.size(); ++h)
-        p.holes.push_back(detail::clean_ring(sh.holes[h], sh.hole_labels.empty() ? std::vector<int>{}
-                                                                                  : sh.hole_labels[h],
-                                             false, ctx + " hole " + std::to_string(h)));
-      if (options.simplify_tolerance > 0) {
-        // Kept only when the simplified rings are still simple and apart: a chord across a narrow neck could touch
-        // the contour's other side (the overlap booleans then see no polygon at all).
-        detail::CleanRing outer = p.outer;
-        std::vector<detail::CleanRing> holes = p.holes;
-        simplify_ring(outer, options.simplify_tolerance);
-        for (detail::CleanRing& h : holes) simplify_ring(h, options.simplify_tolerance);
-        std::vector<const Ring2*> rings{&outer.pts};
-        for (const detail::CleanRing& h : holes) rings.push_back(&h.pts);
-        if (rings_are_simple(rings)) {
-          p.outer = std::move(outer);
-          p.holes = std::move(holes);
-        } else {
-          ++diag.unsimplified_polygons;
+    plane_list[i] = sections[i].plane;
+    st.planes[i] = read_section(sections[i], i, options, diag, st.centroids[i]);
+  }
+  st.dir = detail::sequence_direction(st.centroids, plane_list);
+  return st;
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Step 1: correspondences, slab by slab, and the partitions of the stars' centres.
+// ---------------------------------------------------------------------------------------------------------------
+
+struct Link {
+  int a, b;
+  double overlap;
+};
+
+// Overlapping polygon pairs of a slab (b projected into plane a), largest overlap first.
+std::vector<Link> overlap_links(const PlaneData& PA, const std::vector<PolygonWithHoles2>& b_in_a,
+                                double min_overlap_fraction) {
+  std::vector<Link> links;
+  for (int a = 0; a < static_cast<int>(PA.polys.size()); ++a) {
+    for (int b = 0; b < static_cast<int>(b_in_a.size()); ++b) {
+      if (!PA.polys[a].box.intersects(box_of(b_in_a[b].outer))) continue;
+      const double ov = overlap_estimate(PA.polys[a].shape, PA.polys[a].area, b_in_a[b]);
+      if (ov > min_overlap_fraction * std::min(PA.polys[a].area, area(b_in_a[b])) && ov > 0) links.push_back({a, b, ov});
+    }
+  }
+  std::sort(links.begin(), links.end(), [](const Link& x, const Link& y) { return x.overlap > y.overlap; });
+  return links;
+}
+
+// The links kept as a forest of stars (one-to-one, one-to-many, many-to-one): each star is tiled by partitioning
+// its centre. A polygon already partitioned towards the previous section may not be partitioned again.
+struct StarForest {
+  std::vector<std::vector<int>> adj_a, adj_b;  // partners of each polygon of plane s / plane s + 1
+};
+
+StarForest star_forest(const std::vector<Link>& links, const PlaneData& PA, int nb, int s,
+                       BranchingLoftDiagnostics& diag) {
+  StarForest f{std::vector<std::vector<int>>(PA.polys.size()), std::vector<std::vector<int>>(nb)};
+  for (const Link& l : links) {
+    const int da = static_cast<int>(f.adj_a[l.a].size()), db = static_cast<int>(f.adj_b[l.b].size());
+    bool ok;
+    if (da == 0 && db == 0) {
+      ok = true;
+    } else if (da > 0 && db > 0) {
+      ok = false;
+    } else if (da > 0) {  // a would gain a second partner: a must be a centre (its partners have only a)
+      ok = f.adj_b[f.adj_a[l.a][0]].size() == 1 && PA.polys[l.a].side[0].kind != SideUse::pieces;
+    } else {  // b gains a second partner
+      ok = f.adj_a[f.adj_b[l.b][0]].size() == 1;
+    }
+    if (!ok) {
+      ++diag.dropped_links;
+      diag.events.push_back("sections " + std::to_string(s) + "-" + std::to_string(s + 1) + ": overlap of polygon " +
+                            std::to_string(l.a) + " with polygon " + std::to_string(l.b) +
+                            " not tiled (many-to-many junction)");
+      continue;
+    }
+    f.adj_a[l.a].push_back(l.b);
+    f.adj_b[l.b].push_back(l.a);
+  }
+  return f;
+}
+
+// Holes of a one-to-one pair matched by overlap (largest first, each hole at most once); unmatched holes are
+// capped in their plane later.
+void match_holes(Poly& pa, Poly& pb, int a, int b, const PolygonWithHoles2& b_here, int s, double frac,
+                 std::vector<Tile>& tiles) {
+  struct HoleLink {
+    int ha, hb;
+    double ov;
+  };
+  std::vector<HoleLink> hl;
+  for (size_t ha = 0; ha < pa.holes.size(); ++ha) {
+    PolygonWithHoles2 qa;
+    qa.outer = pa.holes[ha].pts;
+    const double aa = std::abs(signed_area(qa.outer));
+    for (size_t hb = 0; hb < pb.holes.size(); ++hb) {
+      PolygonWithHoles2 qb;
+      qb.outer = b_here.holes[hb];
+      const double ov = overlap_estimate(qa, aa, qb);
+      if (ov > 0 && ov > frac * std::min(aa, std::abs(signed_area(qb.outer))))
+        hl.push_back({static_cast<int>(ha), static_cast<int>(hb), ov});
+    }
+  }
+  std::sort(hl.begin(), hl.end(), [](const HoleLink& x, const HoleLink& y) { return x.ov > y.ov; });
+  for (const HoleLink& h : hl) {
+    if (pa.side[1].kept_holes[h.ha] || pb.side[0].kept_holes[h.hb]) continue;
+    pa.side[1].kept_holes[h.ha] = 1;
+    pb.side[0].kept_holes[h.hb] = 1;
+    tiles.push_back({s, {a, h.ha}, {b, h.hb}});
+  }
+}
+
+// One-to-one: outer to outer, then the holes.
+void pair_one_to_one(PlaneData& PA, PlaneData& PB, int a, int b, const PolygonWithHoles2& b_here, int s, double frac,
+                     std::vector<Tile>& tiles, BranchingLoftDiagnostics& diag) {
+  Poly& pa = PA.polys[a];
+  Poly& pb = PB.polys[b];
+  pa.side[1] = {SideUse::rings, std::vector<char>(pa.holes.size(), 0), {}, b};
+  pb.side[0] = {SideUse::rings, std::vector<char>(pb.holes.size(), 0), {}, a};
+  tiles.push_back({s, {a, -1}, {b, -1}});
+  ++diag.correspondences;
+  match_holes(pa, pb, a, b, b_here, s, frac, tiles);
+}
+
+// Correspondences of slab s (plane s to plane s + 1): one-to-one pairs and partitioned stars, as tiling jobs.
+void correspond_slab(int s, PlaneData& PA, PlaneData& PB, const BranchingLoftOptions& options,
+                     std::vector<Tile>& tiles, BranchingLoftDiagnostics& diag) {
+  const int na = static_cast<int>(PA.polys.size()), nb = static_cast<int>(PB.polys.size());
+  std::vector<PolygonWithHoles2> b_in_a(nb), a_in_b(na);
+  for (int b = 0; b < nb; ++b) b_in_a[b] = project(PB.polys[b], PB.plane, PA.plane);
+  for (int a = 0; a < na; ++a) a_in_b[a] = project(PA.polys[a], PA.plane, PB.plane);
+  const StarForest f = star_forest(overlap_links(PA, b_in_a, options.min_overlap_fraction), PA, nb, s, diag);
+  for (int a = 0; a < na; ++a) {
+    if (f.adj_a[a].empty()) continue;
+    if (f.adj_a[a].size() == 1 && f.adj_b[f.adj_a[a][0]].size() == 1) {
+      const int b = f.adj_a[a][0];
+      pair_one_to_one(PA, PB, a, b, b_in_a[b], s, options.min_overlap_fraction, tiles, diag);
+      continue;
+    }
+    if (f.adj_a[a].size() >= 2) {
+      partition_star(PA.polys[a], 1, PB.polys, f.adj_a[a], b_in_a, s, a, tiles, diag.correspondences);
+      ++diag.splits;
+      diag.events.push_back("section " + std::to_string(s) + ": polygon " + std::to_string(a) + " splits into " +
+                            std::to_string(f.adj_a[a].size()));
+    }
+  }
+  for (int b = 0; b < nb; ++b) {
+    if (f.adj_b[b].size() < 2) continue;
+    partition_star(PB.polys[b], 0, PA.polys, f.adj_b[b], a_in_b, s, b, tiles, diag.correspondences);
+    ++diag.merges;
+    diag.events.push_back("section " + std::to_string(s + 1) + ": polygon " + std::to_string(b) + " merges " +
+                          std::to_string(f.adj_b[b].size()) + " polygons");
+  }
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Step 2: pockets connected to neither end section (a region enclosed in some planes that never joins the tract,
+// e.g. a slit between two articulators wide enough to hold air): not part of the cavity, left out.
+// ---------------------------------------------------------------------------------------------------------------
+
+// Connected components of the polygons of all planes through the tiles (union-find with path halving).
+struct Components {
+  std::vector<int> offset;  // index of plane i's first polygon
+  std::vector<int> parent;
+  int find(int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+};
+
+// Area of the region a ring reference stands for: a partition part, or the polygon.
+double region_area(const std::vector<PlaneData>& planes, int plane, int side, const RingRef& ref) {
+  const Poly& p = planes[plane].polys[ref.poly];
+  return ref.which <= -2 ? std::abs(signed_area(p.side[side].parts[-2 - ref.which].pts)) : p.area;
+}
+
+struct PocketCensus {
+  Components comp;
+  std::vector<char> anchored, tiled;  // per root: joins an end section; has a tile
+  std::vector<double> volume;         // per root: each tiled pair of outer regions as a prism of their mean area
+  double anchored_volume = 0.0;
+};
+
+PocketCensus pocket_census(const Stack& st, const std::vector<Tile>& tiles) {
+  const int S = static_cast<int>(st.planes.size());
+  PocketCensus c;
+  Components& comp = c.comp;
+  comp.offset.assign(S + 1, 0);
+  for (int i = 0; i < S; ++i) comp.offset[i + 1] = comp.offset[i] + static_cast<int>(st.planes[i].polys.size());
+  const int n = comp.offset[S];
+  comp.parent.resize(n);
+  for (int k = 0; k < n; ++k) comp.parent[k] = k;
+  for (const Tile& t : tiles)
+    comp.parent[comp.find(comp.offset[t.slab] + t.a.poly)] = comp.find(comp.offset[t.slab + 1] + t.b.poly);
+  c.anchored.assign(n, 0);
+  for (int k = comp.offset[0]; k < comp.offset[1]; ++k) c.anchored[comp.find(k)] = 1;
+  for (int k = comp.offset[S - 1]; k < comp.offset[S]; ++k) c.anchored[comp.find(k)] = 1;
+  c.tiled.assign(n, 0);
+  for (const Tile& t : tiles) c.tiled[comp.find(comp.offset[t.slab] + t.a.poly)] = 1;
+  c.volume.assign(n, 0.0);
+  for (const Tile& t : tiles) {
+    if (t.a.which >= 0) continue;  // hole to hole: inside the outer regions' prism
+    const int root = comp.find(comp.offset[t.slab] + t.a.poly);
+    const double v = 0.5 * (region_area(st.planes, t.slab, 1, t.a) + region_area(st.planes, t.slab + 1, 0, t.b)) *
+                     (st.centroids[t.slab + 1] - st.centroids[t.slab]).norm();
+    c.volume[root] += v;
+    if (c.anchored[root]) c.anchored_volume += v;
+  }
+  return c;
+}
+
+void leave_out_pockets(Stack& st, std::vector<Tile>& tiles, const BranchingLoftOptions& options,
+                       BranchingLoftDiagnostics& diag) {
+  const int S = static_cast<int>(st.planes.size());
+  PocketCensus c = pocket_census(st, tiles);
+  const int n = c.comp.offset[S];
+  std::vector<std::pair<int, int>> range(n, {S, -1});  // sections spanned by each pocket
+  std::vector<int> count(n, 0);
+  for (int i = 0; i < S; ++i)
+    for (int k = 0; k < static_cast<int>(st.planes[i].polys.size()); ++k) {
+      const int root = c.comp.find(c.comp.offset[i] + k);
+      if (c.anchored[root] || !c.tiled[root]) continue;
+      ++count[root];
+      range[root].first = std::min(range[root].first, i);
+      range[root].second = std::max(range[root].second, i);
+      // A large pocket is more likely a connection the correspondence missed than air outside the tract: kept.
+      if (c.volume[root] > options.max_detached_fraction * c.anchored_volume) continue;
+      Poly& p = st.planes[i].polys[k];
+      p.detached = true;
+      p.side[0] = p.side[1] = {};
+      ++diag.detached_polygons;
+    }
+  for (int root = 0; root < n; ++root)
+    if (count[root] > 0) {
+      const bool kept = c.volume[root] > options.max_detached_fraction * c.anchored_volume;
+      char share[32];
+      std::snprintf(share, sizeof share, "%.2f", 100.0 * c.volume[root] / std::max(c.anchored_volume, 1e-300));
+      diag.events.push_back("sections " + std::to_string(range[root].first) + "-" +
+                            std::to_string(range[root].second) + ": a pocket of " + std::to_string(count[root]) +
+                            " polygons (" + share + "% of the tract's volume) joins neither the first nor the last "
+                            "section; " + (kept ? "kept as a separate component (larger than max_detached_fraction)"
+                                                : "left out"));
+    }
+  const size_t before = tiles.size();
+  std::erase_if(tiles, [&](const Tile& t) { return st.planes[t.slab].polys[t.a.poly].detached; });
+  diag.correspondences -= static_cast<int>(before - tiles.size());
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Step 3: vertices. Partition cuts add vertices on outer contours (shared by both slabs) and inside.
+// ---------------------------------------------------------------------------------------------------------------
+
+// Points of the polygon's parts lying on edges of its outer contour (not at its vertices), per edge, in order
+// along the edge.
+std::vector<std::vector<std::pair<double, Point2>>> cut_points_on_outer(const Poly& p, double eps) {
+  const int n = static_cast<int>(p.outer.pts.size());
+  std::vector<std::vector<std::pair<double, Point2>>> on_edge(n);
+  for (int side = 0; side < 2; ++side)
+    for (const Piece& piece : p.side[side].parts)
+      for (const Point2& q : piece.pts) {
+        bool at_vertex = false;
+        for (const Point2& v : p.outer.pts)
+          if ((v - q).norm() <= eps) at_vertex = true;
+        if (at_vertex) continue;
+        for (int e = 0; e < n; ++e) {
+          double f;
+          if (seg_distance(q, p.outer.pts[e], p.outer.pts[(e + 1) % n], &f) <= eps) {
+            bool dup = false;
+            for (const auto& [g, r] : on_edge[e])
+              if ((r - q).norm() <= eps) dup = true;
+            if (!dup) on_edge[e].push_back({f, q});
+            break;
+          }
         }
       }
-      p.shape.outer = p.outer.pts;
-      for (const auto& h : p.holes) p.shape.holes.push_back(h.pts);
-      p.area = area(p.shape);
-      if (!(p.area > 0)) throw InputError(ctx + ": holes cover the outer contour; expected a positive area");
-      p.centroid = vtrecon::centroid(p.shape);
-      p.box = box_of(p.outer.pts);
-      scale = std::max(scale, p.box.max().cwiseAbs().maxCoeff());
-      scale = std::max(scale, p.box.min().cwiseAbs().maxCoeff());
-      c += p.area * p.centroid;
-      total += p.area;
-      pd.polys.push_back(std::move(p));
-    }
-    if (pd.polys.empty())
-      throw InputError("section " + std::to_string(i) + ": no polygon; expected at least one per section");
-    pd.eps = 1e-7 * scale;
-    centroids[i] = s.plane.to_3d(c / total);
-    diag.polygons += static_cast<int>(pd.polys.size());
-  }
-  const int dir = detail::sequence_direction(centroids, plane_list);
+  for (auto& points : on_edge)
+    std::sort(points.begin(), points.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  return on_edge;
+}
 
-  // --- pass 1: correspondences and partitions, slab by slab ---
-  std::vector<Tile> tiles;
-  for (int s = 0; s + 1 < S; ++s) {
-    PlaneData& PA = planes[s];
-    PlaneData& PB = planes[s + 1];
-    const int na = static_cast<int>(PA.polys.size()), nb = static_cast<int>(PB.polys.size());
-    std::vector<PolygonWithHoles2> b_in_a(nb), a_in_b(na);
-    for (int b = 0; b < nb; ++b) b_in_a[b] = project(PB.polys[b], PB.plane, PA.plane);
-    for (int a = 0; a < na; ++a) a_in_b[a] = project(PA.polys[a], PA.plane, PB.plane);
-    struct Link {
-      int a, b;
-      double overlap;
-    };
-    std::vector<Link> links;
-    for (int a = 0; a < na; ++a) {
-      for (int b = 0; b < nb; ++b) {
-        if (!PA.polys[a].box.intersects(box_of(b_in_a[b].outer))) continue;
-        const double ov = overlap_estimate(PA.polys[a].shape, PA.polys[a].area, b_in_a[b]);
-        if (ov > options.min_overlap_fraction * std::min(PA.polys[a].area, area(b_in_a[b])) && ov > 0)
-          links.push_back({a, b, ov});
-      }
+// Numbers the polygon's outer contour (with the cut points on it) and its holes in the plane's vertex list.
+void number_contours(Poly& p, std::vector<Point2>& verts, double eps) {
+  const int n = static_cast<int>(p.outer.pts.size());
+  const auto on_edge = cut_points_on_outer(p, eps);
+  std::vector<Point2> ring_pts;
+  p.outer_ids = {};
+  for (int e = 0; e < n; ++e) {
+    ring_pts.push_back(p.outer.pts[e]);
+    p.outer_ids.labels.push_back(p.outer.labels[e]);
+    for (const auto& [f, q] : on_edge[e]) {
+      ring_pts.push_back(q);
+      p.outer_ids.labels.push_back(p.outer.labels[e]);
     }
-    std::sort(links.begin(), links.end(), [](const Link& x, const Link& y) { return x.overlap > y.overlap; });
-    // Keep a forest of stars (one-to-one, one-to-many, many-to-one): each star is tiled by partitioning its
-    // centre. A polygon already partitioned towards the previous section may not be partitioned again.
-    std::vector<std::vector<int>> adj_a(na), adj_b(nb);
-    for (const Link& l : links) {
-      const int da = static_cast<int>(adj_a[l.a].size()), db = static_cast<int>(adj_b[l.b].size());
-      bool ok;
-      if (da == 0 && db == 0) {
-        ok = true;
-      } else if (da > 0 && db > 0) {
-        ok = false;
-      } else if (da > 0) {  // a would gain a second partner: a must be a centre (its partners have only a)
-        ok = adj_b[adj_a[l.a][0]].size() == 1 && PA.polys[l.a].side[0].kind != SideUse::pieces;
-      } else {  // b gains a second partner
-        ok = adj_a[adj_b[l.b][0]].size() == 1;
+  }
+  const int base = static_cast<int>(verts.size());
+  for (size_t k = 0; k < ring_pts.size(); ++k) {
+    p.outer_ids.ids.push_back(base + static_cast<int>(k));
+    verts.push_back(ring_pts[k]);
+  }
+  p.hole_ids.clear();
+  for (const auto& h : p.holes) {
+    IdRing r;
+    for (size_t k = 0; k < h.pts.size(); ++k) {
+      r.ids.push_back(static_cast<int>(verts.size()));
+      verts.push_back(h.pts[k]);
+    }
+    r.labels = h.labels;
+    p.hole_ids.push_back(std::move(r));
+  }
+}
+
+// A part's vertices as ids: contour vertices by position (pos: index on the outer contour), cut vertices inside
+// the polygon as -1 - (index in `interior`), shared by the parts on both sides of a cut.
+struct PieceIds {
+  std::vector<int> ids, pos;  // pos -1: not on the outer contour
+};
+
+PieceIds piece_vertex_ids(const Piece& piece, const Poly& p, const std::vector<Point2>& verts, double eps,
+                          std::vector<Point2>& interior) {
+  const int m = static_cast<int>(p.outer_ids.ids.size());
+  PieceIds out;
+  for (const Point2& q : piece.pts) {
+    int k = -1;
+    for (int t = 0; t < m && k < 0; ++t)
+      if ((verts[p.outer_ids.ids[t]] - q).norm() <= eps) k = t;
+    int id;
+    if (k >= 0) {
+      id = p.outer_ids.ids[k];
+    } else {
+      int found = -1;
+      for (size_t t = 0; t < interior.size(); ++t)
+        if ((interior[t] - q).norm() <= eps) found = static_cast<int>(t);
+      if (found < 0) {
+        found = static_cast<int>(interior.size());
+        interior.push_back(q);
       }
-      if (!ok) {
-        ++diag.dropped_links;
-        diag.events.push_back("sections " + std::to_string(s) + "-" + std::to_string(s + 1) + ": overlap of polygon " +
-                              std::to_string(l.a) + " with polygon " + std::to_string(l.b) +
-                              " not tiled (many-to-many junction)");
+      id = -1 - found;  // resolved after all contours of this plane have their ids
+    }
+    if (!out.ids.empty() && out.ids.back() == id) continue;
+    out.ids.push_back(id);
+    out.pos.push_back(k);
+  }
+  while (out.ids.size() > 1 && out.ids.back() == out.ids.front()) out.ids.pop_back(), out.pos.pop_back();
+  return out;
+}
+
+// The part's ring with contour vertices along its edges filled in (a part edge along the contour may span several
+// contour edges) and edge labels: the contour's where the part follows it, kCutEdge across the polygon.
+IdRing piece_ring(const PieceIds& pi, const Poly& p, const std::vector<Point2>& verts, double eps) {
+  const std::vector<int>& ids = pi.ids;
+  const std::vector<int>& pos = pi.pos;
+  const int m = static_cast<int>(p.outer_ids.ids.size());
+  IdRing r;
+  const int pn = static_cast<int>(ids.size());
+  for (int k = 0; k < pn; ++k) {
+    const int k1 = (k + 1) % pn;
+    r.ids.push_back(ids[k]);
+    if (pos[k] >= 0 && pos[k1] >= 0) {
+      // Walk forward along the contour; the part follows it when every vertex in between lies on the part's edge.
+      const Point2 A = verts[ids[k]], B = verts[ids[k1]];
+      std::vector<int> between;
+      bool follows = true;
+      for (int t = (pos[k] + 1) % m; t != pos[k1]; t = (t + 1) % m) {
+        if (seg_distance(verts[p.outer_ids.ids[t]], A, B) > eps || static_cast<int>(between.size()) > m) {
+          follows = false;
+          break;
+        }
+        between.push_back(t);
+      }
+      if (follows) {
+        int prev = pos[k];
+        for (int t : between) {
+          r.labels.push_back(p.outer_ids.labels[prev]);
+          r.ids.push_back(p.outer_ids.ids[t]);
+          prev = t;
+        }
+        r.labels.push_back(p.outer_ids.labels[prev]);
         continue;
       }
-      adj_a[l.a].push_back(l.b);
-      adj_b[l.b].push_back(l.a);
     }
-    const double frac = options.min_overlap_fraction;
-    for (int a = 0; a < na; ++a) {
-      Poly& pa = PA.polys[a];
-      if (adj_a[a].empty()) continue;
-      if (adj_a[a].size() == 1 && adj_b[adj_a[a][0]].size() == 1) {
-        // One-to-one: outer to outer, holes matched by overlap, unmatched holes capped in their plane.
-        const int b = adj_a[a][0];
-        Poly& pb = PB.polys[b];
-        pa.side[1] = {SideUse::rings, std::vector<char>(pa.holes.size(), 0), {}, b};
-        pb.side[0] = {SideUse::rings, std::vector<char>(pb.holes.size(), 0), {}, a};
-        tiles.push_back({s, {a, -1}, {b, -1}});
-        ++diag.correspondences;
-        struct HoleLink {
-          int ha, hb;
-          double ov;
-        };
-        std::vector<HoleLink> hl;
-        for (size_t ha = 0; ha < pa.holes.size(); ++ha) {
-          PolygonWithHoles2 qa;
-          qa.outer = pa.holes[ha].pts;
-          const double aa = std::abs(signed_area(qa.outer));
-          for (size_t hb = 0; hb < pb.holes.size(); ++hb) {
-            PolygonWithHoles2 qb;
-            qb.outer = b_in_a[b].holes[hb];
-            const double ov = overlap_estimate(qa, aa, qb);
-            if (ov > 0 && ov > frac * std::min(aa, std::abs(signed_area(qb.outer))))
-              hl.push_back({static_cast<int>(ha), static_cast<int>(hb), ov});
-          }
-        }
-        std::sort(hl.begin(), hl.end(), [](const HoleLink& x, const HoleLink& y) { return x.ov > y.ov; });
-        for (const HoleLink& h : hl) {
-          if (pa.side[1].kept_holes[h.ha] || pb.side[0].kept_holes[h.hb]) continue;
-          pa.side[1].kept_holes[h.ha] = 1;
-          pb.side[0].kept_holes[h.hb] = 1;
-          tiles.push_back({s, {a, h.ha}, {b, h.hb}});
-        }
-        continue;
-      }
-      if (adj_a[a].size() >= 2) {
-        partition_star(pa, 1, PB.polys, adj_a[a], b_in_a, s, a, tiles, diag.correspondences);
-        ++diag.splits;
-        diag.events.push_back("section " + std::to_string(s) + ": polygon " + std::to_string(a) + " splits into " +
-                              std::to_string(adj_a[a].size()));
-      }
-    }
-    for (int b = 0; b < nb; ++b) {
-      if (adj_b[b].size() < 2) continue;
-      partition_star(PB.polys[b], 0, PA.polys, adj_b[b], a_in_b, s, b, tiles, diag.correspondences);
-      ++diag.merges;
-      diag.events.push_back("section " + std::to_string(s + 1) + ": polygon " + std::to_string(b) + " merges " +
-                            std::to_string(adj_b[b].size()) + " polygons");
-    }
+    r.labels.push_back(kCutEdge);
   }
+  return r;
+}
 
-  // --- pockets connected to neither end section (a region enclosed in some planes that never joins the tract,
-  // e.g. a slit between two articulators wide enough to hold air): not part of the cavity, left out. ---
-  if (!options.keep_detached) {
-    std::vector<int> offset(S + 1, 0);
-    for (int i = 0; i < S; ++i) offset[i + 1] = offset[i] + static_cast<int>(planes[i].polys.size());
-    std::vector<int> parent(offset[S]);
-    for (int k = 0; k < offset[S]; ++k) parent[k] = k;
-    auto find = [&](int x) {
-      while (parent[x] != x) x = parent[x] = parent[parent[x]];
-      return x;
-    };
-    for (const Tile& t : tiles) parent[find(offset[t.slab] + t.a.poly)] = find(offset[t.slab + 1] + t.b.poly);
-    std::vector<char> anchored(offset[S], 0);
-    for (int k = offset[0]; k < offset[1]; ++k) anchored[find(k)] = 1;
-    for (int k = offset[S - 1]; k < offset[S]; ++k) anchored[find(k)] = 1;
-    std::vector<char> tiled(offset[S], 0);
-    for (const Tile& t : tiles) tiled[find(offset[t.slab] + t.a.poly)] = 1;
-    // Volume estimate of every component: each tiled pair of outer regions as a prism of their mean area.
-    std::vector<double> volume(offset[S], 0.0);
-    double anchored_volume = 0.0;
-    auto region_area = [&](int plane, int side, const RingRef& ref) {
-      const Poly& p = planes[plane].polys[ref.poly];
-      return ref.which <= -2 ? std::abs(signed_area(p.side[side].parts[-2 - ref.which].pts)) : p.area;
-    };
-    for (const Tile& t : tiles) {
-      if (t.a.which >= 0) continue;  // hole to hole: inside the outer regions' prism
-      const int root = find(offset[t.slab] + t.a.poly);
-      const double v = 0.5 * (region_area(t.slab, 1, t.a) + region_area(t.slab + 1, 0, t.b)) *
-                       (centroids[t.slab + 1] - centroids[t.slab]).norm();
-      volume[root] += v;
-      if (anchored[root]) anchored_volume += v;
-    }
-    std::vector<std::pair<int, int>> range(offset[S], {S, -1});  // sections spanned by each pocket
-    std::vector<int> count(offset[S], 0);
-    for (int i = 0; i < S; ++i)
-      for (int k = 0; k < static_cast<int>(planes[i].polys.size()); ++k) {
-        const int root = find(offset[i] + k);
-        if (anchored[root] || !tiled[root]) continue;
-        ++count[root];
-        range[root].first = std::min(range[root].first, i);
-        range[root].second = std::max(range[root].second, i);
-        // A large pocket is more likely a connection the correspondence missed than air outside the tract: kept.
-        if (volume[root] > options.max_detached_fraction * anchored_volume) continue;
-        Poly& p = planes[i].polys[k];
-        p.detached = true;
-        p.side[0] = p.side[1] = {};
-        ++diag.detached_polygons;
-      }
-    for (int root = 0; root < offset[S]; ++root)
-      if (count[root] > 0) {
-        const bool kept = volume[root] > options.max_detached_fraction * anchored_volume;
-        char share[32];
-        std::snprintf(share, sizeof share, "%.2f", 100.0 * volume[root] / std::max(anchored_volume, 1e-300));
-        diag.events.push_back("sections " + std::to_string(range[root].first) + "-" +
-                              std::to_string(range[root].second) + ": a pocket of " + std::to_string(count[root]) +
-                              " polygons (" + share + "% of the tract's volume) joins neither the first nor the last "
-                              "section; " + (kept ? "kept as a separate component (larger than max_detached_fraction)"
-                                                  : "left out"));
-      }
-    const size_t before = tiles.size();
-    std::erase_if(tiles, [&](const Tile& t) { return planes[t.slab].polys[t.a.poly].detached; });
-    diag.correspondences -= static_cast<int>(before - tiles.size());
+// Numbers every contour and part of a plane; cut vertices inside polygons come after all contour vertices.
+void number_plane(PlaneData& pd) {
+  std::vector<Point2> interior;
+  for (Poly& p : pd.polys) {
+    number_contours(p, pd.verts, pd.eps);
+    for (int side = 0; side < 2; ++side)
+      for (Piece& piece : p.side[side].parts)
+        piece.ring = piece_ring(piece_vertex_ids(piece, p, pd.verts, pd.eps, interior), p, pd.verts, pd.eps);
   }
+  const int interior_base = static_cast<int>(pd.verts.size());
+  pd.verts.insert(pd.verts.end(), interior.begin(), interior.end());
+  for (Poly& p : pd.polys)
+    for (int side = 0; side < 2; ++side)
+      for (Piece& piece : p.side[side].parts)
+        for (int& id : piece.ring.ids)
+          if (id < 0) id = interior_base + (-1 - id);
+}
 
-  // --- pass 2: vertices. Partition cuts add vertices on outer contours (shared by both slabs) and inside. ---
-  for (int i = 0; i < S; ++i) {
-    PlaneData& pd = planes[i];
-    const double eps = pd.eps;
-    std::vector<Point2> interior;  // cut vertices inside polygons, shared by the parts on both sides of a cut
-    for (Poly& p : pd.polys) {
-      const int n = static_cast<int>(p.outer.pts.size());
-      // Points of the parts lying on outer edges, inserted in order along each edge.
-      std::vector<std::vector<std::pair<double, Point2>>> on_edge(n);
-      for (int side = 0; side < 2; ++side)
-        for (const Piece& piece : p.side[side].parts)
-          for (const Point2& q : piece.pts) {
-            bool at_vertex = false;
-            for (const Point2& v : p.outer.pts)
-              if ((v - q).norm() <= eps) at_vertex = true;
-            if (at_vertex) continue;
-            for (int e = 0; e < n; ++e) {
-              double f;
-              if (seg_distance(q, p.outer.pts[e], p.outer.pts[(e + 1) % n], &f) <= eps) {
-                bool dup = false;
-                for (const auto& [g, r] : on_edge[e])
-                  if ((r - q).norm() <= eps) dup = true;
-                if (!dup) on_edge[e].push_back({f, q});
-                break;
-              }
-            }
-          }
-      std::vector<Point2> ring_pts;
-      p.outer_ids = {};
-      for (int e = 0; e < n; ++e) {
-        ring_pts.push_back(p.outer.pts[e]);
-        p.outer_ids.labels.push_back(p.outer.labels[e]);
-        std::sort(on_edge[e].begin(), on_edge[e].end(),
-                  [](const auto& x, const auto& y) { return x.first < y.first; });
-        for (const auto& [f, q] : on_edge[e]) {
-          ring_pts.push_back(q);
-          p.outer_ids.labels.push_back(p.outer.labels[e]);
-        }
-      }
-      const int base = static_cast<int>(pd.verts.size());
-      for (size_t k = 0; k < ring_pts.size(); ++k) {
-        p.outer_ids.ids.push_back(base + static_cast<int>(k));
-        pd.verts.push_back(ring_pts[k]);
-      }
-      p.hole_ids.clear();
-      for (const auto& h : p.holes) {
-        IdRing r;
-        for (size_t k = 0; k < h.pts.size(); ++k) {
-          r.ids.push_back(static_cast<int>(pd.verts.size()));
-          pd.verts.push_back(h.pts[k]);
-        }
-        r.labels = h.labels;
-        p.hole_ids.push_back(std::move(r));
-      }
-      // Parts as vertex ids: contour vertices by position, contour vertices along an edge of the part filled in
-      // (a part edge along the contour may span several contour edges), cut vertices shared through `interior`.
-      const int m = static_cast<int>(p.outer_ids.ids.size());
-      auto ring_index = [&](const Point2& q) {
-        for (int k = 0; k < m; ++k)
-          if ((pd.verts[p.outer_ids.ids[k]] - q).norm() <= eps) return k;
-        return -1;
-      };
-      for (int side = 0; side < 2; ++side)
-        for (Piece& piece : p.side[side].parts) {
-          std::vector<int> ids, pos;  // pos: index on the outer contour or -1
-          for (const Point2& q : piece.pts) {
-            const int k = ring_index(q);
-            int id;
-            if (k >= 0) {
-              id = p.outer_ids.ids[k];
-            } else {
-              int found = -1;
-              for (size_t t = 0; t < interior.size(); ++t)
-                if ((interior[t] - q).norm() <= eps) found = static_cast<int>(t);
-              if (found < 0) {
-                found = static_cast<int>(interior.size());
-                interior.push_back(q);
-              }
-              id = -1 - found;  // resolved after all contours of this plane have their ids
-            }
-            if (!ids.empty() && ids.back() == id) continue;
-            ids.push_back(id);
-            pos.push_back(k);
-          }
-          while (ids.size() > 1 && ids.back() == ids.front()) ids.pop_back(), pos.pop_back();
-          IdRing r;
-          const int pn = static_cast<int>(ids.size());
-          for (int k = 0; k < pn; ++k) {
-            const int k1 = (k + 1) % pn;
-            r.ids.push_back(ids[k]);
-            if (pos[k] >= 0 && pos[k1] >= 0) {
-              // Walk forward along the contour; the part follows it when every vertex in between lies on the
-              // part's edge.
-              const Point2 A = pd.verts[ids[k]], B = pd.verts[ids[k1]];
-              std::vector<int> between;
-              bool follows = true;
-              for (int t = (pos[k] + 1) % m; t != pos[k1]; t = (t + 1) % m) {
-                if (seg_distance(pd.verts[p.outer_ids.ids[t]], A, B) > eps ||
-                    static_cast<int>(between.size()) > m) {
-                  follows = false;
-                  break;
-                }
-                between.push_back(t);
-              }
-              if (follows) {
-                int prev = pos[k];
-                for (int t : between) {
-                  r.labels.push_back(p.outer_ids.labels[prev]);
-                  r.ids.push_back(p.outer_ids.ids[t]);
-                  prev = t;
-                }
-                r.labels.push_back(p.outer_ids.labels[prev]);
-                continue;
-              }
-            }
-            r.labels.push_back(kCutEdge);
-          }
-          piece.ring = std::move(r);
-        }
-    }
-    const int interior_base = static_cast<int>(pd.verts.size());
-    pd.verts.insert(pd.verts.end(), interior.begin(), interior.end());
-    for (Poly& p : pd.polys)
-      for (int side = 0; side < 2; ++side)
-        for (Piece& piece : p.side[side].parts)
-          for (int& id : piece.ring.ids)
-            if (id < 0) id = interior_base + (-1 - id);
-  }
+// The planes' vertices in 3D, plane after plane (sets each plane's base).
+void place_vertices(std::vector<PlaneData>& planes, TriMesh& mesh) {
   int nv = 0;
   for (PlaneData& pd : planes) pd.base = nv, nv += static_cast<int>(pd.verts.size());
-  TriMesh& mesh = result.mesh;
-  mesh.name = "cavity_branching";
   mesh.V.resize(nv, 3);
   for (const PlaneData& pd : planes)
     for (size_t k = 0; k < pd.verts.size(); ++k) mesh.V.row(pd.base + k) = pd.plane.to_3d(pd.verts[k]).transpose();
+}
 
-  // --- pass 3: faces ---
+// ---------------------------------------------------------------------------------------------------------------
+// Step 4: tiling. A band of triangles for each tile.
+// ---------------------------------------------------------------------------------------------------------------
+
+struct Faces {
   std::vector<std::array<int, 3>> F;
-  std::vector<int> L;
-  auto global = [&](const PlaneData& pd, IdRing r) {
-    for (int& id : r.ids) id += pd.base;
-    return r;
-  };
-  auto ring_of = [&](int plane, int side, const RingRef& ref) -> const IdRing& {
-    const Poly& p = planes[plane].polys[ref.poly];
-    if (ref.which == -1) return p.outer_ids;
-    if (ref.which >= 0) return p.hole_ids[ref.which];
-    return p.side[side].parts[-2 - ref.which].ring;
-  };
+  std::vector<int> L;  // surface label per face
+};
+
+const IdRing& ring_of(const std::vector<PlaneData>& planes, int plane, int side, const RingRef& ref) {
+  const Poly& p = planes[plane].polys[ref.poly];
+  if (ref.which == -1) return p.outer_ids;
+  if (ref.which >= 0) return p.hole_ids[ref.which];
+  return p.side[side].parts[-2 - ref.which].ring;
+}
+
+IdRing global_ids(const PlaneData& pd, IdRing r) {
+  for (int& id : r.ids) id += pd.base;
+  return r;
+}
+
+void tile_slabs(const std::vector<Tile>& tiles, const std::vector<PlaneData>& planes, const MatrixX3d& V, int dir,
+                Faces& out) {
   for (const Tile& t : tiles) {
-    const IdRing ra = global(planes[t.slab], ring_of(t.slab, 1, t.a));
-    const IdRing rb = global(planes[t.slab + 1], ring_of(t.slab + 1, 0, t.b));
-    tile_rings(ra, rb, mesh.V, dir, F, L);
+    const IdRing ra = global_ids(planes[t.slab], ring_of(planes, t.slab, 1, t.a));
+    const IdRing rb = global_ids(planes[t.slab + 1], ring_of(planes, t.slab + 1, 0, t.b));
+    tile_rings(ra, rb, V, dir, out.F, out.L);
   }
-  // Caps: where the slabs below and above a plane use different regions of a polygon, the difference is a face
-  // in the plane. `toward_next` says which way its outward normal points along the sequence.
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Step 5: caps. Where the slabs below and above a plane use different regions of a polygon, the difference is a
+// face in the plane.
+// ---------------------------------------------------------------------------------------------------------------
+
+// A cap of plane `plane` (data pd) bounded by `rings`; `toward_next` says which way its outward normal points
+// along the sequence.
+struct CapPlane {
+  const PlaneData& pd;
+  int index;  // section index
+  int label;  // inlet, outlet or cap
+  int dir;    // sequence direction
+};
+
+void cap_rings(const CapPlane& cp, const std::vector<const IdRing*>& rings, bool toward_next, const std::string& what,
+               Faces& out) {
+  std::vector<Ring2> pts;
+  std::vector<int> ids;
+  for (const IdRing* r : rings) {
+    Ring2 q;
+    for (int id : r->ids) q.push_back(cp.pd.verts[id]), ids.push_back(id + cp.pd.base);
+    pts.push_back(std::move(q));
+  }
+  const auto tris = detail::triangulate_rings(pts, "section " + std::to_string(cp.index) + " " + what);
+  // CCW in plane coordinates = normal +n; +n points along the sequence when dir > 0.
+  const bool flip = toward_next ? cp.dir < 0 : cp.dir > 0;
+  for (auto t : tris) {
+    std::array<int, 3> f{ids[t[0]], ids[t[1]], ids[t[2]]};
+    if (flip) std::swap(f[1], f[2]);
+    out.F.push_back(f);
+    out.L.push_back(cp.label);
+  }
+}
+
+// A polygon used on one side only: cap what that side uses; the solid lies on that side. A branch end or start
+// unless the plane is the first or last.
+void cap_open_sides(const CapPlane& cp, int S, const Poly& p, const std::string& what, Faces& out,
+                    BranchingLoftDiagnostics& diag) {
+  const int i = cp.index;
+  for (int side = 0; side < 2; ++side) {
+    const SideUse& X = p.side[side];
+    const SideUse& Y = p.side[1 - side];
+    if (Y.kind != SideUse::none) continue;
+    const bool toward_next = side == 0;
+    if (X.kind == SideUse::rings) {
+      std::vector<const IdRing*> rings{&p.outer_ids};
+      for (size_t h = 0; h < p.holes.size(); ++h)
+        if (X.kept_holes[h]) rings.push_back(&p.hole_ids[h]);
+      cap_rings(cp, rings, toward_next, what, out);
+    } else {
+      for (const Piece& piece : X.parts)
+        if (piece.partner >= 0) cap_rings(cp, {&piece.ring}, toward_next, what + " part", out);
+    }
+    if (i > 0 && i < S - 1) {
+      if (side == 0) ++diag.branch_ends;
+      else ++diag.branch_starts;
+      diag.events.push_back("section " + std::to_string(i) + ": " + what +
+                            (side == 0 ? " ends (capped)" : " starts (capped)"));
+    }
+  }
+}
+
+// A polygon used on both sides: holes kept on one side only, and parts without partner.
+void cap_transitions(const CapPlane& cp, const Poly& p, const std::string& what, Faces& out,
+                     BranchingLoftDiagnostics& diag) {
+  const SideUse& D = p.side[0];
+  const SideUse& U = p.side[1];
+  for (size_t h = 0; h < p.holes.size(); ++h) {
+    const bool below = D.kind == SideUse::rings && D.kept_holes[h];
+    const bool above = U.kind == SideUse::rings && U.kept_holes[h];
+    if (below == above) continue;
+    // Kept below only: the solid above fills it, so the face looks towards the previous section.
+    cap_rings(cp, {&p.hole_ids[h]}, !below, what + " hole " + std::to_string(h), out);
+    ++diag.holes_capped;
+  }
+  for (int side = 0; side < 2; ++side)
+    for (const Piece& piece : p.side[side].parts)
+      if (piece.partner < 0) cap_rings(cp, {&piece.ring}, side == 1, what + " unpaired part", out);
+}
+
+void cap_planes(const std::vector<PlaneData>& planes, int dir, Faces& out, BranchingLoftDiagnostics& diag) {
+  const int S = static_cast<int>(planes.size());
   for (int i = 0; i < S; ++i) {
     const PlaneData& pd = planes[i];
     const int label = i == 0 ? surface_label::inlet : (i == S - 1 ? surface_label::outlet : surface_label::cap);
-    auto cap = [&](const std::vector<const IdRing*>& rings, bool toward_next, const std::string& what) {
-      std::vector<Ring2> pts;
-      std::vector<int> ids;
-      for (const IdRing* r : rings) {
-        Ring2 q;
-        for (int id : r->ids) q.push_back(pd.verts[id]), ids.push_back(id + pd.base);
-        pts.push_back(std::move(q));
-      }
-      const auto tris = detail::triangulate_rings(pts, "section " + std::to_string(i) + " " + what);
-      // CCW in plane coordinates = normal +n; +n points along the sequence when dir > 0.
-      const bool flip = toward_next ? dir < 0 : dir > 0;
-      for (auto t : tris) {
-        std::array<int, 3> f{ids[t[0]], ids[t[1]], ids[t[2]]};
-        if (flip) std::swap(f[1], f[2]);
-        F.push_back(f);
-        L.push_back(label);
-      }
-    };
+    const CapPlane cp{pd, i, label, dir};
     for (size_t k = 0; k < pd.polys.size(); ++k) {
       const Poly& p = pd.polys[k];
-      const SideUse& D = p.side[0];
-      const SideUse& U = p.side[1];
+      const bool down = p.side[0].kind != SideUse::none, up = p.side[1].kind != SideUse::none;
       const std::string what = "polygon " + std::to_string(k);
-      if (D.kind == SideUse::none && U.kind == SideUse::none) {
+      if (!down && !up) {
         if (p.detached) continue;
         ++diag.isolated_polygons;
         diag.events.push_back("section " + std::to_string(i) + ": " + what + " overlaps nothing; left out");
         continue;
       }
-      for (int side = 0; side < 2; ++side) {
-        const SideUse& X = p.side[side];
-        const SideUse& Y = p.side[1 - side];
-        if (Y.kind != SideUse::none) continue;
-        // Nothing on the other side: cap what this side uses; the solid lies on this side.
-        const bool toward_next = side == 0;
-        if (X.kind == SideUse::rings) {
-          std::vector<const IdRing*> rings{&p.outer_ids};
-          for (size_t h = 0; h < p.holes.size(); ++h)
-            if (X.kept_holes[h]) rings.push_back(&p.hole_ids[h]);
-          cap(rings, toward_next, what);
-        } else {
-          for (const Piece& piece : X.parts)
-            if (piece.partner >= 0) cap({&piece.ring}, toward_next, what + " part");
-        }
-        if (i > 0 && i < S - 1) {
-          if (side == 0) ++diag.branch_ends;
-          else ++diag.branch_starts;
-          diag.events.push_back("section " + std::to_string(i) + ": " + what +
-                                (side == 0 ? " ends (capped)" : " starts (capped)"));
-        }
-      }
-      if (D.kind == SideUse::none || U.kind == SideUse::none) continue;
-      // Both sides used: holes kept on one side only, and parts without partner.
-      for (size_t h = 0; h < p.holes.size(); ++h) {
-        const bool below = D.kind == SideUse::rings && D.kept_holes[h];
-        const bool above = U.kind == SideUse::rings && U.kept_holes[h];
-        if (below == above) continue;
-        // Kept below only: the solid above fills it, so the face looks towards the previous section.
-        cap({&p.hole_ids[h]}, !below, what + " hole " + std::to_string(h));
-        ++diag.holes_capped;
-      }
-      for (int side = 0; side < 2; ++side)
-        for (const Piece& piece : p.side[side].parts)
-          if (piece.partner < 0) cap({&piece.ring}, side == 1, what + " unpaired part");
+      cap_open_sides(cp, S, p, what, out, diag);
+      if (down && up) cap_transitions(cp, p, what, out, diag);
     }
   }
+}
 
-  mesh.F.resize(static_cast<Eigen::Index>(F.size()), 3);
-  mesh.labels.resize(static_cast<Eigen::Index>(F.size()));
-  for (size_t f = 0; f < F.size(); ++f) {
-    mesh.F.row(f) << F[f][0], F[f][1], F[f][2];
-    mesh.labels[f] = L[f];
+void set_faces(TriMesh& mesh, const Faces& faces) {
+  mesh.F.resize(static_cast<Eigen::Index>(faces.F.size()), 3);
+  mesh.labels.resize(static_cast<Eigen::Index>(faces.F.size()));
+  for (size_t f = 0; f < faces.F.size(); ++f) {
+    mesh.F.row(f) << faces.F[f][0], faces.F[f][1], faces.F[f][2];
+    mesh.labels[f] = faces.L[f];
   }
+}
+
+}  // namespace
+
+BranchingLoftResult loft_branching(std::span<const Section> sections, const BranchingLoftOptions& options) {
+  const auto t_start = std::chrono::steady_clock::now();
+  BranchingLoftResult result;
+  BranchingLoftDiagnostics& diag = result.diagnostics;
+  validate_options(sections.size(), options);
+  const int S = static_cast<int>(sections.size());
+  diag.sections = S;
+  Stack st = read_sections(sections, options, diag);
+
+  std::vector<Tile> tiles;
+  for (int s = 0; s + 1 < S; ++s) correspond_slab(s, st.planes[s], st.planes[s + 1], options, tiles, diag);
+  if (!options.keep_detached) leave_out_pockets(st, tiles, options, diag);
+
+  for (PlaneData& pd : st.planes) number_plane(pd);
+  TriMesh& mesh = result.mesh;
+  mesh.name = "cavity_branching";
+  place_vertices(st.planes, mesh);
+
+  Faces faces;
+  tile_slabs(tiles, st.planes, mesh.V, st.dir, faces);
+  cap_planes(st.planes, st.dir, faces, diag);
+  set_faces(mesh, faces);
   detail::compact_mesh(mesh);
   if (options.certify) result.check = certify_surface(mesh, "branching loft");
   diag.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
