@@ -28,6 +28,10 @@ add_library(vtrecon_cavity
   src/compare_sections.cpp
   src/compare_near_walls.cpp
   src/frame_outputs.cpp
+  src/load_ground_truth.cpp
+  src/compare_stretch_volume.cpp
+  src/stretch_report.cpp
+  src/sections_file_json.cpp
 )
 target_include_directories(vtrecon_cavity PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vtrecon_cavity PUBLIC vtrecon_mesh PRIVATE CGAL::CGAL TBB::tbb)

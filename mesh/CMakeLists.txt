@@ -6,6 +6,8 @@ add_library(vtrecon_mesh
   src/io.cpp
   src/check.cpp
   src/signed_volume.cpp
+  src/append_meshes.cpp
+  src/is_closed_manifold.cpp
   src/self_intersections.cpp
   src/scene_io.cpp
   src/fem_io.cpp

@@ -1,39 +1,42 @@
 // vtrecon reconstruct SCENE --out DIR: the whole pipeline for one frame.
 #include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <filesystem>
-#include <iomanip>
 #include <iostream>
 #include <memory>
 #include <optional>
-#include <sstream>
 
 #include "commands.hpp"
 #include "output_staging.hpp"
 #include "progress.hpp"
+#include <vtrecon/acoustics/analyse_tract.hpp>
 #include <vtrecon/cavity/compare_sections.hpp>
+#include <vtrecon/cavity/compare_stretch_volume.hpp>
 #include <vtrecon/cavity/compare_surfaces.hpp>
-#include <vtrecon/cavity/compare_near_walls.hpp>
 #include <vtrecon/cavity/find_stretches.hpp>
 #include <vtrecon/cavity/frame_outputs.hpp>
-#include <map>
-#include <fstream>
+#include <vtrecon/cavity/load_ground_truth.hpp>
 #include <vtrecon/cavity/reconstruct_frame.hpp>
 #include <vtrecon/cavity/remesh_surface.hpp>
-#include <vtrecon/cavity/section_json.hpp>
+#include <vtrecon/cavity/sections_file_json.hpp>
+#include <vtrecon/cavity/stretch_report.hpp>
 #include <vtrecon/error.hpp>
+#include <vtrecon/mesh/append_meshes.hpp>
 #include <vtrecon/mesh/io.hpp>
+#include <vtrecon/mesh/is_closed_manifold.hpp>
+#include <vtrecon/mesh/mesh_volume.hpp>
 #include <vtrecon/mesh/scene_io.hpp>
+#include <vtrecon/mesh/tet_quality.hpp>
 #include <vtrecon/mesh/validate_scene.hpp>
 #include <vtrecon/mesh/write_file_atomic.hpp>
-#include <vtrecon/viewer_offscreen/write_standard_pictures.hpp>
-#include <vtrecon/acoustics/analyse_tract.hpp>
-#include <vtrecon/mesh/mesh_volume.hpp>
-#include <vtrecon/mesh/tet_quality.hpp>
 #include <vtrecon/mesh/write_tet_mesh.hpp>
+#include <vtrecon/viewer_offscreen/write_standard_pictures.hpp>
 
 namespace vtrecon::tool {
 namespace {
+
+namespace fs = std::filesystem;
 
 struct Options {
   std::string scene, out, method, loft, grid, truth;
@@ -43,15 +46,200 @@ struct Options {
   double remesh = 0;
 };
 
-int run(const Options& opt) {
-  namespace fs = std::filesystem;
-  Scene scene = load_scene(opt.scene);
+// The ground truth and the sections compared with it, when there is one.
+struct Truth {
+  std::optional<TriMesh> mesh;
+  std::optional<SectionsComparison> sections;
+};
+
+// --truth MESH, or the scene's reconstruction.ground_truth (a phantom's ground_truth.json).
+Truth compare_with_truth(const Options& opt, const ReconstructOptions& ro, const FrameResult& r,
+                         nlohmann::json& report) {
+  Truth truth;
+  if (!opt.truth.empty())
+    truth.mesh = load_mesh(opt.truth);
+  else if (!ro.ground_truth.empty())
+    truth.mesh = load_ground_truth_cavity(fs::path(opt.scene).parent_path() / ro.ground_truth,
+                                          opt.scene + ": /reconstruction/ground_truth");
+  if (!truth.mesh) return truth;
+  CompareSectionsOptions co;
+  co.window_radius = ro.window_radius;
+  truth.sections = compare_sections(r.sections, *truth.mesh, co);
+  const SectionsComparison& sc = *truth.sections;
+  report["sections_vs_truth"] = to_json(sc);
+  spdlog::info("sections vs truth: {} compared, |area error| median {:.3f}%, p95 {:.3f}%, max {:.3f}%; polygon "
+               "counts equal in {:.1f}%",
+               sc.compared, 100 * sc.median_abs_error, 100 * sc.p95_abs_error, 100 * sc.max_abs_error,
+               100 * sc.polygon_count_agreement);
+  return truth;
+}
+
+// Isotropic remeshing keeps the labels and the rims between them and is certified again.
+void remesh_certified(FrameResult& r, double edge_mm, const fs::path& out, nlohmann::json& report) {
+  RemeshOptions rm;
+  rm.target_edge_mm = edge_mm;
+  RemeshResult rr = remesh_surface(r.surface, rm);
+  report["remesh"] = {{"target_edge_mm", edge_mm}, {"faces", rr.mesh.num_faces()}, {"diagnostics", to_json(rr.diagnostics)}};
+  r.surface = std::move(rr.mesh);
+  save_mesh(r.surface, out / "cavity_remeshed.ply");
+}
+
+// Tetrahedral mesh of the certified surface, boundary labels carried to the boundary faces.
+void write_volume_mesh(const TriMesh& surface, const std::vector<std::string>& formats, const fs::path& out,
+                       nlohmann::json& report) {
+  ProgressBar vbar("volume mesh");
+  const VolumeMeshOptions vo;
+  const auto tv = std::chrono::steady_clock::now();
+  const VolumeMeshResult vm = mesh_volume(surface, vo, [&](double f) { vbar.update(f); });
+  vbar.finish();
+  const double volume_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count();
+  write_tet_mesh(vm.mesh, out / "cavity.msh");
+  nlohmann::json written = nlohmann::json::array({"cavity.msh"});
+  for (const std::string& f : formats) {
+    const std::string ext = f == "msh22" ? "msh22.msh" : f == "tetgen" ? "node" : f;
+    WriteTetMeshOptions wo;
+    if (f == "msh22") wo.format = TetMeshFormat::msh22;
+    write_tet_mesh(vm.mesh, out / ("cavity." + ext), wo);
+    written.push_back("cavity." + ext);
+  }
+  const TetQuality q = tet_quality(vm.mesh);
+  report["volume_mesh"] = {{"files", written}, {"quality", to_json(q)}, {"options", to_json(vo)},
+                           {"diagnostics", to_json(vm.diagnostics)}, {"seconds", volume_seconds}};
+  spdlog::info("volume mesh: {} tetrahedra in {:.1f} s", vm.mesh.T.rows(), volume_seconds);
+}
+
+// The certified surface in every format a reader might want (docs/outputs.md: labels in PLY, VTP and OBJ groups),
+// compared with the truth, remeshed and meshed with tetrahedra on request. Returns the exit code so far.
+int write_surface(FrameResult& r, const Truth& truth, const Options& opt, const fs::path& out,
+                  nlohmann::json& report) {
+  int exit_code = 0;
+  if (!r.loft_error.empty()) {
+    spdlog::error("{}; no surface written, see report.json", r.loft_error);
+    exit_code = 1;
+  }
+  if (!r.certification) return exit_code;
+  if (!r.certification->certified()) {
+    std::string problems;
+    for (const std::string& p : r.certification->problems) problems += (problems.empty() ? "" : "; ") + p;
+    spdlog::error("the surface failed certification ({}); cavity.ply/stl not written, see report.json", problems);
+    return 1;
+  }
+  for (const char* f : {"cavity.ply", "cavity.stl", "cavity.vtp", "cavity.obj"}) save_mesh(r.surface, out / f);
+  if (truth.mesh) {
+    const SurfaceComparison cmp = compare_surfaces(r.surface, *truth.mesh);
+    report["surface_vs_truth"] = to_json(cmp);
+    spdlog::info("surface vs truth: mean {:.4f} mm, p95 {:.4f} mm, max {:.4f} mm, volume error {:.3f}%", cmp.mean,
+                 cmp.p95, cmp.max, 100 * cmp.volume_error);
+  }
+  if (opt.remesh > 0) remesh_certified(r, opt.remesh, out, report);
+  if (opt.volume) write_volume_mesh(r.surface, opt.formats, out, report);
+  return exit_code;
+}
+
+// One certified stretch: its file, and its comparisons with the truth (surface distances; volumes by sections when
+// the truth is a closed lumen, an open reference tube having no area in its planes).
+void write_stretch(const FrameResult& r, size_t k, const ReconstructOptions& ro, const Truth& truth,
+                   bool truth_closed, const fs::path& out, nlohmann::json& j) {
+  const Stretch& st = r.stretches[k];
+  const PlaneRun run{st.first_plane, st.last_plane};
+  const std::string file = "cavity_stretch_" + std::to_string(k) + ".ply";
+  save_mesh(st.surface, out / file);
+  j["file"] = file;
+  if (truth.mesh) {
+    const StretchComparison c = compare_stretch(st.surface, *truth.mesh, r.sections, run, ro.window_radius);
+    j["vs_truth"] = to_json(c);
+    spdlog::info("stretch {} (planes {}..{}, s {:.1f}..{:.1f} mm) vs truth: stretch -> truth mean {:.3f} p95 "
+                 "{:.3f} mm; truth in range -> stretch mean {:.3f} p95 {:.3f} mm",
+                 k, st.first_plane, st.last_plane, st.s_begin, st.s_end, c.stretch_to_reference.mean,
+                 c.stretch_to_reference.p95, c.reference_to_stretch.mean, c.reference_to_stretch.p95);
+  }
+  if (!truth_closed || !truth.sections) return;
+  const auto v = compare_stretch_volume(r.sections, *truth.sections, run, st.certification->check.volume);
+  if (!v) return;
+  j["volume"] = to_json(*v);
+  spdlog::info("stretch {}: volume by sections {:.0f} mm3, truth by the same planes {:.0f} mm3 ({:+.1f}%), "
+               "surface {:.0f} mm3",
+               k, v->sections_mm3, v->truth_sections_mm3, 100 * v->error, v->surface_mm3);
+}
+
+// Stretches (runs of reconstructed planes lofted on their own, reconstruct_frame.hpp): each certified one is
+// written as cavity_stretch_<k>.ply and all certified ones together as cavity_stretches.ply (one multi-component
+// mesh, returned: the pictures show it); a stretch that failed certification is reported with its reason and never
+// written.
+TriMesh write_stretches(const FrameResult& r, const ReconstructOptions& ro, const Truth& truth, const fs::path& out,
+                        nlohmann::json& report) {
+  const bool truth_closed = truth.mesh && is_closed_manifold(*truth.mesh);
+  nlohmann::json stretches = nlohmann::json::array();
+  std::vector<const TriMesh*> certified;
+  for (size_t k = 0; k < r.stretches.size(); ++k) {
+    const Stretch& st = r.stretches[k];
+    nlohmann::json j = stretch_report_json(st, k, static_cast<int>(k) == r.longest_stretch);
+    if (st.certified()) {
+      write_stretch(r, k, ro, truth, truth_closed, out, j);
+      certified.push_back(&st.surface);
+    }
+    stretches.push_back(j);
+  }
+  TriMesh all = append_meshes(certified, "cavity_stretches");
+  if (all.num_faces() > 0) save_mesh(all, out / "cavity_stretches.ply");
+  report["stretches"] = stretches;
+  return all;
+}
+
+// lateral.png, frontal.png, cavity pictures, the contact sheet of sections (each articulator's cut with the
+// detected region) and the area function (against the truth's when there is one).
+void write_pictures(const Scene& scene, const FrameResult& r, const Truth& truth, const TriMesh& stretch_union,
+                    const fs::path& out, nlohmann::json& report) {
+  std::vector<SectionPlot> plots(r.sections.size());
+  for (size_t i = 0; i < r.sections.size(); ++i) {
+    plots[i].section = &r.sections[i];
+    for (const SlicePolyline& c : r.slices[i].chains) plots[i].cuts.push_back({c.points, c.closed, c.articulator});
+    for (const Articulator& a : scene.articulators) {
+      plots[i].roles.push_back(a.role);
+      plots[i].names.push_back(a.name);
+    }
+  }
+  StandardPicturesOptions po;
+  AreaCurve reference;
+  if (truth.sections) {
+    reference.label = "ground truth (same planes)";
+    for (const SectionTruth& t : truth.sections->sections) {
+      reference.s_mm.push_back(t.s);
+      reference.area_mm2.push_back(t.truth_area);
+    }
+    po.reference = &reference;
+  }
+  const bool good = r.certification && r.certification->certified();
+  const TriMesh* shown = stretch_union.num_faces() > 0 ? &stretch_union : good ? &r.surface : nullptr;
+  const auto files = write_standard_pictures(scene, shown, plots, out, po);
+  report["pictures"] = nlohmann::json::array();
+  for (const auto& f : files) report["pictures"].push_back(f.filename().string());
+}
+
+// The 1D client reads the area function just written, exactly as `vtrecon acoustics DIR` would.
+void run_acoustics(const fs::path& out, nlohmann::json& report) {
+  const acoustics::AcousticsOptions ao;
+  acoustics::AreaFunction af = acoustics::load_area_function(out);
+  // formants.json names its input relative to the output directory, where it sits next to it: `out` is the
+  // temporary staging directory (its name has the process id), renamed when the run ends.
+  af.source = "area_function.csv";
+  const acoustics::AcousticsResult ar = acoustics::analyse_tract(af, ao);
+  acoustics::write_acoustics_outputs(ar, ao, out);
+  report["acoustics"] = acoustics::formants_to_json(ar, ao);
+}
+
+ReconstructOptions options_of(const Options& opt, const Scene& scene) {
   ReconstructOptions ro = reconstruct_options_from_json(scene.reconstruction, opt.scene);
   if (!opt.method.empty()) set_reconstruct_option(ro, "method", opt.method);
   if (!opt.loft.empty()) set_reconstruct_option(ro, "loft", opt.loft);
   if (!opt.grid.empty()) set_reconstruct_option(ro, "grid", opt.grid);
   if (opt.spacing > 0) ro.spacing = opt.spacing;
+  return ro;
+}
 
+int run(const Options& opt) {
+  Scene scene = load_scene(opt.scene);
+  const ReconstructOptions ro = options_of(opt, scene);
   validate_scene(scene);
   // Files go to a staging folder inside --out and are moved into place at the end: a failed or interrupted run
   // leaves nothing behind, and a second run on the same --out stops at once (output_staging.hpp).
@@ -70,234 +258,20 @@ int run(const Options& opt) {
 
   std::vector<std::string> names;
   for (const Articulator& a : scene.articulators) names.push_back(a.name);
-
-  nlohmann::json sections = nlohmann::json::array();
-  for (const Section& s : r.sections) sections.push_back(to_json(s, names));
   const fs::path out = staging.dir();
-  write_file_atomic(out / "sections.json", [&](std::ostream& o) {
-    o << nlohmann::json{{"units", {{"length", "mm"}, {"area", "mm^2"}}}, {"articulators", names},
-                        {"sections", sections}}
-             .dump(1)
-      << '\n';
-  });
+  write_file_atomic(out / "sections.json",
+                    [&](std::ostream& o) { o << sections_file_json(r.sections, names).dump(1) << '\n'; });
   write_file_atomic(out / "area_function.csv",
                     [&](std::ostream& o) { o << area_function_csv(area_function_rows(r.sections)); });
 
   // The frame's report (cavity/frame_outputs.hpp, shared with the Python package); the tool adds the rest.
   nlohmann::json report = frame_report_json(r, ro);
   report["scene"] = opt.scene;
-
-  // Ground truth: --truth MESH, or the scene's reconstruction.ground_truth (a phantom's ground_truth.json).
-  std::optional<TriMesh> truth;
-  std::optional<SectionsComparison> truth_sections;
-  if (!opt.truth.empty()) {
-    truth = load_mesh(opt.truth);
-  } else if (!ro.ground_truth.empty()) {
-    const fs::path gt = fs::path(opt.scene).parent_path() / ro.ground_truth;
-    std::ifstream in(gt);
-    if (!in) throw InputError(opt.scene + ": /reconstruction/ground_truth: cannot read " + gt.string());
-    nlohmann::json g;
-    try {
-      in >> g;
-      LoadOptions lo;
-      const std::string units = g.at("files").value("mesh_units", "mm");
-      lo.units = units == "m" ? Units::m : units == "cm" ? Units::cm : Units::mm;
-      truth = load_mesh(gt.parent_path() / g.at("files").at("cavity").get<std::string>(), lo);
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError(gt.string() + ": expected /files/cavity (the ground-truth cavity mesh): " + e.what());
-    }
-  }
-  if (truth) {
-    CompareSectionsOptions co;
-    co.window_radius = ro.window_radius;
-    truth_sections = compare_sections(r.sections, *truth, co);
-    const SectionsComparison& sc = *truth_sections;
-    report["sections_vs_truth"] = to_json(sc);
-    spdlog::info("sections vs truth: {} compared, |area error| median {:.3f}%, p95 {:.3f}%, max {:.3f}%; polygon "
-                 "counts equal in {:.1f}%",
-                 sc.compared, 100 * sc.median_abs_error, 100 * sc.p95_abs_error, 100 * sc.max_abs_error,
-                 100 * sc.polygon_count_agreement);
-  }
-
-  int exit_code = 0;
-  if (!r.loft_error.empty()) {
-    spdlog::error("{}; no surface written, see report.json", r.loft_error);
-    exit_code = 1;
-  }
-  if (r.certification) {
-    if (r.certification->certified()) {
-      // The same surface in every format a reader might want (docs/outputs.md): labels in PLY, VTP and OBJ groups.
-      for (const char* f : {"cavity.ply", "cavity.stl", "cavity.vtp", "cavity.obj"}) save_mesh(r.surface, out / f);
-      if (truth) {
-        const SurfaceComparison cmp = compare_surfaces(r.surface, *truth);
-        report["surface_vs_truth"] = to_json(cmp);
-        spdlog::info("surface vs truth: mean {:.4f} mm, p95 {:.4f} mm, max {:.4f} mm, volume error {:.3f}%", cmp.mean,
-                     cmp.p95, cmp.max, 100 * cmp.volume_error);
-      }
-      if (opt.remesh > 0) {
-        // Isotropic remeshing keeps the labels and the rims between them and is certified again.
-        RemeshOptions rm;
-        rm.target_edge_mm = opt.remesh;
-        RemeshResult rr = remesh_surface(r.surface, rm);
-        report["remesh"] = {{"target_edge_mm", opt.remesh}, {"faces", rr.mesh.num_faces()}, {"diagnostics", to_json(rr.diagnostics)}};
-        r.surface = std::move(rr.mesh);
-        save_mesh(r.surface, out / "cavity_remeshed.ply");
-      }
-      if (opt.volume) {
-        // Tetrahedral mesh of the certified surface, boundary labels carried to the boundary faces.
-        ProgressBar vbar("volume mesh");
-        const VolumeMeshOptions vo;
-        const auto tv = std::chrono::steady_clock::now();
-        const VolumeMeshResult vm = mesh_volume(r.surface, vo, [&](double f) { vbar.update(f); });
-        vbar.finish();
-        const double volume_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count();
-        write_tet_mesh(vm.mesh, out / "cavity.msh");
-        nlohmann::json written = nlohmann::json::array({"cavity.msh"});
-        for (const std::string& f : opt.formats) {
-          const std::string ext = f == "msh22" ? "msh22.msh" : f == "tetgen" ? "node" : f;
-          WriteTetMeshOptions wo;
-          if (f == "msh22") wo.format = TetMeshFormat::msh22;
-          write_tet_mesh(vm.mesh, out / ("cavity." + ext), wo);
-          written.push_back("cavity." + ext);
-        }
-        const TetQuality q = tet_quality(vm.mesh);
-        report["volume_mesh"] = {{"files", written}, {"quality", to_json(q)}, {"options", to_json(vo)},
-                                 {"diagnostics", to_json(vm.diagnostics)}, {"seconds", volume_seconds}};
-        spdlog::info("volume mesh: {} tetrahedra in {:.1f} s", vm.mesh.T.rows(), volume_seconds);
-      }
-    } else {
-      exit_code = 1;
-      std::string problems;
-      for (const std::string& p : r.certification->problems) problems += (problems.empty() ? "" : "; ") + p;
-      spdlog::error("the surface failed certification ({}); cavity.ply/stl not written, see report.json", problems);
-    }
-  }
-  TriMesh stretch_union;  // all certified stretches as one multi-component mesh (the pictures show it)
-  // Stretches (runs of reconstructed planes lofted on their own, reconstruct_frame.hpp): each certified one is
-  // written as cavity_stretch_<k>.ply and all certified ones together as cavity_stretches.ply (one multi-component
-  // mesh); a stretch that failed certification is reported with its reason and never written.
-  {
-    auto dist = [](const DistanceStats& d) {
-      return nlohmann::json{{"samples", d.samples}, {"mean_mm", d.mean}, {"rms_mm", d.rms}, {"p95_mm", d.p95},
-                            {"max_mm", d.max}};
-    };
-    // Volumes by sections need a closed truth (a lumen); an open reference tube has no area in its planes.
-    auto closed = [](const TriMesh& m) {
-      std::map<std::pair<int, int>, int> edges;
-      for (int f = 0; f < m.num_faces(); ++f)
-        for (int k = 0; k < 3; ++k) {
-          const int a = m.F(f, k), b = m.F(f, (k + 1) % 3);
-          ++edges[{std::min(a, b), std::max(a, b)}];
-        }
-      return !edges.empty() && std::all_of(edges.begin(), edges.end(), [](const auto& e) { return e.second == 2; });
-    };
-    const bool truth_closed = truth && closed(*truth);
-    nlohmann::json stretches = nlohmann::json::array();
-    TriMesh all;
-    std::vector<Eigen::Vector3d> all_v;
-    std::vector<Eigen::Vector3i> all_f;
-    std::vector<int> all_l;
-    for (size_t k = 0; k < r.stretches.size(); ++k) {
-      const Stretch& st = r.stretches[k];
-      const PlaneRun run{st.first_plane, st.last_plane};
-      nlohmann::json j = {{"index", k}, {"first_plane", st.first_plane}, {"last_plane", st.last_plane},
-                          {"planes", run.size()}, {"s_begin_mm", st.s_begin}, {"s_end_mm", st.s_end},
-                          {"longest", static_cast<int>(k) == r.longest_stretch}, {"certified", st.certified()}};
-      if (!st.loft_error.empty()) j["loft_error"] = st.loft_error;
-      if (st.untrimmed_first_plane >= 0)
-        j["trimmed_from"] = {{"first_plane", st.untrimmed_first_plane}, {"last_plane", st.untrimmed_last_plane},
-                             {"problem", st.untrimmed_problem}};
-      if (st.certification) j["surface"] = to_json(*st.certification);
-      if (st.certified()) {
-        const std::string file = "cavity_stretch_" + std::to_string(k) + ".ply";
-        save_mesh(st.surface, out / file);
-        j["file"] = file;
-        const int base = static_cast<int>(all_v.size());
-        for (int v = 0; v < st.surface.num_vertices(); ++v) all_v.push_back(st.surface.V.row(v).transpose());
-        for (int f = 0; f < st.surface.num_faces(); ++f) {
-          all_f.push_back(st.surface.F.row(f).transpose() + Eigen::Vector3i::Constant(base));
-          all_l.push_back(st.surface.has_labels() ? st.surface.labels(f) : 0);
-        }
-        if (truth) {
-          const StretchComparison c = compare_stretch(st.surface, *truth, r.sections, run, ro.window_radius);
-          j["vs_truth"] = {{"reference_faces_in_range", c.reference_faces_in_range},
-                           {"stretch_to_reference", dist(c.stretch_to_reference)},
-                           {"reference_to_stretch", dist(c.reference_to_stretch)}};
-          spdlog::info("stretch {} (planes {}..{}, s {:.1f}..{:.1f} mm) vs truth: stretch -> truth mean {:.3f} p95 "
-                       "{:.3f} mm; truth in range -> stretch mean {:.3f} p95 {:.3f} mm",
-                       k, st.first_plane, st.last_plane, st.s_begin, st.s_end, c.stretch_to_reference.mean,
-                       c.stretch_to_reference.p95, c.reference_to_stretch.mean, c.reference_to_stretch.p95);
-        }
-        if (truth_closed && truth_sections && truth_sections->sections.size() == r.sections.size()) {
-          std::vector<double> s_mm, area, truth_area;
-          for (int i = st.first_plane; i <= st.last_plane; ++i) {
-            s_mm.push_back(r.sections[i].s);
-            area.push_back(r.sections[i].area);
-            truth_area.push_back(truth_sections->sections[i].truth_area);
-          }
-          const double v = volume_by_sections(s_mm, area), vt = volume_by_sections(s_mm, truth_area);
-          j["volume"] = {{"surface_mm3", st.certification->check.volume}, {"sections_mm3", v},
-                         {"truth_sections_mm3", vt}, {"error", vt > 0 ? (v - vt) / vt : 0.0}};
-          spdlog::info("stretch {}: volume by sections {:.0f} mm3, truth by the same planes {:.0f} mm3 ({:+.1f}%), "
-                       "surface {:.0f} mm3",
-                       k, v, vt, vt > 0 ? 100 * (v - vt) / vt : 0.0, st.certification->check.volume);
-        }
-      }
-      stretches.push_back(j);
-    }
-    if (!all_f.empty()) {
-      all.V.resize(static_cast<int>(all_v.size()), 3);
-      for (size_t i = 0; i < all_v.size(); ++i) all.V.row(static_cast<int>(i)) = all_v[i].transpose();
-      all.F.resize(static_cast<int>(all_f.size()), 3);
-      all.labels.resize(static_cast<int>(all_f.size()));
-      for (size_t i = 0; i < all_f.size(); ++i) {
-        all.F.row(static_cast<int>(i)) = all_f[i].transpose();
-        all.labels(static_cast<int>(i)) = all_l[i];
-      }
-      all.name = "cavity_stretches";
-      save_mesh(all, out / "cavity_stretches.ply");
-      stretch_union = std::move(all);
-    }
-    report["stretches"] = stretches;
-  }
-  if (opt.render) {
-    // Cross-section plots show each articulator's cut with the detected region.
-    std::vector<SectionPlot> plots(r.sections.size());
-    for (size_t i = 0; i < r.sections.size(); ++i) {
-      plots[i].section = &r.sections[i];
-      for (const SlicePolyline& c : r.slices[i].chains) plots[i].cuts.push_back({c.points, c.closed, c.articulator});
-      for (const Articulator& a : scene.articulators) {
-        plots[i].roles.push_back(a.role);
-        plots[i].names.push_back(a.name);
-      }
-    }
-    StandardPicturesOptions po;
-    AreaCurve reference;
-    if (truth_sections) {
-      reference.label = "ground truth (same planes)";
-      for (const SectionTruth& t : truth_sections->sections) {
-        reference.s_mm.push_back(t.s);
-        reference.area_mm2.push_back(t.truth_area);
-      }
-      po.reference = &reference;
-    }
-    const bool good = r.certification && r.certification->certified();
-    const TriMesh* shown = stretch_union.num_faces() > 0 ? &stretch_union : good ? &r.surface : nullptr;
-    const auto files = write_standard_pictures(scene, shown, plots, out, po);
-    report["pictures"] = nlohmann::json::array();
-    for (const auto& f : files) report["pictures"].push_back(f.filename().string());
-  }
-  if (opt.acoustics) {
-    // The 1D client reads the area function just written, exactly as `vtrecon acoustics DIR` would.
-    const acoustics::AcousticsOptions ao;
-    acoustics::AreaFunction af = acoustics::load_area_function(out);
-    // formants.json names its input relative to the output directory, where it sits next to it: `out` is the
-    // temporary staging directory (its name has the process id), renamed when the run ends.
-    af.source = "area_function.csv";
-    const acoustics::AcousticsResult ar = acoustics::analyse_tract(af, ao);
-    acoustics::write_acoustics_outputs(ar, ao, out);
-    report["acoustics"] = acoustics::formants_to_json(ar, ao);
-  }
+  const Truth truth = compare_with_truth(opt, ro, r, report);
+  int exit_code = write_surface(r, truth, opt, out, report);
+  const TriMesh stretch_union = write_stretches(r, ro, truth, out, report);
+  if (opt.render) write_pictures(scene, r, truth, stretch_union, out, report);
+  if (opt.acoustics) run_acoustics(out, report);
   write_file_atomic(out / "report.json", [&](std::ostream& o) { o << report.dump(1) << '\n'; });
   for (const std::string& w : r.warnings) spdlog::warn("{}", w);
   if (opt.json) std::cout << report.dump(1) << '\n';
