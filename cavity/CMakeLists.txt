@@ -32,6 +32,7 @@ add_library(vtrecon_cavity
   src/compare_stretch_volume.cpp
   src/stretch_report.cpp
   src/sections_file_json.cpp
+  src/tract_polygon.cpp
 )
 target_include_directories(vtrecon_cavity PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vtrecon_cavity PUBLIC vtrecon_mesh PRIVATE CGAL::CGAL TBB::tbb)

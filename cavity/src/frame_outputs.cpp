@@ -2,6 +2,7 @@
 #include <sstream>
 #include <vtrecon/cavity/compare_near_walls.hpp>
 #include <vtrecon/cavity/frame_outputs.hpp>
+#include <vtrecon/cavity/tract_polygon.hpp>
 
 namespace vtrecon {
 
@@ -9,14 +10,7 @@ std::vector<AreaFunctionRow> area_function_rows(const std::vector<Section>& sect
   std::vector<AreaFunctionRow> rows;
   rows.reserve(sections.size());
   for (const Section& s : sections) {
-    const SectionPolygon* main = nullptr;
-    for (const SectionPolygon& p : s.polygons) {
-      if (contains(p.shape.outer, s.seed)) {
-        main = &p;
-        break;
-      }
-      if (!main || p.area > main->area) main = &p;
-    }
+    const SectionPolygon* main = tract_polygon(s);
     AreaFunctionRow r;
     r.s_mm = s.s;
     r.area_mm2 = main ? main->area : 0.0;

@@ -32,3 +32,8 @@ vtrecon_add_test(test_reconstruct_sequence
   SOURCES
     test_reconstruct_sequence.cpp
   LIBS vtrecon_cavity vtrecon_biomech)
+
+# What the reconstruct tool reports, computed in the library (issue 14).
+vtrecon_add_test(test_frame_report
+  SOURCES test_frame_report.cpp
+  LIBS vtrecon_cavity)
