@@ -30,7 +30,8 @@
 #include <vtrecon/mesh/tet_quality.hpp>
 #include <vtrecon/mesh/validate_scene.hpp>
 #include <vtrecon/mesh/write_file_atomic.hpp>
-#include <vtrecon/mesh/write_tet_mesh.hpp>
+#include <vtrecon/mesh/write_tet_mesh_files.hpp>
+#include <vtrecon/viewer_offscreen/frame_section_plots.hpp>
 #include <vtrecon/viewer_offscreen/write_standard_pictures.hpp>
 
 namespace vtrecon::tool {
@@ -93,15 +94,7 @@ void write_volume_mesh(const TriMesh& surface, const std::vector<std::string>& f
   const VolumeMeshResult vm = mesh_volume(surface, vo, [&](double f) { vbar.update(f); });
   vbar.finish();
   const double volume_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count();
-  write_tet_mesh(vm.mesh, out / "cavity.msh");
-  nlohmann::json written = nlohmann::json::array({"cavity.msh"});
-  for (const std::string& f : formats) {
-    const std::string ext = f == "msh22" ? "msh22.msh" : f == "tetgen" ? "node" : f;
-    WriteTetMeshOptions wo;
-    if (f == "msh22") wo.format = TetMeshFormat::msh22;
-    write_tet_mesh(vm.mesh, out / ("cavity." + ext), wo);
-    written.push_back("cavity." + ext);
-  }
+  const nlohmann::json written = write_tet_mesh_files(vm.mesh, out, "cavity", formats);
   const TetQuality q = tet_quality(vm.mesh);
   report["volume_mesh"] = {{"files", written}, {"quality", to_json(q)}, {"options", to_json(vo)},
                            {"diagnostics", to_json(vm.diagnostics)}, {"seconds", volume_seconds}};
@@ -190,15 +183,7 @@ TriMesh write_stretches(const FrameResult& r, const ReconstructOptions& ro, cons
 // detected region) and the area function (against the truth's when there is one).
 void write_pictures(const Scene& scene, const FrameResult& r, const Truth& truth, const TriMesh& stretch_union,
                     const fs::path& out, nlohmann::json& report) {
-  std::vector<SectionPlot> plots(r.sections.size());
-  for (size_t i = 0; i < r.sections.size(); ++i) {
-    plots[i].section = &r.sections[i];
-    for (const SlicePolyline& c : r.slices[i].chains) plots[i].cuts.push_back({c.points, c.closed, c.articulator});
-    for (const Articulator& a : scene.articulators) {
-      plots[i].roles.push_back(a.role);
-      plots[i].names.push_back(a.name);
-    }
-  }
+  const std::vector<SectionPlot> plots = frame_section_plots(r, scene);
   StandardPicturesOptions po;
   AreaCurve reference;
   if (truth.sections) {

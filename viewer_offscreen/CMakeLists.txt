@@ -9,6 +9,7 @@ add_library(vtrecon_viewer_offscreen
   src/plot_area_function.cpp
   src/render_sequence.cpp
   src/write_standard_pictures.cpp
+  src/frame_section_plots.cpp
   src/plot_time_series.cpp
 )
 target_include_directories(vtrecon_viewer_offscreen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
