@@ -8,7 +8,7 @@
 #include "convert.hpp"
 #include <vtrecon/cavity/frame_outputs.hpp>
 #include <vtrecon/cavity/reconstruct_frame.hpp>
-#include <vtrecon/cavity/section_json.hpp>
+#include <vtrecon/cavity/sections_file_json.hpp>
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/io.hpp>
 #include <vtrecon/mesh/write_file_atomic.hpp>
@@ -27,11 +27,7 @@ struct Result {
     r["scene"] = scene;
     return r;
   }
-  nlohmann::json sections_json() const {
-    nlohmann::json sections = nlohmann::json::array();
-    for (const Section& s : frame.sections) sections.push_back(to_json(s, names));
-    return {{"units", {{"length", "mm"}, {"area", "mm^2"}}}, {"articulators", names}, {"sections", sections}};
-  }
+  nlohmann::json sections_json() const { return sections_file_json(frame.sections, names); }
 };
 
 // The scene's options with the keyword arguments on top (top-level keys replace the scene's). The keyword
