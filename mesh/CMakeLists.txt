@@ -6,6 +6,8 @@ add_library(vtrecon_mesh
   src/io.cpp
   src/check.cpp
   src/signed_volume.cpp
+  src/append_meshes.cpp
+  src/is_closed_manifold.cpp
   src/self_intersections.cpp
   src/scene_io.cpp
   src/fem_io.cpp
@@ -13,6 +15,7 @@ add_library(vtrecon_mesh
   src/mesh_volume.cpp
   src/tet_quality.cpp
   src/write_tet_mesh.cpp
+  src/write_tet_mesh_files.cpp
   src/read_tet_mesh.cpp
   src/sequence_io.cpp
   src/map_boundary_nodes.cpp
