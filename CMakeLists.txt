@@ -59,6 +59,10 @@ function(vtrecon_warnings target)
 endfunction()
 
 # Module DAG: geom <- mesh <- cavity <- {acoustics, biomech, viewer_offscreen} <- tool
+# Before any folder that adds tests (python/ adds its pytest files to ctest).
+if(VTRECON_BUILD_TESTS)
+  enable_testing()
+endif()
 add_subdirectory(geom)
 add_subdirectory(mesh)
 add_subdirectory(cavity)
@@ -96,7 +100,6 @@ if(VTRECON_BUILD_FUZZERS)
   add_subdirectory(tests/fuzz)
 endif()
 if(VTRECON_BUILD_TESTS)
-  enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
