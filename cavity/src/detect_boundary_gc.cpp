@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <queue>
 #include <numbers>
 #include <string>
 
@@ -227,6 +228,90 @@ Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const Gc
 
 namespace {
 
+// The overlap graph of the disks of `region` (local ids in `ids`): disks a and b are joined where a border sample of
+// a lies inside b (the DiskIndex answers one disk per point, enough to keep the graph connected; a child always
+// lies on its parent's border).
+std::vector<std::vector<int>> overlap_graph(const std::vector<Disk>& disks, const DiskIndex& index,
+                                            const std::vector<Point2>& directions, const std::vector<int>& ids) {
+  std::vector<int> local(disks.size(), -1);
+  for (size_t i = 0; i < ids.size(); ++i) local[ids[i]] = static_cast<int>(i);
+  std::vector<std::vector<int>> adj(ids.size());
+  for (size_t i = 0; i < ids.size(); ++i) {
+    const Disk& d = disks[ids[i]];
+    for (const Point2& dir : directions) {
+      const int other = index.covering(d.c + d.r * dir, disks);
+      if (other < 0 || local[other] < 0 || local[other] == static_cast<int>(i)) continue;
+      adj[i].push_back(local[other]);
+      adj[local[other]].push_back(static_cast<int>(i));
+    }
+  }
+  return adj;
+}
+
+// Pockets behind a neck (GcOptions::pocket_neck_ratio): the widest path from the seed's disk to every disk of
+// `region`, as a maximum spanning tree (Prim) of the overlap graph whose edge weight is the smaller radius of the
+// two disks. A tree edge of weight w cuts off the disks beyond it; when a disk there is wider than w / ratio and so
+// is one on the seed's side, and the far side's widest disk is the smaller of the two, the far side is a pocket
+// joined through a neck (the vestibule behind a slit in the teeth row): its disks move to the region `dead`.
+// Returns the number of pockets dropped.
+int drop_pockets(std::vector<Disk>& disks, const DiskIndex& index, const std::vector<Point2>& directions, int region,
+                 int dead, double ratio) {
+  std::vector<int> ids;
+  for (int k = 0; k < static_cast<int>(disks.size()); ++k)
+    if (disks[k].region == region) ids.push_back(k);
+  const int n = static_cast<int>(ids.size());
+  if (n < 3 || !(ratio > 0)) return 0;
+  const std::vector<std::vector<int>> adj = overlap_graph(disks, index, directions, ids);
+  std::vector<double> weight(n, -1.0);
+  std::vector<char> done(n, 0);
+  std::vector<std::vector<int>> children(n);
+  std::priority_queue<std::pair<double, std::pair<int, int>>> heap;  // (weight, (node, tree parent))
+  heap.push({std::numeric_limits<double>::infinity(), {0, -1}});     // ids[0]: the seed's disk, grown first
+  while (!heap.empty()) {
+    const auto [w, link] = heap.top();
+    heap.pop();
+    const int a = link.first;
+    if (done[a]) continue;
+    done[a] = 1;
+    weight[a] = w;
+    if (link.second >= 0) children[link.second].push_back(a);
+    for (int b : adj[a])
+      if (!done[b]) heap.push({std::min(disks[ids[a]].r, disks[ids[b]].r), {b, a}});
+  }
+  // The far side of each tree edge is the subtree below it; narrowest edges first, so a pocket is cut at its neck.
+  std::vector<int> order;
+  for (int a = 1; a < n; ++a)
+    if (done[a]) order.push_back(a);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return weight[a] < weight[b]; });
+  std::vector<char> dropped(n, 0);
+  int pockets = 0;
+  for (int a : order) {
+    if (dropped[a]) continue;
+    std::vector<int> sub{a};
+    std::vector<char> in(n, 0);
+    in[a] = 1;
+    for (size_t q = 0; q < sub.size(); ++q)
+      for (int c : children[sub[q]]) {
+        in[c] = 1;
+        sub.push_back(c);
+      }
+    double far = 0, near = 0;
+    for (int k = 0; k < n; ++k) {
+      if (dropped[k]) continue;
+      double& side = in[k] ? far : near;
+      side = std::max(side, disks[ids[k]].r);
+    }
+    const double w = weight[a];
+    if (!(w < ratio * far && w < ratio * near && far < near)) continue;
+    for (int k : sub) {
+      dropped[k] = 1;
+      disks[ids[k]].region = dead;
+    }
+    ++pockets;
+  }
+  return pockets;
+}
+
 Section detect_gc(const PlaneSlice& slice, const Point2& seed, const GcOptions& opt, const EmbreeScene* scene,
                   const EmbreeScene* probe) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -239,6 +324,8 @@ Section detect_gc(const PlaneSlice& slice, const Point2& seed, const GcOptions& 
     throw InputError("GC: samples_per_disk must be at least 6, got " + std::to_string(opt.samples_per_disk));
   if (!(opt.grid_step >= 0.0) || !(opt.snap_factor >= 0.0) || opt.max_disks < 1)
     throw InputError("GC: grid_step and snap_factor must be >= 0 and max_disks >= 1");
+  if (!(opt.pocket_neck_ratio >= 0.0 && opt.pocket_neck_ratio < 1.0))
+    throw InputError("GC: pocket_neck_ratio must be in [0, 1), got " + std::to_string(opt.pocket_neck_ratio));
   const BoundaryWindow& win = opt.window;
   if (!detail::window_contains(win, seed))
     throw InputError("GC: the seed " + detail::point_text(seed) + " lies outside the window (centre " +
@@ -404,6 +491,13 @@ Section detect_gc(const PlaneSlice& slice, const Point2& seed, const GcOptions& 
     return sec;
   }
 
+  int pockets = 0;
+  if (opt.pocket_neck_ratio > 0) {
+    const int dead = static_cast<int>(alive.size());
+    alive.push_back(0);
+    outside.push_back(0);
+    pockets = drop_pockets(disks, index, directions, 0, dead, opt.pocket_neck_ratio);
+  }
   if (opt.find_enclosed && !segs.empty()) {
     // Lattice of candidate seeds; candidates inside a closed section (per-chain even-odd along each row) are skipped.
     Eigen::AlignedBox2d box;
@@ -814,6 +908,7 @@ Section detect_gc(const PlaneSlice& slice, const Point2& seed, const GcOptions& 
   sec.diagnostics.bridges = detail::bridges_from_labels(sec.polygons);
   const int regions = static_cast<int>(std::count(alive.begin(), alive.end(), 1));
   if (regions > 1) notes.insert(notes.begin(), std::to_string(regions - 1) + " enclosed side region(s) found");
+  if (pockets > 0) notes.insert(notes.begin(), std::to_string(pockets) + " pocket(s) behind a neck left out");
   for (size_t k = 0; k < notes.size(); ++k) sec.diagnostics.message += (k ? "; " : "") + notes[k];
   sec.diagnostics.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sec;

@@ -90,6 +90,7 @@ nlohmann::json frame_report_json(const FrameResult& r, const ReconstructOptions&
       {"shifted_planes", r.shifted_planes},
       {"reexamined_planes", r.reexamined_planes},
       {"outline_filled_planes", r.outline_filled_planes},
+      {"outline_sealed_planes", r.outline_sealed_planes},
       {"walls", walls_json(r)},
   };
   if (r.midline)

@@ -473,6 +473,21 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
     r.slices[i] = std::move(slice);
     r.reexamined_planes.push_back(static_cast<int>(i));
   };
+  // A sealed plane closed by the previous section's outline instead, where it has no wall (outline_seals): kept when
+  // its area is closer to the previous section's, with no more polygons.
+  auto outline_instead_of_seals = [&](size_t i, Section& s) {
+    const Section& prev = r.sections[i - 1];
+    if (!o.outline_seals || s.polygons.empty() || s.diagnostics.seals.empty() || prev.polygons.empty()) return;
+    PlaneSlice slice;
+    Section again = process(s.plane, slice, o.window_radius, true, false, &prev);
+    if (again.polygons.empty() || again.polygons.size() > s.polygons.size()) return;
+    const double before = std::abs(std::log(s.area / prev.area)), after = std::abs(std::log(again.area / prev.area));
+    if (!(after < before)) return;
+    again.s = s.s;
+    s = std::move(again);
+    r.slices[i] = std::move(slice);
+    r.outline_sealed_planes.push_back(static_cast<int>(i));
+  };
   // One plane: unsealed first, then the shifted retries (a plane inside a slit), and only then sealing on the plane
   // itself: where walls exist a small shift closes the region without inventing any wall. Fills r.slices[i].
   auto detect_plane = [&](size_t i, const GridPlane& gp, bool& shifted) {
@@ -513,6 +528,7 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
         r.outline_filled_planes.push_back(static_cast<int>(i));
       }
     }
+    if (i > 0) outline_instead_of_seals(i, s);
     s.index = static_cast<int>(i);
     if (i > 0) continue_virtual_wall(i, gp, s);
     return s;

@@ -131,6 +131,7 @@ ReconstructOptions reconstruct_options_from_json(const nlohmann::json& j, const 
   f.number("wall_continuation_ratio", o.wall_continuation_ratio);
   f.boolean("branching_fallback_to_tube", o.branching_fallback_to_tube);
   f.boolean("outline_fill", o.outline_fill);
+  f.boolean("outline_seals", o.outline_seals);
   f.number("area_jump_ratio", o.area_jump_ratio);
   f.number("area_jump_window_factor", o.area_jump_window_factor, true);
   f.choice<BoundaryMethod>("method", o.method,
@@ -161,6 +162,7 @@ ReconstructOptions reconstruct_options_from_json(const nlohmann::json& j, const 
     g.boolean("clearance_3d", o.gc.clearance_3d);
     g.boolean("open_chain_sides", o.gc.open_chain_sides);
     g.boolean("enclosed_clearance_3d", o.gc.enclosed_clearance_3d);
+    g.number("pocket_neck_ratio", o.gc.pocket_neck_ratio);
   }
   if (const auto* x = f.object("seal")) {
     Fields g(*x, where, f.path("seal"));
@@ -256,6 +258,7 @@ nlohmann::json to_json(const ReconstructOptions& o) {
       {"wall_continuation_ratio", o.wall_continuation_ratio},
       {"branching_fallback_to_tube", o.branching_fallback_to_tube},
       {"outline_fill", o.outline_fill},
+      {"outline_seals", o.outline_seals},
       {"area_jump_ratio", o.area_jump_ratio},
       {"area_jump_window_factor", o.area_jump_window_factor},
       {"method", boundary_method_name(o.method)},
@@ -275,7 +278,8 @@ nlohmann::json to_json(const ReconstructOptions& o) {
         {"enclosed_max_distance_mm", o.gc.enclosed_max_distance},
         {"clearance_3d", o.gc.clearance_3d},
         {"open_chain_sides", o.gc.open_chain_sides},
-        {"enclosed_clearance_3d", o.gc.enclosed_clearance_3d}}},
+        {"enclosed_clearance_3d", o.gc.enclosed_clearance_3d},
+        {"pocket_neck_ratio", o.gc.pocket_neck_ratio}}},
       {"seal",
        {{"enabled", o.seal.enabled},
         {"max_bridge_mm", o.seal.max_bridge},

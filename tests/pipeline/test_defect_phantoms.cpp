@@ -32,13 +32,12 @@ struct Figures {
 
 // The phantom with one defect (the tool's defaults: `vtrecon phantom --defect NAME`), reconstructed from the
 // glottis and lips landmarks alone.
-Figures run_defect(PhantomDefects d, const std::string& vowel = "a") {
+Figures run_defect(PhantomDefects d, const std::string& vowel = "a", ReconstructOptions o = {}) {
   PhantomOptions po;
   po.area_function = area_function_preset(vowel);
   po.defects = d;
   PhantomResult ph = make_phantom(po);
   ph.scene.landmarks.midline.clear();
-  ReconstructOptions o;
   o.grid = GridKind::auto_midline;
   const EmbreeScene bvh = build_scene_bvh(ph.scene);
   const FrameResult r = reconstruct_frame(ph.scene, bvh, o);
@@ -115,9 +114,26 @@ TEST(DefectPhantom, VestibuleThroughASlit) {
   const Figures f = run_defect(d);
   EXPECT_EQ(f.reconstructed, f.planes);
   ASSERT_TRUE(f.certified);
-  // Measured: mean 0.13 mm, max 6.4 mm, volume +1.4 %: the pocket is still partly taken (target 0.5 %, no pocket).
+  // Measured at default options: mean 0.13 mm, max 6.4 mm, volume +1.4 %: the pocket is taken (it is enclosed, so no
+  // leak calls for a seal; target 0.5 %, no pocket).
   EXPECT_LE(f.mean, 0.16);
   EXPECT_LE(std::abs(f.volume_error), 0.018);
+}
+
+// The same with GC's pocket rule on (GcOptions::pocket_neck_ratio, off by default because a side branch joined through
+// a narrow channel looks the same in a plane): the pocket behind the slit is left out.
+TEST(DefectPhantom, VestibuleLeftOutByThePocketRule) {
+  PhantomDefects d;
+  d.vestibule = true;
+  ReconstructOptions o;
+  o.gc.pocket_neck_ratio = 0.5;
+  const Figures f = run_defect(d, "a", o);
+  EXPECT_EQ(f.reconstructed, f.planes);
+  ASSERT_TRUE(f.certified);
+  // Measured: mean 0.026 mm, max 1.7 mm (the slit's mouth), volume -0.16 %: the mean and volume targets are met.
+  EXPECT_LE(f.mean, 0.05);
+  EXPECT_LE(f.max, 2.5);
+  EXPECT_LE(std::abs(f.volume_error), 0.005);
 }
 
 // A window 30 mm long and 15 mm wide through the pharynx wall (vowel /i/: its pharynx is wide enough for it).

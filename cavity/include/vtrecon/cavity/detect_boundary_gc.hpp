@@ -53,6 +53,15 @@ struct GcOptions {
   // 0.66 mm, but on the default phantom it also drops part of a thin side branch (mean 0.021 -> 0.026 mm, volume
   // -0.19 % -> -0.32 %).
   bool enclosed_clearance_3d = false;
+  // A part of the seed's region joined to the rest only through a neck narrower than this fraction of the widest
+  // disk on either side, and smaller than the seed's side, is a pocket beside the tract (the vestibule behind a slit
+  // between the teeth, a cheek pocket) and is left out. The neck is measured on the widest path from the seed over
+  // the overlapping disks (their smaller radius). 0 disables. Off by default: in a plane a pocket of outside air
+  // and a side branch of the tract (a piriform fossa joined through a narrow channel) look alike. On the vestibule
+  // defect phantom 0.5 takes the surface from mean 0.13 / max 6.4 mm / +1.4 % to 0.026 / 1.7 mm / -0.16 %, and on
+  // Badin the median area error against the lumen from 55 % to 47 %, but on the default phantom it cuts side
+  // branches off where they join through narrow channels (max 0.43 -> 7.2 mm, volume -0.19 % -> -1.2 %).
+  double pocket_neck_ratio = 0.0;
 };
 
 // Throws InputError for non-finite input, a seed outside the window or options out of range; RunError when the seed

@@ -76,6 +76,13 @@ struct ReconstructOptions {
   // the tract from the last plane that had it. Those edges are bridges; the planes are listed in
   // outline_filled_planes. True: without it such a plane has no section and the loft has to skip it.
   bool outline_fill = true;
+  // A plane closed by seals is also closed by the previous section's outline where it has no wall of its own (as
+  // outline_fill does), and keeps that section when its area is closer to the previous one's: a missing patch of a
+  // round wall is then bridged by the wall's own shape, carried along the tract, not by a straight chord that cuts
+  // the round part off. Listed in outline_sealed_planes. Off by default: on the wall_patch defect phantom it takes
+  // the volume error from -5.5 % to -4.5 %, but on Badin, whose previous outlines are mostly seals themselves, it
+  // carries pockets along the tract (volume by sections 1.49 -> 1.76 times the lumen's).
+  bool outline_seals = false;
   int uncross_window = 2;
   // A section whose area exceeds this many times both neighbours', with no change in its polygon count, is detected
   // again in a window of area_jump_window_factor times the neighbours' extent around its seed (see reconstruct_frame.cpp).
@@ -180,6 +187,7 @@ struct FrameResult {
   std::string loft_error;           // why the loft could not be built (then `surface` is empty)
   std::vector<int> shifted_planes;  // planes moved by a leak retry
   std::vector<int> outline_filled_planes;  // planes closed by the previous section's outline (outline_fill)
+  std::vector<int> outline_sealed_planes;  // sealed planes whose seals gave way to that outline (outline_seals)
   std::vector<int> reexamined_planes;  // planes detected again after an unexplained area jump (and replaced)
   std::vector<std::string> warnings;
   StageTimes times;
