@@ -16,6 +16,7 @@ add_library(vtrecon_acoustics
   src/plot_transfer_comparison.cpp
   src/compare_1d_3d.cpp
   src/synthesize_utterance.cpp
+  src/radiation_domain.cpp
 )
 target_include_directories(vtrecon_acoustics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vtrecon_acoustics PUBLIC vtrecon_cavity nlohmann_json::nlohmann_json

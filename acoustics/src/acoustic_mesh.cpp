@@ -63,6 +63,8 @@ void require_positive_tets(const TetMesh& mesh) {
 BoundaryGroup group_of(int label) {
   if (label == surface_label::inlet) return BoundaryGroup::inlet;
   if (label == surface_label::outlet) return BoundaryGroup::outlet;
+  if (label == radiation_baffle_label) return BoundaryGroup::baffle_plane;
+  if (label == radiation_far_label) return BoundaryGroup::far_field;
   return BoundaryGroup::wall;
 }
 

@@ -219,6 +219,40 @@ double face_integrals(const AcousticMesh& mesh, int f, const std::vector<QuadPoi
   return area;
 }
 
+// int grad_s N_i . grad_s N_j dA of one boundary triangle: with tangents T (3 x 2) and metric g = T^T T, the
+// surface gradient of N_i is T g^-1 dN_i, so the integrand is dN_i g^-1 dN_j^T.
+Eigen::MatrixXd face_surface_stiffness(const AcousticMesh& mesh, int f, const std::vector<QuadPoint>& rule) {
+  const int n = static_cast<int>(mesh.faces.cols());
+  Eigen::MatrixXd X(n, 3);
+  for (int i = 0; i < n; ++i) X.row(i) = mesh.nodes.row(mesh.faces(f, i));
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(n, n);
+  Eigen::VectorXd N;
+  Eigen::MatrixX2d dN;
+  for (const auto& q : rule) {
+    tri_shape(mesh.order, q.x[0], q.x[1], N, dN);
+    const Eigen::MatrixXd T = X.transpose() * dN;
+    const Eigen::Matrix2d g = T.transpose() * T;
+    const double dA = std::sqrt(g.determinant());
+    S += (q.w * dA) * dN * g.inverse() * dN.transpose();
+  }
+  return S;
+}
+
+// Per node: 1 on an outlet face of a mesh with a radiation domain (the lips' interface), else 0.
+std::vector<char> interface_nodes(const AcousticMesh& mesh) {
+  std::vector<char> on(static_cast<size_t>(mesh.num_nodes()), 0);
+  if (mesh.radiation_first_element < 0) return on;
+  for (int f = 0; f < mesh.num_faces(); ++f)
+    if (mesh.face_group[static_cast<size_t>(f)] == BoundaryGroup::outlet)
+      for (int k = 0; k < mesh.faces.cols(); ++k) on[static_cast<size_t>(mesh.faces(f, k))] = 1;
+  return on;
+}
+bool touches(const std::vector<char>& on, const std::vector<int>& dofs) {
+  for (int i : dofs)
+    if (on[static_cast<size_t>(i)]) return true;
+  return false;
+}
+
 void assemble_faces(const AcousticMesh& mesh, HelmholtzMatrices& H) {
   const auto rule = tri_rule();
   H.inlet_load = Eigen::VectorXd::Zero(mesh.num_nodes());
@@ -244,6 +278,14 @@ void assemble_faces(const AcousticMesh& mesh, HelmholtzMatrices& H) {
         H.wall_area += area;
         scatter(H.wall_mass, d.data(), n, Mf);
         break;
+      case BoundaryGroup::baffle_plane:  // rigid: dp/dn = 0
+        H.baffle_area += area;
+        break;
+      case BoundaryGroup::far_field:
+        H.far_area += area;
+        scatter(H.far_mass, d.data(), n, Mf);
+        scatter(H.far_stiffness, d.data(), n, face_surface_stiffness(mesh, f, rule));
+        break;
     }
   }
 }
@@ -253,7 +295,9 @@ void assemble_faces(const AcousticMesh& mesh, HelmholtzMatrices& H) {
 HelmholtzMatrices assemble_helmholtz(const AcousticMesh& mesh) {
   HelmholtzMatrices H;
   H.stiffness = node_pattern(mesh);
-  H.mass = H.wall_mass = H.outlet_mass = H.stiffness;
+  H.mass = H.wall_mass = H.outlet_mass = H.far_mass = H.far_stiffness = H.stiffness;
+  H.interface_stiffness = H.interface_mass = H.stiffness;
+  const std::vector<char> interface = interface_nodes(mesh);
   const auto rule = tet_rule();
   const ReferenceIntegrals ref = reference_integrals(mesh.order, rule);
   const int n = static_cast<int>(mesh.elements.cols());
@@ -266,6 +310,10 @@ HelmholtzMatrices assemble_helmholtz(const AcousticMesh& mesh) {
     for (int i = 0; i < n; ++i) d[static_cast<size_t>(i)] = mesh.elements(t, i);
     scatter(H.stiffness, d.data(), n, Ke);
     scatter(H.mass, d.data(), n, Me);
+    if (mesh.radiation_first_element >= 0 && t >= mesh.radiation_first_element)
+      H.radiation_volume += Me.sum();  // sum of M_e = element volume
+    else if (touches(interface, d))
+      scatter(H.interface_stiffness, d.data(), n, Ke), scatter(H.interface_mass, d.data(), n, Me);
   }
   assemble_faces(mesh, H);
   return H;

@@ -78,9 +78,7 @@ cplx refine_complex_mode(const HelmholtzSystem& s, double f0, const Eigen::Vecto
   const auto& H = s.matrices;
   Eigen::VectorXcd x = shape.cast<cplx>();
   auto apply = [&](cplx f, const Eigen::VectorXcd& v) {  // T(f) v with p = 0 rows kept at 0
-    const HelmholtzCoefficients c = coefficients_at(s, f);
-    Eigen::VectorXcd r = H.stiffness * v - c.k2 * (H.mass * v) + c.wall * (H.wall_mass * v) +
-                         c.outlet * (H.outlet_mass * v);
+    Eigen::VectorXcd r = apply_operator(s, coefficients_at(s, f), v);
     for (Eigen::Index i = 0; i < r.size(); ++i)
       if (s.dirichlet[static_cast<size_t>(i)]) r[i] = 0.0;
     return r;
@@ -93,9 +91,10 @@ cplx refine_complex_mode(const HelmholtzSystem& s, double f0, const Eigen::Vecto
   for (int it = 1; it <= o.max_iterations; ++it) {
     const cplx xk = x.transpose() * (H.stiffness * x), xm = x.transpose() * (H.mass * x);
     const cplx xw = x.transpose() * (H.wall_mass * x), xo = x.transpose() * (H.outlet_mass * x);
+    const cplx xf = x.transpose() * (H.far_mass * x), xs = x.transpose() * (H.far_stiffness * x);
     auto g = [&](cplx ff) {
       const HelmholtzCoefficients c = coefficients_at(s, ff);
-      return xk - c.k2 * xm + c.wall * xw + c.outlet * xo;
+      return xk - c.k2 * xm + c.wall * xw + c.outlet * xo + c.far * xf + c.far_surface * xs;
     };
     const cplx f_old = f;
     for (int n = 0; n < 30; ++n) {

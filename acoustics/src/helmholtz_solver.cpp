@@ -39,6 +39,12 @@ HelmholtzCoefficients coefficients_at(const HelmholtzSystem& s, cplx f) {
     const double A = s.matrices.outlet_area;
     c.outlet = kJ * w * rho / (A * radiation_impedance(t, A, std::max(1e-3, f.real())));
   }
+  if (o.outlet == OutletCondition::radiation) {
+    const double R = s.mesh.far_radius;
+    const cplx k = w / o.air.c;
+    c.far = kJ * k + 1.0 / R;
+    if (o.abc_order == 2) c.far_surface = 1.0 / (2.0 * (1.0 / R + kJ * k));
+  }
   c.source = kJ * w * rho / s.matrices.inlet_area;
   return c;
 }
@@ -49,12 +55,21 @@ void system_matrix(const HelmholtzSystem& s, const HelmholtzCoefficients& c, Eig
   const Eigen::Index nnz = A.nonZeros();
   cplx* a = A.valuePtr();
   const double *m = H.mass.valuePtr(), *w = H.wall_mass.valuePtr(), *o = H.outlet_mass.valuePtr();
-  for (Eigen::Index i = 0; i < nnz; ++i) a[i] += -c.k2 * m[i] + c.wall * w[i] + c.outlet * o[i];
+  const double *fm = H.far_mass.valuePtr(), *fs = H.far_stiffness.valuePtr();
+  for (Eigen::Index i = 0; i < nnz; ++i)
+    a[i] += -c.k2 * m[i] + c.wall * w[i] + c.outlet * o[i] + c.far * fm[i] + c.far_surface * fs[i];
   // p = 0 on Dirichlet nodes: zero their rows and columns, unit diagonal (keeps the pattern).
   for (int col = 0; col < A.outerSize(); ++col)
     for (Eigen::SparseMatrix<cplx>::InnerIterator it(A, col); it; ++it)
       if (s.dirichlet[static_cast<size_t>(it.row())] || s.dirichlet[static_cast<size_t>(col)])
         it.valueRef() = it.row() == col ? cplx(1.0) : cplx(0.0);
+}
+
+Eigen::VectorXcd apply_operator(const HelmholtzSystem& s, const HelmholtzCoefficients& c, const Eigen::VectorXcd& v) {
+  const auto& H = s.matrices;
+  Eigen::VectorXcd r = H.stiffness * v - c.k2 * (H.mass * v) + c.wall * (H.wall_mass * v) + c.outlet * (H.outlet_mass * v);
+  if (c.far != 0.0) r += c.far * (H.far_mass * v) + c.far_surface * (H.far_stiffness * v);
+  return r;
 }
 
 struct DirectSolver::Impl {
@@ -88,14 +103,20 @@ Eigen::VectorXcd DirectSolver::solve(const Eigen::SparseMatrix<cplx>& A, const E
 }
 
 std::string to_string(OutletCondition o) {
-  return o == OutletCondition::zero ? "zero" : (o == OutletCondition::baffle ? "baffle" : "rigid");
+  switch (o) {
+    case OutletCondition::zero: return "zero";
+    case OutletCondition::baffle: return "baffle";
+    case OutletCondition::rigid: return "rigid";
+    case OutletCondition::radiation: return "radiation";
+  }
+  return "?";
 }
 std::string to_string(WallCondition w) { return w == WallCondition::rigid ? "rigid" : "impedance"; }
 std::string to_string(LinearSolverKind k) { return k == LinearSolverKind::umfpack ? "umfpack" : "sparse_lu"; }
 OutletCondition parse_outlet_condition(const std::string& s, const std::string& what) {
-  for (auto o : {OutletCondition::zero, OutletCondition::baffle, OutletCondition::rigid})
+  for (auto o : {OutletCondition::zero, OutletCondition::baffle, OutletCondition::rigid, OutletCondition::radiation})
     if (s == to_string(o)) return o;
-  throw InputError(what + ": '" + s + "'; expected zero, baffle or rigid");
+  throw InputError(what + ": '" + s + "'; expected zero, baffle, rigid or radiation");
 }
 WallCondition parse_wall_condition(const std::string& s, const std::string& what) {
   for (auto w : {WallCondition::rigid, WallCondition::impedance})
@@ -115,12 +136,28 @@ HelmholtzSystem build_helmholtz_system(AcousticMesh mesh, const Helmholtz3dOptio
   constants.air = options.air;
   constants.wall = options.wall_constants;
   validate(constants);
+  const bool has_domain = mesh.radiation_first_element >= 0;
+  if ((options.outlet == OutletCondition::radiation) != has_domain)
+    throw InputError("acoustics3d: mesh '" + mesh.name + "': outlet " + to_string(options.outlet) +
+                     (has_domain ? " on a mesh with a radiation domain; expected outlet radiation"
+                                 : " needs a radiation domain; expected a mesh from make_radiation_acoustic_mesh"));
+  if (has_domain && (options.abc_order < 1 || options.abc_order > 2 || !(mesh.far_radius > 0)))
+    throw InputError("acoustics3d: abc order " + std::to_string(options.abc_order) + ", far radius " +
+                     std::to_string(mesh.far_radius) + " m; expected order 1 or 2 and a radius > 0");
   s.matrices = assemble_helmholtz(mesh);
   s.dirichlet.assign(static_cast<size_t>(mesh.num_nodes()), 0);
   if (options.outlet == OutletCondition::zero)
     for (int f = 0; f < mesh.num_faces(); ++f)
       if (mesh.face_group[static_cast<size_t>(f)] == BoundaryGroup::outlet)
         for (int k = 0; k < mesh.faces.cols(); ++k) s.dirichlet[static_cast<size_t>(mesh.faces(f, k))] = 1;
+  if (has_domain) {
+    std::vector<char> on(static_cast<size_t>(mesh.num_nodes()), 0);
+    for (int f = 0; f < mesh.num_faces(); ++f)
+      if (mesh.face_group[static_cast<size_t>(f)] == BoundaryGroup::outlet)
+        for (int k = 0; k < mesh.faces.cols(); ++k) on[static_cast<size_t>(mesh.faces(f, k))] = 1;
+    for (int i = 0; i < mesh.num_nodes(); ++i)
+      if (on[static_cast<size_t>(i)]) s.interface_nodes.push_back(i);
+  }
   s.mesh = std::move(mesh);
   return s;
 }
@@ -158,6 +195,11 @@ Response3d response_of(const HelmholtzSystem& s, double f, const Eigen::VectorXc
                                    c.wall * (H.wall_mass.cast<cplx>() * p) - c.source * H.inlet_load.cast<cplx>();
     for (Eigen::Index i = 0; i < p.size(); ++i)
       if (s.dirichlet[static_cast<size_t>(i)]) flux += r_all[i];
+  } else if (s.options.outlet == OutletCondition::radiation) {
+    // The cavity elements' residual at the interface nodes sums to int_outlet dp/dn dA (n out of the cavity).
+    const Eigen::VectorXcd r_c = H.interface_stiffness.cast<cplx>() * p - c.k2 * (H.interface_mass.cast<cplx>() * p) +
+                                 c.wall * (H.wall_mass.cast<cplx>() * p) - c.source * H.inlet_load.cast<cplx>();
+    for (int i : s.interface_nodes) flux += r_c[i];
   } else if (s.options.outlet == OutletCondition::baffle) {
     flux = -c.outlet * (r.p_out * H.outlet_area);
   }

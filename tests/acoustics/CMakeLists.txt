@@ -10,3 +10,8 @@ vtrecon_add_test(test_acoustics3d
 vtrecon_add_test(test_synthesize_utterance
   SOURCES test_synthesize_utterance.cpp
   LIBS vtrecon_acoustics)
+
+# The radiation outlet (half-ball beyond a baffle, Bayliss-Turkel ABC) on the analytic cylinder.
+vtrecon_add_test(test_acoustics_radiation
+  SOURCES test_helmholtz_radiation.cpp
+  LIBS vtrecon_acoustics)

@@ -15,7 +15,13 @@
 
 namespace vtrecon::acoustics {
 
-enum class BoundaryGroup { inlet = 0, outlet = 1, wall = 2 };
+// baffle_plane and far_field exist only on meshes with a radiation domain (build_radiation_domain.hpp): the rigid
+// baffle around the lips and the hemisphere carrying the absorbing boundary condition.
+enum class BoundaryGroup { inlet = 0, outlet = 1, wall = 2, baffle_plane = 3, far_field = 4 };
+
+// Boundary labels of a radiation domain's faces in a TetMesh (negative: never a surface label of labels.hpp).
+inline constexpr int radiation_baffle_label = -2;
+inline constexpr int radiation_far_label = -3;
 
 struct AcousticMesh {
   Eigen::MatrixX3d nodes;       // m (used nodes only)
@@ -25,6 +31,8 @@ struct AcousticMesh {
   Eigen::VectorXi face_label;   // per face, the surface label of the input mesh (labels.hpp)
   int order = 1;                // 1 linear, 2 quadratic
   std::string name;             // for messages
+  int radiation_first_element = -1;  // elements from here on are a radiation domain's (-1: none)
+  double far_radius = 0.0;           // m, radius of the far_field hemisphere (radiation domain only)
 
   int num_nodes() const { return static_cast<int>(nodes.rows()); }
   int num_elements() const { return static_cast<int>(elements.rows()); }

@@ -19,9 +19,15 @@ struct HelmholtzMatrices {
   Eigen::SparseMatrix<double> mass;         // M, m^3
   Eigen::SparseMatrix<double> wall_mass;    // m^2, over wall faces
   Eigen::SparseMatrix<double> outlet_mass;  // m^2, over outlet faces
+  // Radiation domain only (zero-valued otherwise, same pattern):
+  Eigen::SparseMatrix<double> far_mass;     // m^2, int_far N_i N_j dA over the absorbing hemisphere
+  Eigen::SparseMatrix<double> far_stiffness;  // m^0, int_far grad_s N_i . grad_s N_j dA (surface gradients)
+  Eigen::SparseMatrix<double> interface_stiffness;  // m, K of the cavity elements touching an outlet node
+  Eigen::SparseMatrix<double> interface_mass;       // m^3, M of the same elements (the lips' consistent flux)
   Eigen::VectorXd inlet_load;               // m^2, int_inlet N_i dA
   Eigen::VectorXd outlet_load;              // m^2, int_outlet N_i dA
   double volume = 0, inlet_area = 0, outlet_area = 0, wall_area = 0;  // m^3, m^2
+  double baffle_area = 0, far_area = 0, radiation_volume = 0;          // m^2, m^3 (radiation domain)
   int curved_elements = 0;                  // elements integrated with the full quadrature
 };
 

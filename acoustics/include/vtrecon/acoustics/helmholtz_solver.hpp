@@ -8,10 +8,18 @@
 //   outlet (lips):    zero:   p = 0 (the thesis' variant A);
 //                     baffle: dp/dn = -j w rho p / (A_out Z_rad(w)), Z_rad the 1D model's piston in an infinite
 //                             baffle (Pa s/m^3, from radiation_impedance) applied as a local specific impedance;
-//                     rigid:  dp/dn = 0 (a closed-closed tube; for verification).
-// Weak form: (K - k^2 M + j w rho / Z_w W + j w rho / (A_out Z_rad) O) p = j w rho u_in L_in.
+//                     rigid:  dp/dn = 0 (a closed-closed tube; for verification);
+//                     radiation: the mesh continues into a half-ball beyond an infinite rigid baffle through the
+//                             outlet plane (build_radiation_domain.hpp); on its hemisphere r = R the second-order
+//                             Bayliss-Turkel condition (BGT2; abc_order 1: Sommerfeld-BGT1)
+//                               dp/dr = -(jk + 1/R) p + lap_s p / (2 (1/R + jk)),   lap_s the surface Laplacian,
+//                             exact for the outgoing monopole and dipole terms of the multipole expansion. The rim
+//                             term of the surface integration by parts vanishes (dp/dn = 0 on the baffle).
+// Weak form: (K - k^2 M + j w rho / Z_w W + j w rho / (A_out Z_rad) O + (jk + 1/R) F + S_F / (2 (1/R + jk))) p
+//            = j w rho u_in L_in, F and S_F the hemisphere's mass and surface-stiffness matrices.
 // Responses: U_out (volume velocity through the outlet: for `zero` the consistent boundary flux of the Dirichlet
-// rows, else int p / z dA), P_out = mean outlet pressure (zero for `zero`), P_in = mean inlet pressure (input
+// rows, for `radiation` the consistent flux of the cavity elements' rows at the outlet nodes, else int p / z dA),
+// P_out = mean outlet pressure (zero for `zero`; for `radiation` the mean over the lips' interface face), P_in = mean inlet pressure (input
 // impedance), P_rad = j w rho U_out / (4 pi r) (the 1D model's simple-source radiated pressure).
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
@@ -26,7 +34,7 @@
 
 namespace vtrecon::acoustics {
 
-enum class OutletCondition { zero, baffle, rigid };
+enum class OutletCondition { zero, baffle, rigid, radiation };
 enum class WallCondition { rigid, impedance };
 enum class LinearSolverKind { umfpack, sparse_lu };
 std::string to_string(OutletCondition);
@@ -44,6 +52,7 @@ struct Helmholtz3dOptions {
   double radiation_distance = 1.0;                   // m, for P_rad (as the 1D model)
   LinearSolverKind solver = LinearSolverKind::umfpack;  // SuiteSparse UMFPACK; sparse_lu: Eigen's own
   int threads = 0;                                   // TBB threads for a sweep; 0: TBB's default (all cores)
+  int abc_order = 2;  // radiation outlet: 2 (BGT2, exact for monopole + dipole terms) or 1 (BGT1, monopole)
 };
 
 // Everything a frequency solve needs, assembled once per mesh (plain data).
@@ -52,6 +61,7 @@ struct HelmholtzSystem {
   HelmholtzMatrices matrices;
   Helmholtz3dOptions options;
   std::vector<char> dirichlet;  // per node: 1 on a p = 0 outlet
+  std::vector<int> interface_nodes;  // radiation outlet: the nodes of the outlet faces (the lips' interface)
 };
 
 HelmholtzSystem build_helmholtz_system(AcousticMesh mesh, const Helmholtz3dOptions& options);
@@ -69,12 +79,16 @@ struct HelmholtzCoefficients {
   cplx k2 = 0.0;      // k^2, 1/m^2
   cplx wall = 0.0;    // j w rho / Z_w (0 for rigid walls)
   cplx outlet = 0.0;  // j w rho / (A_out Z_rad) (baffle only)
+  cplx far = 0.0;     // jk + 1/R, on the far-field mass matrix (radiation only), 1/m
+  cplx far_surface = 0.0;  // 1 / (2 (1/R + jk)), on the far-field surface stiffness (radiation, BGT2), m
   cplx source = 0.0;  // j w rho u_in, u_in = 1 / A_inlet
 };
 // At a (possibly complex) frequency f (Hz); the baffle impedance is evaluated at Re f.
 HelmholtzCoefficients coefficients_at(const HelmholtzSystem& s, cplx f);
 // A for given coefficients (Dirichlet rows/columns identity).
 void system_matrix(const HelmholtzSystem& s, const HelmholtzCoefficients& c, Eigen::SparseMatrix<cplx>& A);
+// T v = (K - k2 M + wall W + outlet O + far F + far_surface S_F) v without the Dirichlet treatment.
+Eigen::VectorXcd apply_operator(const HelmholtzSystem& s, const HelmholtzCoefficients& c, const Eigen::VectorXcd& v);
 
 // A sparse direct solver (UMFPACK or Eigen SparseLU) that analyses the pattern on its first solve and only
 // factorises afterwards; one per thread.
