@@ -18,8 +18,8 @@ namespace {
 
 struct Acoustics3dArgs {
   std::string input, out, compare_1d, outlet = "zero", wall = "impedance", solver = "umfpack";
-  int order = 2, count = 5, modes = 20, threads = 0;
-  double f_min = 20, f_max = 10000, df = 20;
+  int order = 2, count = 5, modes = 20, threads = 0, abc = 2;
+  double f_min = 20, f_max = 10000, df = 20, radius_mm = 0;
   bool no_fields = false, no_png = false, no_complex = false, json = false;
 };
 
@@ -31,6 +31,8 @@ int run_acoustics3d(const Acoustics3dArgs& a) {
   o.solver.wall = parse_wall_condition(a.wall, "--wall");
   o.solver.solver = parse_linear_solver(a.solver, "--solver");
   o.solver.threads = a.threads;
+  o.solver.abc_order = a.abc;
+  o.radiation.radius = a.radius_mm * 1e-3;
   o.formants.count = a.count;
   o.formants.complex_modes = !a.no_complex;
   o.f_min = a.f_min;
@@ -44,7 +46,12 @@ int run_acoustics3d(const Acoustics3dArgs& a) {
   for (const auto& w : r.warnings) spdlog::warn("{}", w);
   spdlog::info("{}: {} order-{} elements, {} nodes, {:.2f} cm^3; {} frequencies in {:.1f} s", r.system.mesh.name,
                r.system.mesh.num_elements(), r.system.mesh.order, r.system.mesh.num_nodes(),
-               r.system.matrices.volume * 1e6, r.sweep.response.size(), r.sweep.seconds);
+               (r.system.matrices.volume - r.system.matrices.radiation_volume) * 1e6, r.sweep.response.size(),
+               r.sweep.seconds);
+  if (o.solver.outlet == OutletCondition::radiation)
+    spdlog::info("radiation domain: half-ball R = {:.1f} mm ({:.1f} outlet radii), {} tetrahedra, BGT{} on the "
+                 "hemisphere", r.radiation.radius * 1e3, r.radiation.radius / r.radiation.outlet_radius,
+                 r.radiation.radiation_tets, o.solver.abc_order);
   write_analysis_3d_outputs(r, o, a.out);
   if (!a.compare_1d.empty()) {
     const Comparison1d3d c = compare_with_1d(load_area_function(a.compare_1d), r, o);
@@ -84,7 +91,13 @@ void register_acoustics3d(CLI::App& app, Action& action) {
   cmd->add_option("--order", args->order, "Element order: 1 (linear) or 2 (quadratic, 10-node)")
       ->capture_default_str();
   cmd->add_option("--outlet", args->outlet, "Lip condition: zero (p = 0), baffle (piston in an infinite baffle), "
-                                            "rigid (closed)")
+                                            "rigid (closed), radiation (a meshed half-ball beyond an infinite "
+                                            "baffle, absorbing boundary on its hemisphere)")
+      ->capture_default_str();
+  cmd->add_option("--radius", args->radius_mm,
+                  "--outlet radiation: hemisphere radius, mm (0: 4 x the outlet's equivalent radius)")
+      ->capture_default_str();
+  cmd->add_option("--abc", args->abc, "--outlet radiation: Bayliss-Turkel order on the hemisphere, 1 or 2")
       ->capture_default_str();
   cmd->add_option("--wall", args->wall, "Walls: impedance (the 1D model's 24 kg/m^2, 5e4 Pa s/m, 1e6 Pa/m) or rigid")
       ->capture_default_str();
@@ -99,7 +112,7 @@ void register_acoustics3d(CLI::App& app, Action& action) {
   cmd->add_flag("--no-fields", args->no_fields, "Do not write pressure_F*.vtu");
   cmd->add_flag("--no-png", args->no_png, "Do not plot spectrum_3d.png");
   cmd->add_flag("--json", args->json, "Print formants_3d.json on stdout");
-  cmd->footer("Example:\n  vtrecon reconstruct meshes/phantom_default/scene.json --out /tmp/rec --volume\n  vtrecon acoustics3d /tmp/rec/cavity.msh --out /tmp/rec/acoustics3d");
+  cmd->footer("Example:\n  vtrecon reconstruct meshes/phantom_default/scene.json --out /tmp/rec --volume\n  vtrecon acoustics3d /tmp/rec/cavity.msh --out /tmp/rec/acoustics3d\n  vtrecon acoustics3d /tmp/rec/cavity.msh --out /tmp/rec/rad3d --outlet radiation --order 1 --fmax 5000");
   cmd->callback([args, &action] { action = [args] { return run_acoustics3d(*args); }; });
 }
 

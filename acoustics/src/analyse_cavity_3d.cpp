@@ -32,7 +32,10 @@ Analysis3dResult analyse_cavity_3d(const TetMesh& mesh, const Analysis3dOptions&
   validate(o);
   Analysis3dResult r;
   auto t0 = std::chrono::steady_clock::now();
-  AcousticMesh am = make_acoustic_mesh(mesh, o.mesh);
+  AcousticMesh am = o.solver.outlet == OutletCondition::radiation
+                        ? make_radiation_acoustic_mesh(mesh, o.radiation, o.mesh, &r.radiation)
+                        : make_acoustic_mesh(mesh, o.mesh);
+  r.radiation.mesh = TetMesh{};
   r.resolution = mesh_resolution(am, o.solver.air.c, o.nodes_per_wavelength);
   if (auto w = resolution_warning(am, o.solver.air.c, o.f_max, o.nodes_per_wavelength); !w.empty())
     r.warnings.push_back(w);
@@ -66,7 +69,7 @@ nlohmann::json analysis_3d_to_json(const Analysis3dResult& r, const Analysis3dOp
                {"nodes", s.mesh.num_nodes()},
                {"elements", s.mesh.num_elements()},
                {"curved_elements", s.matrices.curved_elements},
-               {"volume_cm3", s.matrices.volume * 1e6},
+               {"volume_cm3", (s.matrices.volume - s.matrices.radiation_volume) * 1e6},
                {"inlet_area_cm2", s.matrices.inlet_area * 1e4},
                {"outlet_area_cm2", s.matrices.outlet_area * 1e4},
                {"wall_area_cm2", s.matrices.wall_area * 1e4},
@@ -96,6 +99,17 @@ nlohmann::json analysis_3d_to_json(const Analysis3dResult& r, const Analysis3dOp
                   {"complex_bandwidth_Hz", f.complex_bandwidth},
                   {"complex_iterations", f.complex_iterations}});
   j["formants"] = fs;
+  if (o.solver.outlet == OutletCondition::radiation)
+    j["radiation_domain"] = {{"radius_mm", r.radiation.radius * 1e3},
+                             {"outlet_equivalent_radius_mm", r.radiation.outlet_radius * 1e3},
+                             {"abc", o.solver.abc_order == 2 ? "Bayliss-Turkel 2nd order" : "Bayliss-Turkel 1st order"},
+                             {"rings", r.radiation.rings},
+                             {"layers", r.radiation.layers},
+                             {"tetrahedra", r.radiation.radiation_tets},
+                             {"half_ball_volume_cm3", s.matrices.radiation_volume * 1e6},
+                             {"hemisphere_area_cm2", s.matrices.far_area * 1e4},
+                             {"baffle_area_cm2", s.matrices.baffle_area * 1e4},
+                             {"p_out", "mean pressure over the outlet (lips) face"}};
   j["modes_Hz"] = r.modes.frequency;
   j["timing_s"] = {{"assembly", r.seconds_assembly},
                    {"sweep", r.sweep.seconds},

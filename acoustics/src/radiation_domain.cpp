@@ -152,10 +152,20 @@ void zip_rings(Disk& d, const std::vector<int>& in, const std::vector<double>& a
   }
 }
 
-int rings_for(double span, double first, double growth) {
-  return std::max(1, static_cast<int>(std::ceil(std::log(1 + span * (growth - 1) / first) / std::log(growth))));
+// Positions 0 = x_0 < ... < x_n = 1 of a graded spacing over `span`: steps grow by `growth` from `first` until
+// they reach `cap` (all lengths in one unit), then stay there; the whole is scaled to end at exactly 1.
+std::vector<double> graded(double span, double first, double growth, double cap) {
+  first = std::min(first, cap);
+  std::vector<double> x{0.0};
+  double step = first;
+  while (x.back() + 0.5 * step < span) {
+    x.push_back(x.back() + step);
+    step = std::min(cap, step * growth);
+  }
+  if (x.size() < 2) x.push_back(span);
+  for (double& v : x) v /= x.back();
+  return x;
 }
-double geometric(int j, int n, double growth) { return (std::pow(growth, j) - 1) / (std::pow(growth, n) - 1); }
 
 // The baffle disk: outlet triangles, then rings out to radius R (mm). New nodes are numbered from `next`.
 Disk baffle_disk(const TetMesh& m, const OutletFrame& fr, const RadiationDomainOptions& o, double R, int& rings) {
@@ -181,20 +191,23 @@ Disk baffle_disk(const TetMesh& m, const OutletFrame& fr, const RadiationDomainO
   }
   edge /= static_cast<double>(ring.size());
   rho_mean /= static_cast<double>(ring.size());
-  rings = rings_for(R - rho_mean, edge, o.ring_growth);
-  const int nodes = std::max(static_cast<int>(ring.size()), o.min_ring_nodes);
+  const double cap = o.max_spacing * 1e3;  // mm
+  // The equal-angle sweep stretches radial disk spacing by up to pi/2 on the hemisphere: cap the rings at 2/pi.
+  const std::vector<double> tau = graded(R - rho_mean, edge, o.ring_growth, cap * 2 / kPi);
+  rings = static_cast<int>(tau.size()) - 1;
+  const int nodes = std::max({static_cast<int>(ring.size()), o.min_ring_nodes,
+                              static_cast<int>(std::ceil(2 * kPi * R / cap))});
   std::vector<double> a_in(ang.size());
   for (size_t i = 0; i < ang.size(); ++i) a_in[i] = (ang[i] - ang[0]) / (2 * kPi);
   int next = m.num_nodes();
   for (int j = 1; j <= rings; ++j) {
     std::vector<int> out;
     std::vector<double> a_out;
-    const double tau = geometric(j, rings, o.ring_growth);
     for (int k = 0; k <= nodes; ++k) {
       a_out.push_back(static_cast<double>(k) / nodes);
       if (k == nodes) break;
       const double phi = ang[0] + 2 * kPi * k / nodes;
-      const double rb = rim_radius(d, ring, ang, phi), r = j == rings ? R : rb + (R - rb) * tau;
+      const double rb = rim_radius(d, ring, ang, phi), r = j == rings ? R : rb + (R - rb) * tau[static_cast<size_t>(j)];
       out.push_back(add_disk_node(d, fr, fr.c + r * (std::cos(phi) * fr.u + std::sin(phi) * fr.v), next++,
                                   j == rings));
     }
@@ -218,14 +231,15 @@ struct LayerIndex {
   int operator()(int l, int i) const { return index[static_cast<size_t>(l)][static_cast<size_t>(i)]; }
 };
 
-LayerIndex sweep_nodes(const Disk& d, const OutletFrame& fr, double R, int layers, double growth,
+LayerIndex sweep_nodes(const Disk& d, const OutletFrame& fr, double R, const std::vector<double>& t_of,
                        std::vector<Vec3>& new_nodes, int first_new) {
+  const int layers = static_cast<int>(t_of.size()) - 1;
   LayerIndex li;
   li.index.assign(static_cast<size_t>(layers) + 1, d.node);
   for (size_t i = 0; i < d.node.size(); ++i)
     if (d.node[i] >= first_new) new_nodes.push_back(d.p0[i]);
   for (int l = 1; l <= layers; ++l) {
-    const double t = geometric(l, layers, growth);
+    const double t = t_of[static_cast<size_t>(l)];
     for (size_t i = 0; i < d.node.size(); ++i) {
       if (d.on_rim[i]) continue;
       li.index[static_cast<size_t>(l)][i] = first_new + static_cast<int>(new_nodes.size());
@@ -277,11 +291,12 @@ std::vector<std::array<int, 4>> sweep_tets(const Disk& d, const LayerIndex& li, 
 
 void check_options(const RadiationDomainOptions& o) {
   if (!(o.radius >= 0) || !(o.radius_factor > 1) || !(o.ring_growth >= 1.01) || !(o.layer_growth >= 1.01) ||
-      o.min_ring_nodes < 6 || !(o.planarity_tolerance > 0))
+      o.min_ring_nodes < 6 || !(o.planarity_tolerance > 0) || !(o.max_spacing > 0))
     throw InputError("acoustics3d radiation: options radius " + std::to_string(o.radius) + " m, radius factor " +
                      std::to_string(o.radius_factor) + ", growth " + std::to_string(o.ring_growth) + "/" +
                      std::to_string(o.layer_growth) + ", ring nodes " + std::to_string(o.min_ring_nodes) +
-                     "; expected radius >= 0, factor > 1, growths >= 1.01, ring nodes >= 6, tolerance > 0");
+                     ", max spacing " + std::to_string(o.max_spacing) +
+                     " m; expected radius >= 0, factor > 1, growths >= 1.01, ring nodes >= 6, tolerance and spacing > 0");
 }
 
 double mean_outlet_edge(const TetMesh& m, const OutletFrame& fr) {
@@ -350,11 +365,12 @@ RadiationDomain build_radiation_domain(const TetMesh& cavity, const RadiationDom
                      " mm; expected more than 1.5 x the outlet's largest radius (" + std::to_string(rho_max) + " mm)");
   const Disk d = baffle_disk(cavity, fr, o, R, r.rings);
   const double h0 = mean_outlet_edge(cavity, fr);
-  r.layers = std::max(2, rings_for(R, h0, o.layer_growth));
+  const std::vector<double> t_of = graded(R, h0, o.layer_growth, o.max_spacing * 1e3);
+  r.layers = static_cast<int>(t_of.size()) - 1;
   std::vector<Vec3> x;
   for (int i = 0; i < cavity.num_nodes(); ++i) x.push_back(node(cavity, i));
   std::vector<Vec3> added;
-  const LayerIndex li = sweep_nodes(d, fr, R, r.layers, o.layer_growth, added, cavity.num_nodes());
+  const LayerIndex li = sweep_nodes(d, fr, R, t_of, added, cavity.num_nodes());
   x.insert(x.end(), added.begin(), added.end());
   const auto tets = sweep_tets(d, li, r.layers, x, name_of(cavity));
   append_mesh(r, cavity, d, li, x, tets);

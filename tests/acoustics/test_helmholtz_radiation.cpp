@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "structured_cylinder.hpp"
@@ -74,8 +75,9 @@ TEST(RadiationDomain, FarFieldMatricesAreConsistent) {
 
 // Flanged quarter-wave resonances with the end correction 0.82 a: f_n = (2n - 1) c / (4 (L + 0.82 a)); the
 // piston-impedance `baffle` outlet on the same cylinder within 1 %.
+// Linear elements, 4 rings (3.75 mm) x 34 layers (5 mm): the lip edge's near field is the finest detail.
 TEST(HelmholtzRadiation, BaffledCylinderHasTheFlangedEndCorrection) {
-  const TetMesh cyl = test::structured_cylinder(kA * 1e3, kL * 1e3, 3, 34);
+  const TetMesh cyl = test::structured_cylinder(kA * 1e3, kL * 1e3, 4, 34);
   const auto rad = first_formants(
       build_helmholtz_system(make_radiation_acoustic_mesh(cyl, {}, {1}), lossless(OutletCondition::radiation)));
   const auto baf = first_formants(build_helmholtz_system(make_acoustic_mesh(cyl, {1}), lossless(OutletCondition::baffle)));
@@ -85,6 +87,7 @@ TEST(HelmholtzRadiation, BaffledCylinderHasTheFlangedEndCorrection) {
     const double flanged = (2 * n - 1) * kC / (4 * (kL + 0.82 * kA));
     EXPECT_NEAR(rad[n - 1] / flanged, 1.0, 0.02) << "F" << n << " radiation " << rad[n - 1] << " Hz";
     EXPECT_NEAR(rad[n - 1] / baf[n - 1], 1.0, 0.01) << "F" << n << " baffle " << baf[n - 1] << " Hz";
+    std::printf("F%d: radiation %.1f Hz, baffle %.1f Hz, flanged (0.82 a) %.1f Hz\n", n, rad[n - 1], baf[n - 1], flanged);
   }
 }
 

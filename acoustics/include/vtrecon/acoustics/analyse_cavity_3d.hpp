@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include <vtrecon/acoustics/build_radiation_domain.hpp>
 #include <vtrecon/acoustics/helmholtz_formants.hpp>
 #include <vtrecon/acoustics/helmholtz_modes.hpp>
 #include <vtrecon/acoustics/helmholtz_solver.hpp>
@@ -22,6 +23,7 @@ namespace vtrecon::acoustics {
 struct Analysis3dOptions {
   AcousticMeshOptions mesh;         // order 2 by default
   Helmholtz3dOptions solver;        // zero outlet, impedance walls, 1D constants
+  RadiationDomainOptions radiation; // outlet radiation only: the half-ball (R = 4 outlet radii)
   Formant3dOptions formants;        // F1-F5, both paths
   double f_min = 20.0;              // Hz, first sweep frequency
   double f_max = 10000.0;           // Hz, the range
@@ -39,6 +41,7 @@ struct Analysis3dResult {
   ModalResult modes;
   std::vector<Eigen::VectorXcd> fields;  // pressure at each formant
   MeshResolution resolution;
+  RadiationDomain radiation;             // outlet radiation: the half-ball's figures (its mesh left empty)
   std::vector<std::string> warnings;     // one line each (resolution, missing formants)
   double seconds_assembly = 0, seconds_formants = 0;
 };

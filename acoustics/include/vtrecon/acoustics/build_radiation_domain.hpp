@@ -6,11 +6,11 @@
 //
 // Meshing (conforming: the outlet's own nodes are the first layer of the radiation domain, no Steiner points):
 //  1. The baffle disk of radius R is triangulated: the outlet's triangles, then rings between the outlet rim and
-//     the circle of radius R (the rim morphed radially into the circle, geometric spacing, first ring one rim edge
-//     out), zipped by polar angle. The outlet rim must be one loop, star-shaped about the centroid.
+//     the circle of radius R (the rim morphed radially into the circle; spacing growing geometrically from one rim
+//     edge up to max_spacing), zipped by polar angle. The outlet rim must be one loop, star-shaped about the centroid.
 //  2. The disk is swept onto the hemisphere: a disk point at polar (rho, phi) goes to the sphere point at polar
 //     angle theta = (pi/2) rho / R (equal-angle map, so the circle of radius R stays put). Intermediate layers
-//     interpolate linearly between the two, geometrically spaced (first layer about one outlet edge thick).
+//     interpolate linearly between the two, graded like the rings (first layer one mean outlet edge thick).
 //  3. Each disk triangle x layer is a prism cut into 3 tetrahedra by the global-index rule (neighbours agree on
 //     the quad diagonals); at the rim circle the prisms collapse (its nodes are shared by every layer) and the
 //     flat tetrahedra are dropped.
@@ -29,8 +29,10 @@ struct RadiationDomainOptions {
   double ring_growth = 1.25;     // ratio of successive baffle ring spacings (1.25: cells stay near-isotropic while
                                  // growing from the outlet's edge length to R)
   double layer_growth = 1.25;    // ratio of successive layer thicknesses towards the hemisphere, same reason
-  int min_ring_nodes = 24;       // nodes per baffle ring at least (15 degrees: 6+ per wavelength on R to 10 kHz
-                                 // for R <= 5 cm with linear elements is not the point; the field is smooth there)
+  int min_ring_nodes = 24;       // nodes per baffle ring at least (every 15 degrees; more if max_spacing asks)
+  double max_spacing = 0.01;     // m, largest ring spacing, layer thickness and rim spacing: 10 mm keeps 7
+                                 // quadratic nodes per wavelength at 10 kHz (2 c / (6 f) = 11.7 mm), and more
+                                 // than 6 linear ones below 5.8 kHz, so the outgoing wave is resolved to R
   double planarity_tolerance = 0.05;  // max outlet node distance from its fitted plane, x a_eq (else InputError)
 };
 
