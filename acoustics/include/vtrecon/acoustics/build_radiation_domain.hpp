@@ -24,8 +24,9 @@ namespace vtrecon::acoustics {
 
 struct RadiationDomainOptions {
   double radius = 0.0;           // m, the hemisphere's radius R; 0: radius_factor x the outlet's equivalent radius
-  double radius_factor = 4.0;    // R = 4 a_eq: the BT2 boundary sees a field that is a half-space monopole to
-                                 // within ~(a/R)^2; docs/acoustics3d.md's radius table moves F1-F3 < 0.3 % beyond 3 a
+  double radius_factor = 4.0;    // R = 4 a_eq: below 4 kHz the field on the hemisphere is monopole-like, which
+                                 // the ABC absorbs; docs/acoustics3d.md's radius table moves F1-F3 < 0.1 % from
+                                 // 2 a to 6 a, so 4 a is a margin at ~2x the cost of 2 a
   double ring_growth = 1.25;     // ratio of successive baffle ring spacings (1.25: cells stay near-isotropic while
                                  // growing from the outlet's edge length to R)
   double layer_growth = 1.25;    // ratio of successive layer thicknesses towards the hemisphere, same reason
