@@ -1,4 +1,5 @@
 #include <vtrecon/cavity/reconstruct_frame.hpp>
+#include <vtrecon/cavity/tract_polygon.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -68,16 +69,6 @@ double clearance(const PlaneSlice& slice, const Point2& p) {
       const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
       best = std::min(best, (a + t * ab - p).norm());
     }
-  }
-  return best;
-}
-
-// The polygon of a section the tract continues through: the one holding the seed, else the largest.
-const SectionPolygon* main_polygon(const Section& s) {
-  const SectionPolygon* best = nullptr;
-  for (const SectionPolygon& p : s.polygons) {
-    if (contains(p.shape.outer, s.seed)) return &p;
-    if (!best || p.area > best->area) best = &p;
   }
   return best;
 }
@@ -200,7 +191,7 @@ std::optional<Eigen::Vector2d> sealed_section_centre(const ReconstructOptions& o
   c.gc.clearance_3d = true;
   try {
     const Section s = detect(c, bvh, slice, *seed, {}, o.window_radius);
-    if (const SectionPolygon* mp = main_polygon(s)) return mp->centroid;
+    if (const SectionPolygon* mp = tract_polygon(s)) return mp->centroid;
   } catch (const Error&) {
   }
   return std::nullopt;
@@ -270,7 +261,7 @@ double ring_distance(const std::vector<Point2>& ring, const Point2& p) {
 // than `tolerance` from its border. A wall that continues from the neighbour lies along that region's border; a
 // neighbour's seal that, projected onto a turned plane and snapped to its walls, cuts across the tract does not.
 bool seal_cuts_section(const Section& s, const Section& neighbour, double tolerance) {
-  const SectionPolygon* nm = main_polygon(neighbour);
+  const SectionPolygon* nm = tract_polygon(neighbour);
   if (!nm) return false;
   std::vector<Point2> ring;
   for (const Point2& q : nm->shape.outer) ring.push_back(s.plane.to_2d(neighbour.plane.to_3d(q)));
@@ -286,7 +277,7 @@ bool seal_cuts_section(const Section& s, const Section& neighbour, double tolera
 // where this plane has no wall of its own: pieces of the outline within `near` mm of a real cut are left out, so the
 // region still reaches the real walls wherever they exist.
 void add_outline_walls(PlaneSlice& slice, const Section& neighbour, double near, int label) {
-  const SectionPolygon* nm = main_polygon(neighbour);
+  const SectionPolygon* nm = tract_polygon(neighbour);
   if (!nm) return;
   const PlaneSlice real = slice;
   std::vector<Point2> ring;
@@ -535,7 +526,7 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
   };
   // The neighbour state a plane is seeded from: the previous section's centroid and seals.
   auto take_state_from = [&](const Section& s) {
-    if (const SectionPolygon* mp = s.polygons.empty() ? nullptr : main_polygon(s))
+    if (const SectionPolygon* mp = s.polygons.empty() ? nullptr : tract_polygon(s))
       previous_centroid = s.plane.to_3d(mp->centroid);
     previous_seals.clear();
     for (const GapBridge& g : s.diagnostics.seals) previous_seals.push_back({s.plane.to_3d(g.a), s.plane.to_3d(g.b)});
@@ -582,7 +573,7 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
             extent = std::max(extent, (b.plane.to_2d(nb->plane.to_3d(q)) - b.seed).norm());
       const double radius = std::min(o.window_radius, o.area_jump_window_factor * extent);
       previous_centroid.reset();
-      if (const SectionPolygon* mp = main_polygon(a)) previous_centroid = a.plane.to_3d(mp->centroid);
+      if (const SectionPolygon* mp = tract_polygon(a)) previous_centroid = a.plane.to_3d(mp->centroid);
       previous_seals.clear();
       for (const GapBridge& g : a.diagnostics.seals) previous_seals.push_back({a.plane.to_3d(g.a), a.plane.to_3d(g.b)});
       PlaneSlice slice;
@@ -669,7 +660,7 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
           ro.min_overlap_fraction = bo.min_overlap_fraction;
           // Seeded like the grid's planes: from the main polygon of the section before it.
           auto detect_between = [&](const Plane& plane, const Section& before) {
-            if (const SectionPolygon* mp = main_polygon(before)) previous_centroid = before.plane.to_3d(mp->centroid);
+            if (const SectionPolygon* mp = tract_polygon(before)) previous_centroid = before.plane.to_3d(mp->centroid);
             previous_seals.clear();
             for (const GapBridge& g : before.diagnostics.seals)
               previous_seals.push_back({before.plane.to_3d(g.a), before.plane.to_3d(g.b)});

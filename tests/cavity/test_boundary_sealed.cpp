@@ -144,3 +144,66 @@ TEST(Sealed, GrazingSeamIsNeverEnteredWithThreeDimensionalClearance) {
   ASSERT_FALSE(sec.diagnostics.leaked) << sec.diagnostics.message;
   EXPECT_NEAR(sec.area, 400.0, 12.0);
 }
+
+namespace {
+
+// The 20 x 20 square with a slit `width` wide through its 10 mm thick right wall (x = 20..30, centred on y = 10),
+// open to the window at x = 30; everything turned by `deg` about the square's centre (the rule must not depend on
+// the axes).
+Situation square_with_slit(double width, double deg, bool closed_pocket) {
+  const double a = deg * std::numbers::pi / 180.0;
+  auto turn = [&](Ring2 r) {
+    for (Point2& p : r) {
+      const Point2 d = p - Point2(10, 10);
+      p = Point2(10, 10) + Point2(std::cos(a) * d.x() - std::sin(a) * d.y(), std::sin(a) * d.x() + std::cos(a) * d.y());
+    }
+    return r;
+  };
+  const double lo = 10 - width / 2, hi = 10 + width / 2;
+  Situation s;
+  s.add(turn({{-2, -2}, {30, -2}, {30, lo}, {20, lo}, {20, 0}, {0, 0}, {0, 20}, {-2, 20}}), 0);
+  s.add(turn(rect(20, hi, 30, 22)), 1);
+  s.add(turn(rect(-2, 20, 20, 22)), 2);
+  if (closed_pocket)  // a 12 x 8 mm pocket at the slit's far end, closed all round
+    s.add(turn({{30, -2}, {44, -2}, {44, 22}, {30, 22}, {30, 14}, {42, 14}, {42, 6}, {30, 6}}), 3);
+  const Point2 seed = Point2(5, 15) - Point2(10, 10);
+  s.seed = Point2(10, 10) + Point2(std::cos(a) * seed.x() - std::sin(a) * seed.y(),
+                                   std::sin(a) * seed.x() + std::cos(a) * seed.y());
+  return s;
+}
+
+}  // namespace
+
+TEST(Sealed, SlitIsSealedAtItsMouthNotAtItsFarEnd) {
+  // Seen from an off-axis seed, the slit's view chord runs diagonally into it; the passage's neck is at its mouth.
+  // Sealed at the far end the region would hold the slit too: 400 + 10 x 2 mm^2.
+  for (double deg : {0.0, 37.0, 90.0}) {
+    const Situation s = square_with_slit(2.0, deg, false);
+    const PrismScene prisms(s);
+    const EmbreeScene scene(prisms.views);
+    const Section sec = detect_boundary_sealed(s.slice(), s.seed, scene, gc());
+    ASSERT_FALSE(sec.diagnostics.leaked) << deg << ": " << sec.diagnostics.message;
+    ASSERT_EQ(sec.diagnostics.seals.size(), 1u) << deg;
+    EXPECT_EQ(sec.diagnostics.seals[0].kind, "neck") << deg;
+    EXPECT_NEAR(sec.diagnostics.seals[0].width, 2.0, 0.3) << deg;
+    EXPECT_LT(sec.area, 400.0 + 6.0) << deg;  // at most a stub of the slit's mouth
+    EXPECT_GT(sec.area, 400.0 - 6.0) << deg;
+  }
+}
+
+TEST(Sealed, PocketBehindANeckIsLeftOutOnlyWithThePocketRule) {
+  // The slit now ends in a closed 12 x 8 mm pocket: nothing leaks, so no seal; GC's pocket rule leaves it out.
+  const Situation s = square_with_slit(1.5, 23.0, true);
+  const PrismScene prisms(s);
+  const EmbreeScene scene(prisms.views);
+  GcOptions g = gc();
+  const Section taken = detect_boundary_gc(s.slice(), s.seed, g, scene);
+  ASSERT_FALSE(taken.diagnostics.leaked) << taken.diagnostics.message;
+  EXPECT_GT(taken.area, 400.0 + 0.8 * 96.0);  // square, slit and pocket
+  g.pocket_neck_ratio = 0.5;
+  const Section left = detect_boundary_gc(s.slice(), s.seed, g, scene);
+  ASSERT_FALSE(left.diagnostics.leaked) << left.diagnostics.message;
+  EXPECT_LT(left.area, 400.0 + 6.0);
+  EXPECT_GT(left.area, 400.0 - 6.0);
+  EXPECT_NE(left.diagnostics.message.find("pocket"), std::string::npos) << left.diagnostics.message;
+}
