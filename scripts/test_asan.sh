@@ -5,7 +5,9 @@
 # suppressions are in tests/sanitizers/ (third-party code, each with its reason).
 #
 # VTRECON_ASAN_TESTS picks the test executables (default below: the readers, the mesh module and the fuzz
-# regressions -- what fits CI's time); "all" builds and runs the whole suite, tool included.
+# regressions -- what fits CI's time); "all" builds and runs the whole suite, tool included. The Python package is
+# not built here: an ASan-built extension cannot be loaded by the system's (uninstrumented) interpreter; its pytest
+# files run in the main build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
@@ -13,7 +15,8 @@ jobs="${VTRECON_JOBS:-2}"
 tests="${VTRECON_ASAN_TESTS:-test_fuzz_regressions test_geom test_mesh}"
 if [ "$tests" = "all" ]; then depend=ON; targets=(all); else depend=OFF; read -r -a targets <<< "$tests"; fi
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Asan -DVTRECON_SANITIZE=address,undefined \
-  -DCMAKE_CXX_FLAGS_ASAN="-O1 -DCGAL_NDEBUG" -DVTRECON_BUILD_BENCH=OFF -DVTRECON_TESTS_DEPEND_ON_TOOL=$depend \
+  -DCMAKE_CXX_FLAGS_ASAN="-O1 -DCGAL_NDEBUG" -DVTRECON_BUILD_BENCH=OFF -DVTRECON_BUILD_PYTHON=OFF \
+  -DVTRECON_TESTS_DEPEND_ON_TOOL=$depend \
   > build-asan.configure.log 2>&1 || { cat build-asan.configure.log; exit 1; }
 cmake --build build-asan -j "$jobs" --target "${targets[@]}"
 supp="$PWD/tests/sanitizers"

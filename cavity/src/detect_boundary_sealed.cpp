@@ -90,7 +90,7 @@ std::vector<Chord> hint_chords(const SegmentGrid& walls, const Plane& plane, con
   return out;
 }
 
-// The closing chord of the route's disk k: from its nearest wall point to the nearest one opposite.
+// The closing chord of a route disk centred at `centre`: from its nearest wall point to the nearest one opposite.
 std::optional<Chord> disk_chord(const SegmentGrid& walls, const Point2& centre, double max_bridge) {
   const auto n1 = walls.nearest(centre, max_bridge);
   if (n1.segment < 0 || n1.distance <= 1e-12) return std::nullopt;

@@ -198,11 +198,12 @@ TEST(Badin, AreasAndVolumeAgainstTheLumen) {
   const AreaFigures f = area_figures(badin_auto());
   std::cout << "[badin] vs lumen over " << f.compared << " planes: |area error| median " << f.median << ", p90 "
             << f.p90 << ", volume by sections ratio " << f.volume_ratio << "\n";
-  // Measured: median 0.55, p90 1.45, volume ratio 1.49 (before the neck rules of detect_boundary_sealed: 0.65,
-  // 1.68, 1.62; before the open-chain, seed and virtual-wall rules: 1.00, 3.13, 2.06; with GC's pocket rule on,
-  // gc.pocket_neck_ratio 0.5, which is off by default: 0.47, 1.35, 1.47). The sections are still larger than the lumen: the model's airway skin runs inside the space the
-  // articulators bound (narrower than the tongue-palate space in the oral cavity, no lateral pharynx walls), and
-  // no articulator marks where (targets: 0.15, 0.50, 0.8-1.2).
+  // Measured: median 0.55, p90 1.45, volume ratio 1.49 (before the neck rules of detect_boundary_sealed: 0.64,
+  // 2.19, 1.60; before the open-chain, seed and virtual-wall rules: 1.00, 3.13, 2.06; with GC's pocket rule on,
+  // gc.pocket_neck_ratio 0.5, which is off by default: 0.47, 1.35, 1.47). The sections are still larger than the
+  // lumen: the model's airway skin runs inside the space the articulators bound (narrower than the tongue-palate
+  // space in the oral cavity, no lateral pharynx walls), and no articulator marks where (targets: 0.15, 0.50,
+  // 0.8-1.2).
   EXPECT_GE(f.compared, 78);
   EXPECT_LE(f.median, 0.65);
   EXPECT_LE(f.p90, 1.7);
