@@ -8,8 +8,8 @@
 
 #include <vtrecon/error.hpp>
 
-#include "boundary_common.hpp"
-#include "boundary_gb_core.hpp"
+#include "boundary/boundary_common.hpp"
+#include "boundary/boundary_gb_core.hpp"
 
 namespace vtrecon {
 

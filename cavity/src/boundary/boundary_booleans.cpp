@@ -3,7 +3,7 @@
 // An arrangement rather than Polygon_set_2 because slicing output is not guaranteed simple (self-touching chains,
 // shared edges between articulators), and the arrangement keeps, for every edge, which solids it came from: that
 // gives the per-edge articulator labels without any tolerance.
-#include "boundary_booleans.hpp"
+#include "boundary/boundary_booleans.hpp"
 
 #include <CGAL/Arr_consolidated_curve_data_traits_2.h>
 #include <CGAL/Arr_extended_dcel.h>
@@ -15,7 +15,7 @@
 #include <algorithm>
 #include <deque>
 
-#include "boundary_common.hpp"
+#include "boundary/boundary_common.hpp"
 
 namespace vtrecon::detail {
 namespace {

@@ -15,8 +15,8 @@
 
 #include <vtrecon/geom/intersection_area.hpp>
 
-#include "loft_cgal2d.hpp"
-#include "loft_common.hpp"
+#include "loft/loft_cgal2d.hpp"
+#include "loft/loft_common.hpp"
 
 namespace vtrecon {
 

@@ -1,4 +1,4 @@
-#include "boundary_common.hpp"
+#include "boundary/boundary_common.hpp"
 
 #include <algorithm>
 #include <cmath>

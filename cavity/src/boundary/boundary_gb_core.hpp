@@ -6,7 +6,7 @@
 
 #include <vtrecon/cavity/detect_boundary_gb.hpp>
 
-#include "boundary_booleans.hpp"
+#include "boundary/boundary_booleans.hpp"
 
 namespace vtrecon::detail {
 

@@ -5,9 +5,9 @@
 
 #include <vtrecon/error.hpp>
 
-#include "boundary_booleans.hpp"
-#include "boundary_common.hpp"
-#include "boundary_gb_core.hpp"
+#include "boundary/boundary_booleans.hpp"
+#include "boundary/boundary_common.hpp"
+#include "boundary/boundary_gb_core.hpp"
 
 namespace vtrecon {
 namespace detail {

@@ -15,7 +15,7 @@
 #include <vtrecon/geom/slice_mesh.hpp>
 #include <vtrecon/mesh/self_intersections.hpp>
 
-#include "boundary_common.hpp"
+#include "boundary/boundary_common.hpp"
 
 namespace vtrecon {
 namespace {

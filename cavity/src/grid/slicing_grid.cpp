@@ -7,7 +7,7 @@
 #include <sstream>
 #include <vtrecon/error.hpp>
 
-#include "vector_text.hpp"
+#include "grid/vector_text.hpp"
 
 namespace vtrecon {
 

@@ -10,10 +10,10 @@
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/self_intersections.hpp>
 
-#include "boundary_common.hpp"
+#include "boundary/boundary_common.hpp"
 #include <vtrecon/geom/intersection_area.hpp>
 
-#include "loft_cgal2d.hpp"
+#include "loft/loft_cgal2d.hpp"
 
 namespace vtrecon {
 

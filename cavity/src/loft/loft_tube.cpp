@@ -10,8 +10,8 @@
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/labels.hpp>
 
-#include "loft_cgal2d.hpp"
-#include "loft_common.hpp"
+#include "loft/loft_cgal2d.hpp"
+#include "loft/loft_common.hpp"
 
 namespace vtrecon {
 

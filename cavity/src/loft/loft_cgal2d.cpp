@@ -1,5 +1,5 @@
 // The CGAL 2D side of the lofts: constrained Delaunay caps and exact clipping to convex cells.
-#include "loft_cgal2d.hpp"
+#include "loft/loft_cgal2d.hpp"
 
 #include <CGAL/Boolean_set_operations_2.h>
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
