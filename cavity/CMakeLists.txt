@@ -11,6 +11,7 @@ add_library(vtrecon_cavity
   # boundary/: per-plane boundary detection: GB, CF, LoS, GC, sealing, and what they share
   src/boundary/boundary_booleans.cpp
   src/boundary/boundary_common.cpp
+  src/boundary/curve_seal.cpp
   src/boundary/detect_boundary_cf.cpp
   src/boundary/detect_boundary_gb.cpp
   src/boundary/detect_boundary_gc.cpp

@@ -13,6 +13,7 @@ vtrecon_add_test(test_boundary
     test_boundary_los.cpp
     test_boundary_robust.cpp
     test_boundary_sealed.cpp
+    test_curve_seal.cpp
   LIBS vtrecon_cavity vtrecon_biomech)
 
 vtrecon_add_test(test_slicing

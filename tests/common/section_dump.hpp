@@ -26,6 +26,7 @@ inline nlohmann::json section_dump_json(const Section& s, const PlaneSlice& slic
   for (const GapBridge& g : s.diagnostics.seals) {
     j["seals"].push_back({g.a.x(), g.a.y(), g.b.x(), g.b.y()});
     j["seal_kinds"].push_back(g.kind);
+    j["seal_sagitta"].push_back(g.sagitta);
   }
   j["leak_path"] = points_json(s.diagnostics.leak_path);
   return j;

@@ -144,8 +144,24 @@ TEST(DefectPhantom, MissingWallPatch) {
   EXPECT_EQ(f.reconstructed, f.planes);
   EXPECT_EQ(f.stretches, 1);
   ASSERT_TRUE(f.certified);
-  // Measured: volume -5.3 % (target 3 %): the seals across the window are straight chords, the wall was round.
+  // Measured: volume -5.5 % (target 3 %): the seals across the window are straight chords, the wall was round.
   EXPECT_LE(std::abs(f.volume_error), 0.065);
+}
+
+// The same window with curved seals (seal.curve, off by default): the seals continue the tube's wall across it.
+TEST(DefectPhantom, MissingWallPatchWithCurvedSeals) {
+  PhantomDefects d;
+  d.wall_patch = true;
+  ReconstructOptions o;
+  o.seal.curve.enabled = true;
+  const Figures f = run_defect(d, "i", o);
+  EXPECT_EQ(f.reconstructed, f.planes);
+  EXPECT_EQ(f.stretches, 1);
+  ASSERT_TRUE(f.certified);
+  // Measured: volume -2.5 %, mean 0.12 mm, max 3.4 mm (straight seals: -5.5 %, 0.24, 8.5).
+  EXPECT_LE(std::abs(f.volume_error), 0.03);
+  EXPECT_LE(f.mean, 0.15);
+  EXPECT_LE(f.max, 4.5);
 }
 
 // Stable under motion (issue 15) where every wall exists: the default phantom's tongue moved 0.1 mm towards the

@@ -147,6 +147,7 @@ Section detect_boundary_sealed(const PlaneSlice& slice, const Point2& seed, cons
   for (const SlicePolyline& c : slice.chains) seal_label = std::max(seal_label, c.articulator + 1);
   PlaneSlice work = slice;
   std::vector<Chord> seals;
+  std::vector<double> sagitta;
   std::vector<Chord> view;
   bool view_done = false;
   const SegmentGrid real_walls(detail::slice_segments(slice));
@@ -157,9 +158,11 @@ Section detect_boundary_sealed(const PlaneSlice& slice, const Point2& seed, cons
     return (detail::closest_on_segment(c.a, c.b, seed) - seed).norm() < seed_keep;
   };
   auto add_seal = [&](const Chord& c) {
+    SealCurve curve = curve_seal(slice, c.a, c.b, seed, seed_keep, o.curve);
     seals.push_back(c);
+    sagitta.push_back(curve.sagitta);
     SlicePolyline wall;
-    wall.points = {c.a, c.b};
+    wall.points = std::move(curve.points);
     wall.closed = false;
     wall.articulator = seal_label;
     work.chains.push_back(std::move(wall));
@@ -230,8 +233,10 @@ Section detect_boundary_sealed(const PlaneSlice& slice, const Point2& seed, cons
 
   detail::relabel_as_bridge(sec.polygons, seal_label);
   sec.diagnostics.bridges = detail::bridges_from_labels(sec.polygons);
-  for (const Chord& c : seals) {
+  for (size_t k = 0; k < seals.size(); ++k) {
+    const Chord& c = seals[k];
     GapBridge g;
+    g.sagitta = sagitta[k];
     g.a = c.a;
     g.b = c.b;
     g.articulator_a = c.articulator_a == seal_label ? -1 : c.articulator_a;

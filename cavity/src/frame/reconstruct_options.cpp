@@ -175,6 +175,11 @@ ReconstructOptions reconstruct_options_from_json(const nlohmann::json& j, const 
     g.number("hint_snap_mm", o.seal.hint_snap);
     g.number("neck_tolerance", o.seal.neck_tolerance);
     g.number("neck_preference", o.seal.neck_preference, true);
+    g.boolean("curve", o.seal.curve.enabled);
+    g.number("curve_window", o.seal.curve.window, true);
+    g.number("curve_max_angle_deg", o.seal.curve.max_angle_deg, true);
+    g.number("curve_spacing_mm", o.seal.curve.spacing, true);
+    g.number("curve_support", o.seal.curve.support);
   }
   if (const auto* x = f.object("los")) {
     Fields g(*x, where, f.path("los"));
@@ -289,7 +294,12 @@ nlohmann::json to_json(const ReconstructOptions& o) {
         {"view_jump_rel", o.seal.view.jump_rel},
         {"hint_snap_mm", o.seal.hint_snap},
         {"neck_tolerance", o.seal.neck_tolerance},
-        {"neck_preference", o.seal.neck_preference}}},
+        {"neck_preference", o.seal.neck_preference},
+        {"curve", o.seal.curve.enabled},
+        {"curve_window", o.seal.curve.window},
+        {"curve_max_angle_deg", o.seal.curve.max_angle_deg},
+        {"curve_spacing_mm", o.seal.curve.spacing},
+        {"curve_support", o.seal.curve.support}}},
       {"los",
        {{"rays", o.los.rays},
         {"max_distance_mm", o.los.max_distance},

@@ -81,6 +81,7 @@ nlohmann::json to_json(const Section& s, const std::vector<std::string>& names) 
                      {"b_3d_mm", v3(s.plane.to_3d(b.b))},
                      {"between", {label_name(b.articulator_a, names), label_name(b.articulator_b, names)}},
                      {"width_mm", b.width},
+                     {"sagitta_mm", b.sagitta},
                      {"kind", b.kind}});
   const SectionDiagnostics& d = s.diagnostics;
   return {{"index", s.index},

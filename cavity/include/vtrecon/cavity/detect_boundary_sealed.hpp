@@ -19,6 +19,7 @@
 // Deterministic (no randomness, no dependence on earlier calls) and a pure function of its arguments.
 #include <vector>
 
+#include <vtrecon/cavity/curve_seal.hpp>
 #include <vtrecon/cavity/detect_boundary_gc.hpp>
 #include <vtrecon/cavity/detect_boundary_los.hpp>
 #include <vtrecon/cavity/section.hpp>
@@ -56,6 +57,17 @@ struct SealOptions {
   // slit cut obliquely gives chords several times its width; an opening without a neck gives a bottleneck about as
   // wide as the view chord, and keeps it.
   double neck_preference = 2.0;
+  // The seal's shape between its two wall points: the walls' continuation where they run on round the opening,
+  // the straight chord where they meet it steeply (curve_seal.hpp). diagnostics.seals[k].sagitta says how far it
+  // bows. Off by default (measured, docs/boundary_detection.md): on a tube missing a patch of its wall it halves
+  // the volume error (the wall patch phantom: -5.5 % to -2.5 %), but on Badin, whose seals cross openings between
+  // articulators of unrelated shape, the walls' continuation bows out into air the lumen does not hold (median
+  // area error 0.55 to 0.90, volume ratio 1.49 to 1.84) and small motions change which seals a plane gets.
+  SealCurveOptions curve = [] {
+    SealCurveOptions c;
+    c.enabled = false;
+    return c;
+  }();
 };
 
 // A seal of a neighbouring plane, in 3D (mm).

@@ -17,6 +17,8 @@ struct GapBridge {
   // Seals only: how the chord was chosen: "view" (the seed's line of sight across an opening), "neck" (the
   // narrowest passage of the escape route), "neighbour" (a neighbouring plane's seal: the virtual wall continued).
   std::string kind;
+  // Seals only: the virtual wall's largest distance from the chord a-b, mm (0: straight; curve_seal.hpp).
+  double sagitta = 0.0;
 };
 
 struct SectionDiagnostics {
