@@ -27,7 +27,9 @@ add_library(vtrecon_cavity
   src/loft/refine_sections.cpp
   src/loft/remesh_surface.cpp
   # frame/: frame and sequence drivers, options, JSON, stretches, frame outputs
+  src/frame/detect_sections.cpp
   src/frame/find_stretches.cpp
+  src/frame/loft_stretches.cpp
   src/frame/frame_outputs.cpp
   src/frame/reconstruct_frame.cpp
   src/frame/reconstruct_options.cpp

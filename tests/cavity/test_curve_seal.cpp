@@ -57,8 +57,8 @@ TEST(CurveSeal, StraightChordWhenCurvingIsOff) {
   const double r = 12.0, from = -60 * kPi / 180, to = 20 * kPi / 180;
   SealCurveOptions o;
   o.enabled = false;
-  const SealCurve c = curve_seal(ellipse_with_gap(r, r, from, to, 0.02), on_ellipse(r, r, from),
-                                 on_ellipse(r, r, to), Point2::Zero(), 1.0, o);
+  const SealCurve c = curve_seal(ellipse_with_gap(r, r, from, to, 0.02), on_ellipse(r, r, from), on_ellipse(r, r, to),
+                                 Point2::Zero(), 1.0, o);
   EXPECT_EQ(c.points.size(), 2u);
   EXPECT_EQ(c.sagitta, 0.0);
 }
@@ -72,12 +72,13 @@ TEST(CurveSeal, FollowsAnEllipseTurnedAndScaled) {
     return Point2(std::cos(turn) * p.x() - std::sin(turn) * p.y(), std::sin(turn) * p.x() + std::cos(turn) * p.y());
   };
   for (auto& p : walls.chains[0].points) p = rot(p);
-  const SealCurve c = curve_seal(walls, rot(on_ellipse(rx, ry, from)), rot(on_ellipse(rx, ry, to)), Point2::Zero(),
-                                 2.0);
+  const SealCurve c =
+      curve_seal(walls, rot(on_ellipse(rx, ry, from)), rot(on_ellipse(rx, ry, to)), Point2::Zero(), 2.0);
   ASSERT_GT(c.points.size(), 8u);
   std::vector<Point2> back;  // the curve turned back into the ellipse's own frame
   for (const Point2& p : c.points)
-    back.emplace_back(std::cos(turn) * p.x() + std::sin(turn) * p.y(), -std::sin(turn) * p.x() + std::cos(turn) * p.y());
+    back.emplace_back(std::cos(turn) * p.x() + std::sin(turn) * p.y(),
+                      -std::sin(turn) * p.x() + std::cos(turn) * p.y());
   // The straight chord is 2-3 mm inside this ellipse at its middle; the curve is within a fifth of that.
   const Point2 mid_chord = 0.5 * (on_ellipse(rx, ry, from) + on_ellipse(rx, ry, to));
   const double chord_off = (mid_chord - on_ellipse(rx, ry, 0.5 * (from + to))).norm();

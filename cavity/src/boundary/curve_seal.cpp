@@ -1,12 +1,9 @@
-#include <vtrecon/cavity/curve_seal.hpp>
-
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
-
-#include <Eigen/Geometry>
-
+#include <vtrecon/cavity/curve_seal.hpp>
 #include <vtrecon/error.hpp>
 
 namespace vtrecon {
@@ -102,7 +99,8 @@ std::optional<WallEnd> wall_end(const PlaneSlice& walls, const Point2& end, cons
   const double den = 2.0 * cross(u, v);
   if (std::abs(den) <= 1e-9 * u.norm() * v.norm()) return WallEnd{back.normalized(), 0.0};
   const Point2 centre = end + Point2(v.y() * u.squaredNorm() - u.y() * v.squaredNorm(),
-                                     u.x() * v.squaredNorm() - v.x() * u.squaredNorm()) / den;
+                                     u.x() * v.squaredNorm() - v.x() * u.squaredNorm()) /
+                                  den;
   const Point2 r = end - centre;
   Point2 t(-r.y(), r.x());
   t.normalize();

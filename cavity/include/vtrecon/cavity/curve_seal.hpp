@@ -10,15 +10,15 @@
 //
 // The wall's own curvature bounds how much the seal bows: a circle of that curvature through both ends meets the
 // chord at asin(chord * curvature / 2), and the seal leaves the end at no more than that over `support`. On a round
-// wall with a piece missing that is the tangent's own angle, so the circle is continued exactly; straight walls that flare out of an opening, or the parallel walls of a slit's
-// mouth, support no bow at all and give the chord, however steeply they meet it (with support > 0). Near
-// max_angle_deg the angle is also faded linearly onto the chord, which keeps a slit's mouth (walls at ~90 degrees)
-// straight in any case. The shape is a continuous function of the walls, so a small motion moves
-// the seal a little, and a curve that would cross a wall or come near the seed is flattened (half, then straight).
+// wall with a piece missing that is the tangent's own angle, so the circle is continued exactly; straight walls that
+// flare out of an opening, or the parallel walls of a slit's mouth, support no bow at all and give the chord, however
+// steeply they meet it (with support > 0). Near max_angle_deg the angle is also faded linearly onto the chord, which
+// keeps a slit's mouth (walls at ~90 degrees) straight in any case. The shape is a continuous function of the walls, so
+// a small motion moves the seal a little, and a curve that would cross a wall or come near the seed is flattened (half,
+// then straight).
 //
 // Deterministic and a pure function of its arguments.
 #include <vector>
-
 #include <vtrecon/geom/plane_slice.hpp>
 #include <vtrecon/geom/polygon.hpp>
 
