@@ -18,6 +18,7 @@ add_library(vtrecon_cavity
   src/boundary/detect_boundary_los.cpp
   src/boundary/detect_boundary_sealed.cpp
   src/boundary/drop_touching_polygons.cpp
+  src/boundary/gc_snap_rings.cpp
   src/boundary/tract_polygon.cpp
   # loft/: lofting: tube, branching, refinement, certification, remeshing
   src/loft/certify_surface.cpp

@@ -13,6 +13,7 @@
 
 #include "boundary/boundary_common.hpp"
 #include "boundary/boundary_gb_core.hpp"
+#include "boundary/gc_snap_rings.hpp"
 
 namespace vtrecon {
 namespace {
@@ -312,6 +313,279 @@ int drop_pockets(std::vector<Disk>& disks, const DiskIndex& index, const std::ve
   return pockets;
 }
 
+// One GC run's state, shared by its steps: the plane's walls, the disks grown so far, and per region whether it
+// is kept (alive), reached the window (outside), and which side of each open chain it touched.
+class GcRun {
+ public:
+  GcRun(const PlaneSlice& slice_, const GcOptions& opt_, const EmbreeScene* scene_, const EmbreeScene* probe_)
+      : slice(slice_),
+        opt(opt_),
+        scene(scene_),
+        probe(probe_),
+        grid(detail::slice_segments(slice_)),
+        segs(grid.segments()),
+        rmin(opt_.r_min),
+        win(opt_.window),
+        wbox(win.center - Point2(win.radius, win.radius), win.center + Point2(win.radius, win.radius)),
+        index(wbox, std::max(rmin, 2.0 * win.radius / 256.0)),
+        K(opt_.samples_per_disk),
+        directions(2 * static_cast<size_t>(K)) {  // unit sample directions, phase 0 then phase 1/2
+    for (int k = 0; k < 2 * K; ++k) {
+      const double a = 2.0 * std::numbers::pi * ((k % K) + (k < K ? 0.0 : 0.5)) / K;
+      directions[k] = Point2(std::cos(a), std::sin(a));
+    }
+  }
+
+  // A disk centre in 3D: at least r_min from every articulator surface (GcOptions::clearance_3d).
+  bool free_in_3d(const Point2& c) const {
+    return !scene || !(scene->closest_point(slice.plane.to_3d(c), rmin).distance < rmin);
+  }
+  // Which side of an open chain a disk touches (+1 left, -1 right, 0 at a vertex or a closed chain). An open chain
+  // is a surface the data stops on (a cropped bone, a one-sided sheet): air lies on one side of it only, so a region
+  // that touches both sides has gone round its end (or through a hole) into tissue or outside air.
+  int open_side(const Point2& c, int seg) const {
+    if (!opt.open_chain_sides || seg < 0) return 0;
+    const Segment2& sg = segs[seg];
+    if (slice.chains[sg.chain].closed) return 0;
+    const Point2 e = sg.b - sg.a;
+    const double t = (c - sg.a).dot(e) / e.squaredNorm();
+    if (!(t > 1e-6 && t < 1.0 - 1e-6)) return 0;
+    const double cr = e.x() * (c - sg.a).y() - e.y() * (c - sg.a).x();
+    return cr > 0 ? 1 : (cr < 0 ? -1 : 0);
+  }
+  // Disk growth: breadth first from a disk at p0 of free radius r0, as region `region`, until the region is
+  // enclosed or escapes to the window (the Growth says where and by which passage).
+  Growth grow(const Point2& p0, double r0, int region);
+  // Side regions: a lattice of candidate seeds outside every region and every closed section, each grown as a
+  // region of its own; outside air stays as explored but not alive, and false air in oblique seams is dropped.
+  void grow_enclosed_regions();
+  // Side regions that are not the tract's: too far from the seed's region, or behind an open chain it lies against.
+  void drop_outside_regions();
+  // The border of the kept disks' union (marching squares at the options' grid step); counts the kept disks.
+  std::vector<Ring2> trace(int& kept) const;
+
+  const PlaneSlice& slice;
+  const GcOptions& opt;
+  const EmbreeScene* scene;
+  const EmbreeScene* probe;
+  const SegmentGrid grid;
+  const std::vector<Segment2>& segs;
+  const double rmin;
+  const BoundaryWindow& win;
+  const Eigen::AlignedBox2d wbox;
+  std::vector<Disk> disks;
+  DiskIndex index;
+  const int K;
+  std::vector<Point2> directions;
+  std::vector<std::vector<signed char>> region_sides;  // per region, per chain: the side of an open chain touched
+  std::vector<char> outside{0};  // per region: it reached the window (outside air)
+  std::vector<char> alive{1};    // per region: kept
+};
+
+Growth GcRun::grow(const Point2& p0, double r0, int region) {
+  Growth g;
+  std::deque<int> queue;
+  int parent = -1;
+  if (static_cast<int>(region_sides.size()) <= region) region_sides.resize(region + 1);
+  std::vector<signed char>& side_of_chain = region_sides[region];  // the side this region first touched
+  side_of_chain.assign(slice.chains.size(), 0);
+  auto escape = [&](const Point2& c, double r) {
+    g.leaked = true;
+    g.leak_point = c;
+    double narrowest = r;
+    g.path = {c};
+    g.radius = {r};
+    for (int k = parent; k >= 0; k = disks[k].parent) {
+      g.path.push_back(disks[k].c);
+      g.radius.push_back(disks[k].r);
+      if (disks[k].r < narrowest) {
+        narrowest = disks[k].r;
+        g.leak_point = disks[k].c;
+      }
+    }
+    std::reverse(g.path.begin(), g.path.end());
+    std::reverse(g.radius.begin(), g.radius.end());
+    g.narrowest = narrowest;
+    return false;
+  };
+  auto add = [&](const Point2& c, double r, int seg) {
+    if (!free_in_3d(c)) return true;  // inside a seam: no disk, but growth goes on elsewhere
+    if (static_cast<int>(disks.size()) >= opt.max_disks)
+      throw RunError("GC: more than max_disks = " + std::to_string(opt.max_disks) +
+                     " disks in one plane; r_min = " + std::to_string(rmin) + " mm is too small for the window");
+    if (const int side = open_side(c, seg); side != 0) {
+      signed char& known = side_of_chain[segs[seg].chain];
+      if (known == 0) known = static_cast<signed char>(side);
+      else if (known != side) {
+        g.wrapped_chain = segs[seg].chain;
+        return escape(c, r);
+      }
+    }
+    if (detail::window_clearance(win, c) <= r) {
+      // Where it leaked: the narrowest disk on the chain of parents from the seed, i.e. the passage it escaped by.
+      return escape(c, r);
+    }
+    disks.push_back({c, r, region, parent});
+    index.add(static_cast<int>(disks.size()) - 1, disks.back());
+    queue.push_back(static_cast<int>(disks.size()) - 1);
+    return true;
+  };
+  if (!add(p0, r0, grid.nearest(p0).segment)) return g;
+  while (!queue.empty()) {
+    const Disk d = disks[queue.front()];
+    const int id = queue.front();
+    queue.pop_front();
+    parent = id;
+    const Point2* dirs = &directions[(id % 2) * K];  // staggered samples between neighbouring disks
+    for (int k = 0; k < K; ++k) {
+      Point2 b = d.c + d.r * dirs[k];
+      if (const int other = index.covering(b, disks); other >= 0) {
+        // Touching a region already found to reach the window: this one reaches it too, through that one.
+        if (disks[other].region != region && outside[disks[other].region]) {
+          escape(b, d.r);
+          return g;
+        }
+        continue;
+      }
+      const auto nn = grid.nearest(b);
+      double rb = nn.distance;
+      int seg = nn.segment;
+      if (rb < rmin) {
+        // Slide away from the nearest boundary point to free radius r_min: the disk still contains b, so it is
+        // connected to its parent, and passages at least 2*r_min wide can be entered.
+        if (nn.segment < 0 || rb <= 1e-12) continue;
+        const Point2 b2 = nn.point + (b - nn.point) * (rmin * (1.0 + 1e-6) / rb);
+        if (index.covered(b2, disks)) continue;
+        const auto nn2 = grid.nearest(b2);
+        if (nn2.distance < rmin) continue;
+        b = b2;
+        rb = nn2.distance;
+        seg = nn2.segment;
+      }
+      if (!add(b, rb, seg)) return g;
+    }
+  }
+  return g;
+}
+
+void GcRun::grow_enclosed_regions() {
+  // Lattice of candidate seeds; candidates inside a closed section (per-chain even-odd along each row) are skipped.
+  Eigen::AlignedBox2d box;
+  for (const Segment2& s : segs) {
+    box.extend(s.a);
+    box.extend(s.b);
+  }
+  box = box.intersection(wbox);
+  const double step = std::max(2.0 * rmin, box.sizes().maxCoeff() / 128.0);
+  int narts = 0;
+  for (const SlicePolyline& ch : slice.chains) narts = std::max(narts, ch.articulator + 1);
+  std::vector<char> parity(narts, 0);  // per articulator: even-odd over its chains
+  for (double y = box.min().y() + 0.5 * step; y < box.max().y(); y += step) {
+    std::vector<std::pair<double, int>> xs;
+    grid.for_each_in_box(Eigen::AlignedBox2d(Point2(box.min().x() - 1, y), Point2(box.max().x() + 1, y)), [&](int s) {
+      const Segment2& sg = segs[s];
+      if (!slice.chains[sg.chain].closed) return;
+      if ((sg.a.y() > y) == (sg.b.y() > y)) return;
+      xs.push_back({sg.a.x() + (y - sg.a.y()) / (sg.b.y() - sg.a.y()) * (sg.b.x() - sg.a.x()), sg.articulator});
+    });
+    std::sort(xs.begin(), xs.end());
+    std::fill(parity.begin(), parity.end(), 0);
+    int inside = 0;
+    size_t q = 0;
+    for (double x = box.min().x() + 0.5 * step; x < box.max().x(); x += step) {
+      for (; q < xs.size() && xs[q].first < x; ++q) {
+        char& pc = parity[xs[q].second];
+        pc ^= 1;
+        inside += pc ? 1 : -1;
+      }
+      const Point2 p(x, y);
+      if (inside > 0 || !detail::window_contains(win, p) || index.covered(p, disks)) continue;
+      const double r = grid.nearest(p).distance;
+      if (r < rmin) continue;
+      const int region = static_cast<int>(alive.size());
+      alive.push_back(1);
+      outside.push_back(0);
+      if (grow(p, r, region).leaked) {  // outside air: its disks stay to mark it explored
+        alive[region] = 0;
+        outside[region] = 1;
+      }
+      // A side cavity that is a seam the plane cuts obliquely (0.5 mm wide in 3D, several mm in the cut) is a
+      // sliver of false air: every disk of it is at least twice as wide in the cut as its 3D clearance, and that
+      // clearance is under r_min. Dropped. A thin cavity the plane cuts square (an interdental space) is kept:
+      // there the cut shows its true width.
+      if (alive[region] && probe) {
+        bool real = false;
+        for (size_t k = disks.size(); k-- > 0 && disks[k].region == region && !real;) {
+          const double d3 = probe->closest_point(slice.plane.to_3d(disks[k].c), rmin).distance;
+          real = !(d3 < rmin) || disks[k].r <= 2.0 * d3;
+        }
+        if (!real) alive[region] = 0;
+      }
+    }
+  }
+}
+
+void GcRun::drop_outside_regions() {
+  // A side cavity opens beside the tract (piriform fossae behind the aryepiglottic folds, sublingual cavity under
+  // the tongue tip): an enclosed region farther than enclosed_max_distance from the seed's region is air between
+  // the outer faces of articulators, outside the tract, and is dropped.
+  std::vector<double> gap(alive.size(), std::numeric_limits<double>::infinity());
+  for (const Disk& d : disks) {
+    if (d.region == 0 || !alive[d.region]) continue;
+    for (const Disk& m : disks)
+      if (m.region == 0) gap[d.region] = std::min(gap[d.region], (d.c - m.c).norm() - d.r - m.r);
+  }
+  for (size_t k = 1; k < alive.size(); ++k)
+    if (alive[k] && gap[k] > opt.enclosed_max_distance) alive[k] = 0;
+  // An enclosed region on the other side of an open chain the seed's region lies against is inside the tissue that
+  // surface bounds (a cropped bone's interior behind the palate), however close: dropped.
+  if (opt.open_chain_sides)
+    for (size_t k = 1; k < alive.size() && k < region_sides.size(); ++k)
+      for (size_t c = 0; alive[k] && c < region_sides[k].size(); ++c)
+        if (region_sides[k][c] != 0 && region_sides[0][c] != 0 && region_sides[k][c] != region_sides[0][c])
+          alive[k] = 0;
+}
+
+std::vector<Ring2> GcRun::trace(int& kept) const {
+  kept = 0;
+  for (const Disk& d : disks) kept += alive[d.region] ? 1 : 0;
+  const double extent = std::max(wbox.sizes().maxCoeff(), 1e-6);
+  double h = opt.grid_step;
+  if (h <= 0.0) {
+    Eigen::AlignedBox2d ub;
+    for (const Disk& d : disks)
+      if (alive[d.region]) {
+        ub.extend(d.c - Point2(d.r, d.r));
+        ub.extend(d.c + Point2(d.r, d.r));
+      }
+    h = std::max(rmin / 4.0, (ub.isEmpty() ? extent : ub.sizes().maxCoeff()) / 512.0);
+  }
+  return trace_union(disks, alive, h);
+
+}
+
+// The section of a region that escaped: where, through how wide a passage, and why in words.
+void describe_leak(Section& sec, const GcRun& run, const Growth& main) {
+  const double rmin = run.rmin;
+  sec.diagnostics.leaked = true;
+  sec.diagnostics.leak_point = main.leak_point;
+  sec.diagnostics.leak_path = main.path;
+  sec.diagnostics.leak_path_radius = main.radius;
+  sec.diagnostics.leak_width = 2.0 * main.narrowest;
+  if (run.segs.empty())
+    sec.diagnostics.message = "GC: the plane cuts no articulator: the seed's disk reaches the window border";
+  else if (main.wrapped_chain >= 0)
+    sec.diagnostics.message =
+        "GC: the region grown from the seed reaches both sides of the open cut of articulator " +
+        std::to_string(run.slice.chains[main.wrapped_chain].articulator) +
+        " (it went round the end of a surface the data stops on) through a passage wider than 2*r_min = " +
+        std::to_string(2 * rmin) + " mm; its narrowest point is near " + detail::point_text(main.leak_point);
+  else
+    sec.diagnostics.message = "GC: the region grown from the seed reaches the window border through a passage "
+                              "wider than 2*r_min = " + std::to_string(2 * rmin) +
+                              " mm; its narrowest point is near " + detail::point_text(main.leak_point);
+}
+
 Section detect_gc(const PlaneSlice& slice, const Point2& seed, const GcOptions& opt, const EmbreeScene* scene,
                   const EmbreeScene* probe) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -338,575 +612,55 @@ Section detect_gc(const PlaneSlice& slice, const Point2& seed, const GcOptions& 
   sec.plane = slice.plane;
   sec.seed = seed;
   sec.diagnostics.method = "GC";
-  const SegmentGrid grid(detail::slice_segments(slice));
-  const std::vector<Segment2>& segs = grid.segments();
-  const double rmin = opt.r_min;
-
-  const Eigen::AlignedBox2d wbox(win.center - Point2(win.radius, win.radius), win.center + Point2(win.radius, win.radius));
-  std::vector<Disk> disks;
-  DiskIndex index(wbox, std::max(rmin, 2.0 * win.radius / 256.0));
-  const int K = opt.samples_per_disk;
-  std::vector<Point2> directions(2 * static_cast<size_t>(K));  // unit sample directions, phase 0 then phase 1/2
-  for (int k = 0; k < 2 * K; ++k) {
-    const double a = 2.0 * std::numbers::pi * ((k % K) + (k < K ? 0.0 : 0.5)) / K;
-    directions[k] = Point2(std::cos(a), std::sin(a));
-  }
-
-  // A disk centre in 3D: at least r_min from every articulator surface (GcOptions::clearance_3d).
-  auto free_in_3d = [&](const Point2& c) {
-    return !scene || !(scene->closest_point(slice.plane.to_3d(c), rmin).distance < rmin);
-  };
-  // Which side of an open chain a disk touches (+1 left, -1 right, 0 at a vertex or a closed chain). An open chain
-  // is a surface the data stops on (a cropped bone, a one-sided sheet): air lies on one side of it only, so a region
-  // that touches both sides has gone round its end (or through a hole) into tissue or outside air.
-  auto open_side = [&](const Point2& c, int seg) -> int {
-    if (!opt.open_chain_sides || seg < 0) return 0;
-    const Segment2& sg = segs[seg];
-    if (slice.chains[sg.chain].closed) return 0;
-    const Point2 e = sg.b - sg.a;
-    const double t = (c - sg.a).dot(e) / e.squaredNorm();
-    if (!(t > 1e-6 && t < 1.0 - 1e-6)) return 0;
-    const double cr = e.x() * (c - sg.a).y() - e.y() * (c - sg.a).x();
-    return cr > 0 ? 1 : (cr < 0 ? -1 : 0);
-  };
-  std::vector<std::vector<signed char>> region_sides;  // per region, per chain: the side of an open chain touched
-  std::vector<char> outside{0};  // per region: it reached the window (outside air)
-  auto grow = [&](const Point2& p0, double r0, int region) {
-    Growth g;
-    std::deque<int> queue;
-    int parent = -1;
-    if (static_cast<int>(region_sides.size()) <= region) region_sides.resize(region + 1);
-    std::vector<signed char>& side_of_chain = region_sides[region];  // the side this region first touched
-    side_of_chain.assign(slice.chains.size(), 0);
-    auto escape = [&](const Point2& c, double r) {
-      g.leaked = true;
-      g.leak_point = c;
-      double narrowest = r;
-      g.path = {c};
-      g.radius = {r};
-      for (int k = parent; k >= 0; k = disks[k].parent) {
-        g.path.push_back(disks[k].c);
-        g.radius.push_back(disks[k].r);
-        if (disks[k].r < narrowest) {
-          narrowest = disks[k].r;
-          g.leak_point = disks[k].c;
-        }
-      }
-      std::reverse(g.path.begin(), g.path.end());
-      std::reverse(g.radius.begin(), g.radius.end());
-      g.narrowest = narrowest;
-      return false;
-    };
-    auto add = [&](const Point2& c, double r, int seg) {
-      if (!free_in_3d(c)) return true;  // inside a seam: no disk, but growth goes on elsewhere
-      if (static_cast<int>(disks.size()) >= opt.max_disks)
-        throw RunError("GC: more than max_disks = " + std::to_string(opt.max_disks) +
-                       " disks in one plane; r_min = " + std::to_string(rmin) + " mm is too small for the window");
-      if (const int side = open_side(c, seg); side != 0) {
-        signed char& known = side_of_chain[segs[seg].chain];
-        if (known == 0) known = static_cast<signed char>(side);
-        else if (known != side) {
-          g.wrapped_chain = segs[seg].chain;
-          return escape(c, r);
-        }
-      }
-      if (detail::window_clearance(win, c) <= r) {
-        // Where it leaked: the narrowest disk on the chain of parents from the seed, i.e. the passage it escaped by.
-        return escape(c, r);
-      }
-      disks.push_back({c, r, region, parent});
-      index.add(static_cast<int>(disks.size()) - 1, disks.back());
-      queue.push_back(static_cast<int>(disks.size()) - 1);
-      return true;
-    };
-    if (!add(p0, r0, grid.nearest(p0).segment)) return g;
-    while (!queue.empty()) {
-      const Disk d = disks[queue.front()];
-      const int id = queue.front();
-      queue.pop_front();
-      parent = id;
-      const Point2* dirs = &directions[(id % 2) * K];  // staggered samples between neighbouring disks
-      for (int k = 0; k < K; ++k) {
-        Point2 b = d.c + d.r * dirs[k];
-        if (const int other = index.covering(b, disks); other >= 0) {
-          // Touching a region already found to reach the window: this one reaches it too, through that one.
-          if (disks[other].region != region && outside[disks[other].region]) {
-            escape(b, d.r);
-            return g;
-          }
-          continue;
-        }
-        const auto nn = grid.nearest(b);
-        double rb = nn.distance;
-        int seg = nn.segment;
-        if (rb < rmin) {
-          // Slide away from the nearest boundary point to free radius r_min: the disk still contains b, so it is
-          // connected to its parent, and passages at least 2*r_min wide can be entered.
-          if (nn.segment < 0 || rb <= 1e-12) continue;
-          const Point2 b2 = nn.point + (b - nn.point) * (rmin * (1.0 + 1e-6) / rb);
-          if (index.covered(b2, disks)) continue;
-          const auto nn2 = grid.nearest(b2);
-          if (nn2.distance < rmin) continue;
-          b = b2;
-          rb = nn2.distance;
-          seg = nn2.segment;
-        }
-        if (!add(b, rb, seg)) return g;
-      }
-    }
-    return g;
-  };
-
+  GcRun run(slice, opt, scene, probe);
+  const SegmentGrid& grid = run.grid;
+  const std::vector<Segment2>& segs = run.segs;
+  const double rmin = run.rmin;
   const auto nn_seed = grid.nearest(seed);
   if (nn_seed.distance < rmin)
     throw RunError("GC: no disk of radius r_min = " + std::to_string(rmin) + " mm fits at the seed " +
                    detail::point_text(seed) + ": its free radius is " + std::to_string(nn_seed.distance) +
                    " mm (nearest: articulator " + std::to_string(segs[nn_seed.segment].articulator) + ")");
-  if (!free_in_3d(seed))
+  if (!run.free_in_3d(seed))
     throw RunError("GC: no disk of radius r_min = " + std::to_string(rmin) + " mm fits at the seed " +
                    detail::point_text(seed) + " in 3D: an articulator surface is closer than r_min (the seed lies "
                    "in a seam or slit)");
-  const Growth main = grow(seed, nn_seed.distance, 0);
-  std::vector<char> alive{1};
+  const Growth main = run.grow(seed, nn_seed.distance, 0);
   if (main.leaked) {
-    sec.diagnostics.leaked = true;
-    sec.diagnostics.leak_point = main.leak_point;
-    sec.diagnostics.leak_path = main.path;
-    sec.diagnostics.leak_path_radius = main.radius;
-    sec.diagnostics.leak_width = 2.0 * main.narrowest;
-    if (segs.empty())
-      sec.diagnostics.message = "GC: the plane cuts no articulator: the seed's disk reaches the window border";
-    else if (main.wrapped_chain >= 0)
-      sec.diagnostics.message =
-          "GC: the region grown from the seed reaches both sides of the open cut of articulator " +
-          std::to_string(slice.chains[main.wrapped_chain].articulator) +
-          " (it went round the end of a surface the data stops on) through a passage wider than 2*r_min = " +
-          std::to_string(2 * rmin) + " mm; its narrowest point is near " + detail::point_text(main.leak_point);
-    else
-      sec.diagnostics.message = "GC: the region grown from the seed reaches the window border through a passage "
-                                "wider than 2*r_min = " + std::to_string(2 * rmin) +
-                                " mm; its narrowest point is near " + detail::point_text(main.leak_point);
-    sec.diagnostics.disks = static_cast<int>(disks.size());
+    describe_leak(sec, run, main);
+    sec.diagnostics.disks = static_cast<int>(run.disks.size());
     sec.diagnostics.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return sec;
   }
-
   int pockets = 0;
   if (opt.pocket_neck_ratio > 0) {
-    const int dead = static_cast<int>(alive.size());
-    alive.push_back(0);
-    outside.push_back(0);
-    pockets = drop_pockets(disks, index, directions, 0, dead, opt.pocket_neck_ratio);
+    const int dead = static_cast<int>(run.alive.size());
+    run.alive.push_back(0);
+    run.outside.push_back(0);
+    pockets = drop_pockets(run.disks, run.index, run.directions, 0, dead, opt.pocket_neck_ratio);
   }
   if (opt.find_enclosed && !segs.empty()) {
-    // Lattice of candidate seeds; candidates inside a closed section (per-chain even-odd along each row) are skipped.
-    Eigen::AlignedBox2d box;
-    for (const Segment2& s : segs) {
-      box.extend(s.a);
-      box.extend(s.b);
-    }
-    box = box.intersection(wbox);
-    const double step = std::max(2.0 * rmin, box.sizes().maxCoeff() / 128.0);
-    int narts = 0;
-    for (const SlicePolyline& ch : slice.chains) narts = std::max(narts, ch.articulator + 1);
-    std::vector<char> parity(narts, 0);  // per articulator: even-odd over its chains
-    for (double y = box.min().y() + 0.5 * step; y < box.max().y(); y += step) {
-      std::vector<std::pair<double, int>> xs;
-      grid.for_each_in_box(Eigen::AlignedBox2d(Point2(box.min().x() - 1, y), Point2(box.max().x() + 1, y)), [&](int s) {
-        const Segment2& sg = segs[s];
-        if (!slice.chains[sg.chain].closed) return;
-        if ((sg.a.y() > y) == (sg.b.y() > y)) return;
-        xs.push_back({sg.a.x() + (y - sg.a.y()) / (sg.b.y() - sg.a.y()) * (sg.b.x() - sg.a.x()), sg.articulator});
-      });
-      std::sort(xs.begin(), xs.end());
-      std::fill(parity.begin(), parity.end(), 0);
-      int inside = 0;
-      size_t q = 0;
-      for (double x = box.min().x() + 0.5 * step; x < box.max().x(); x += step) {
-        for (; q < xs.size() && xs[q].first < x; ++q) {
-          char& pc = parity[xs[q].second];
-          pc ^= 1;
-          inside += pc ? 1 : -1;
-        }
-        const Point2 p(x, y);
-        if (inside > 0 || !detail::window_contains(win, p) || index.covered(p, disks)) continue;
-        const double r = grid.nearest(p).distance;
-        if (r < rmin) continue;
-        const int region = static_cast<int>(alive.size());
-        alive.push_back(1);
-        outside.push_back(0);
-        if (grow(p, r, region).leaked) {  // outside air: its disks stay to mark it explored
-          alive[region] = 0;
-          outside[region] = 1;
-        }
-        // A side cavity that is a seam the plane cuts obliquely (0.5 mm wide in 3D, several mm in the cut) is a
-        // sliver of false air: every disk of it is at least twice as wide in the cut as its 3D clearance, and that
-        // clearance is under r_min. Dropped. A thin cavity the plane cuts square (an interdental space) is kept:
-        // there the cut shows its true width.
-        if (alive[region] && probe) {
-          bool real = false;
-          for (size_t k = disks.size(); k-- > 0 && disks[k].region == region && !real;) {
-            const double d3 = probe->closest_point(slice.plane.to_3d(disks[k].c), rmin).distance;
-            real = !(d3 < rmin) || disks[k].r <= 2.0 * d3;
-          }
-          if (!real) alive[region] = 0;
-        }
-      }
-    }
-    // A side cavity opens beside the tract (piriform fossae behind the aryepiglottic folds, sublingual cavity under
-    // the tongue tip): an enclosed region farther than enclosed_max_distance from the seed's region is air between
-    // the outer faces of articulators, outside the tract, and is dropped.
-    std::vector<double> gap(alive.size(), std::numeric_limits<double>::infinity());
-    for (const Disk& d : disks) {
-      if (d.region == 0 || !alive[d.region]) continue;
-      for (const Disk& m : disks)
-        if (m.region == 0) gap[d.region] = std::min(gap[d.region], (d.c - m.c).norm() - d.r - m.r);
-    }
-    for (size_t k = 1; k < alive.size(); ++k)
-      if (alive[k] && gap[k] > opt.enclosed_max_distance) alive[k] = 0;
-    // An enclosed region on the other side of an open chain the seed's region lies against is inside the tissue that
-    // surface bounds (a cropped bone's interior behind the palate), however close: dropped.
-    if (opt.open_chain_sides)
-      for (size_t k = 1; k < alive.size() && k < region_sides.size(); ++k)
-        for (size_t c = 0; alive[k] && c < region_sides[k].size(); ++c)
-          if (region_sides[k][c] != 0 && region_sides[0][c] != 0 && region_sides[k][c] != region_sides[0][c])
-            alive[k] = 0;
+    run.grow_enclosed_regions();
+    run.drop_outside_regions();
   }
-
   int kept = 0;
-  for (const Disk& d : disks) kept += alive[d.region] ? 1 : 0;
+  const std::vector<Ring2> rings = run.trace(kept);
   sec.diagnostics.disks = kept;
-  const double extent = std::max(wbox.sizes().maxCoeff(), 1e-6);
-  double h = opt.grid_step;
-  if (h <= 0.0) {
-    Eigen::AlignedBox2d ub;
-    for (const Disk& d : disks)
-      if (alive[d.region]) {
-        ub.extend(d.c - Point2(d.r, d.r));
-        ub.extend(d.c + Point2(d.r, d.r));
-      }
-    h = std::max(rmin / 4.0, (ub.isEmpty() ? extent : ub.sizes().maxCoeff()) / 512.0);
-  }
-  std::vector<Ring2> rings = trace_union(disks, alive, h);
-
   // Snap every contour vertex onto its nearest boundary point; label edges by the boundary they run along.
-  const double snap = opt.snap_factor * rmin;
-  auto along_boundary = [&](int s0, int s1, const Point2& p0, const Point2& p1) {
-    if (s0 == s1) return true;
-    const Segment2& a = segs[s0];
-    const Segment2& b = segs[s1];
-    if (a.chain == b.chain) {
-      // Connected along the chain by a path not much longer than the straight edge: the edge follows the wall.
-      const SlicePolyline& ch = slice.chains[a.chain];
-      const int n = static_cast<int>(ch.points.size());
-      const int edges = ch.closed ? n : n - 1;
-      const double limit = 1.5 * (p1 - p0).norm() + 1e-9;
-      for (int dir : {1, -1}) {
-        int e = a.index;
-        Point2 cur = p0;
-        double len = 0.0;
-        for (int steps = 0; steps < 64; ++steps) {
-          const int vtx = (dir > 0 ? e + 1 : e) % n;  // the vertex where edge e ends, walking in direction dir
-          len += (ch.points[vtx] - cur).norm();
-          cur = ch.points[vtx];
-          int ne = e + dir;
-          if (ch.closed)
-            ne = (ne + edges) % edges;
-          else if (ne < 0 || ne >= edges)
-            break;
-          e = ne;
-          if (e == b.index) {
-            // Neighbouring edges always: the contour wraps around a corner of the articulator.
-            if (steps == 0 || len + (p1 - cur).norm() <= limit) return true;
-            break;
-          }
-          if (len > limit) break;
-        }
-      }
-      return false;
-    }
-    // Different chains: the edge follows the boundary only where the two touch (a contact of two articulators).
-    auto dseg = [](const Segment2& s, const Segment2& r) {
-      double m = std::min({(detail::closest_on_segment(s.a, s.b, r.a) - r.a).norm(),
-                           (detail::closest_on_segment(s.a, s.b, r.b) - r.b).norm(),
-                           (detail::closest_on_segment(r.a, r.b, s.a) - s.a).norm(),
-                           (detail::closest_on_segment(r.a, r.b, s.b) - s.b).norm()});
-      const Point2 d1 = s.b - s.a, d2 = r.b - r.a, w = r.a - s.a;
-      const double den = d1.x() * d2.y() - d1.y() * d2.x();
-      if (den != 0.0) {
-        const double t = (w.x() * d2.y() - w.y() * d2.x()) / den, u = (w.x() * d1.y() - w.y() * d1.x()) / den;
-        if (t >= 0 && t <= 1 && u >= 0 && u <= 1) m = 0.0;
-      }
-      return m;
-    };
-    return dseg(a, b) <= 1e-9 * std::max(1.0, p0.norm());
-  };
-  // Snapping a contour vertex onto its nearest boundary point can make edges cross (vertices near a slit snap to
-  // alternate walls, a thin tissue spur pulls two stretches of contour onto one point, ...). `allow` says per raw
-  // vertex whether it is snapped; a vertex is still labelled by the boundary within snap distance, so keeping it off
-  // the wall does not turn its edges into bridges.
-  struct Built {
-    Ring2 ring;
-    std::vector<int> labels, origin;  // origin: the raw contour vertex each vertex comes from
-  };
-  // `snaps`: each raw vertex's nearest boundary point within snap distance, found once per ring (a ring is rebuilt
-  // every time a vertex is unsnapped).
-  auto build_ring = [&](const Ring2& raw, const std::vector<SegmentGrid::Nearest>& snaps,
-                        const std::vector<char>& allow) {
-    Ring2 r = raw;
-    std::vector<int> on(r.size(), -1), near(r.size(), -1);
-    for (size_t i = 0; i < r.size(); ++i) {
-      const SegmentGrid::Nearest& nn = snaps[i];
-      if (nn.segment < 0) continue;
-      near[i] = nn.segment;
-      if (allow[i]) {
-        r[i] = nn.point;
-        on[i] = nn.segment;
-      }
-    }
-    std::vector<int> l(r.size());
-    for (size_t i = 0; i < r.size(); ++i) {
-      const size_t j = (i + 1) % r.size();
-      l[i] = (near[i] >= 0 && near[j] >= 0 && along_boundary(near[i], near[j], r[i], r[j])) ? segs[near[i]].articulator
-                                                                                         : kBridgeEdge;
-    }
-    // Shortest bridges: the contour leaves one wall at P and meets the other at Q somewhere on the rounded union
-    // border; the gap is really spanned by the shortest segment from the end of one wall to the other wall. Replace
-    // P -> Q by P -> Q' -> Q (Q' on P's chain nearest to Q) or P -> P' -> Q (P' on Q's chain nearest to P), twice so
-    // both ends can move.
-    struct Pt {
-      Point2 p;
-      int seg;
-    };
-    Built out;
-    std::vector<Pt> pts;
-    std::vector<int> lab;
-    for (size_t i = 0; i < r.size(); ++i) {
-      const size_t j = (i + 1) % r.size();
-      pts.assign({{r[i], on[i]}, {r[j], on[j]}});
-      lab.assign({l[i]});
-      for (int pass = 0; pass < 2 && on[i] >= 0 && on[j] >= 0; ++pass) {
-        const auto bk = std::find(lab.begin(), lab.end(), kBridgeEdge);
-        if (bk == lab.end()) break;
-        const size_t b = bk - lab.begin();
-        const Pt P = pts[b], Q = pts[b + 1];
-        const double w = (Q.p - P.p).norm();
-        const int cp = segs[P.seg].chain, cq = segs[Q.seg].chain;
-        const auto qa = grid.nearest(Q.p, w, [&](const Segment2& sg) { return sg.chain == cp; });
-        const auto pb = grid.nearest(P.p, w, [&](const Segment2& sg) { return sg.chain == cq; });
-        const bool ok_a = qa.segment >= 0 && qa.distance < w - 1e-9 && along_boundary(P.seg, qa.segment, P.p, qa.point);
-        const bool ok_b = pb.segment >= 0 && pb.distance < w - 1e-9 && along_boundary(pb.segment, Q.seg, pb.point, Q.p);
-        if (ok_a && (!ok_b || qa.distance <= pb.distance)) {
-          pts.insert(pts.begin() + b + 1, {qa.point, qa.segment});
-          lab[b] = segs[P.seg].articulator;
-          lab.insert(lab.begin() + b + 1, kBridgeEdge);
-        } else if (ok_b) {
-          pts.insert(pts.begin() + b + 1, {pb.point, pb.segment});
-          lab.insert(lab.begin() + b + 1, segs[Q.seg].articulator);
-        } else {
-          break;
-        }
-      }
-      for (size_t m = 0; m + 1 < pts.size(); ++m) {
-        out.ring.push_back(pts[m].p);
-        out.labels.push_back(lab[m]);
-        out.origin.push_back(static_cast<int>(i));  // inserted points vanish when vertex i is not snapped
-      }
-    }
-    detail::simplify_ring(out.ring, out.labels, 1e-7, &out.origin);
-    return out;
-  };
-
-  const int nr = static_cast<int>(rings.size());
-  std::vector<std::vector<char>> allow(nr);
-  std::vector<Built> built(nr);
-  std::vector<char> fallback(nr, 0);
-  std::vector<double> raw_sign(nr);
-  std::vector<std::vector<double>> disp(nr);  // how far snapping moves each raw vertex (0: not snapped)
-  std::vector<std::vector<SegmentGrid::Nearest>> snaps(nr);
-  double coord = 1.0;
-  for (int k = 0; k < nr; ++k) {
-    allow[k].assign(rings[k].size(), 1);
-    snaps[k].resize(rings[k].size());
-    disp[k].assign(rings[k].size(), 0.0);
-    for (size_t i = 0; i < rings[k].size(); ++i) {
-      snaps[k][i] = grid.nearest(rings[k][i], snap);
-      if (snaps[k][i].segment >= 0) disp[k][i] = std::max(snaps[k][i].distance, 1e-300);
-    }
-    built[k] = build_ring(rings[k], snaps[k], allow[k]);
-    raw_sign[k] = signed_area(rings[k]) > 0 ? 1.0 : -1.0;
-    for (const Point2& p : rings[k]) coord = std::max(coord, p.cwiseAbs().maxCoeff());
-  }
-  // Far above the rounding error of the coordinates, far below the grid step: no conflict at this tolerance means
-  // simple, disjoint rings for exact predicates too.
-  const double tol = std::max(1e-6, 1e-10 * coord);
-  auto give_up = [&](int k) {
-    fallback[k] = 1;
-    std::fill(allow[k].begin(), allow[k].end(), 0);
-  };
-  // Problems of the current rings: edge conflicts; when there are none, rings whose orientation no longer matches
-  // their nesting (an outer must be CCW at even depth, a hole CW at odd depth) or that flipped against the trace.
-  // Also spikes: vertices where the ring turns back at less than kSpikeDeg, a thin antenna or notch that snapping
-  // pulled out of the contour; simple, but a loft between such sections folds its walls.
-  constexpr double kSpikeDeg = 15.0;
-  auto find_problems = [&](std::vector<detail::RingConflict>& conflicts, std::vector<int>& bad_rings,
-                           std::vector<std::pair<int, int>>& spikes) {
-    std::vector<Ring2> cur;
-    std::vector<int> id;
-    for (int k = 0; k < nr; ++k)
-      if (built[k].ring.size() >= 3) {  // a ring simplified below 3 vertices encloses nothing and is dropped
-        cur.push_back(built[k].ring);
-        id.push_back(k);
-      }
-    conflicts = detail::ring_conflicts(cur, tol);
-    for (detail::RingConflict& c : conflicts) {
-      c.ring_a = id[c.ring_a];
-      c.ring_b = id[c.ring_b];
-    }
-    bad_rings.clear();
-    spikes.clear();
-    for (size_t a = 0; a < cur.size(); ++a) {
-      const Ring2& r = cur[a];
-      const int n = static_cast<int>(r.size());
-      for (int v = 0; v < n; ++v) {
-        const Point2 e1 = r[(v + n - 1) % n] - r[v], e2 = r[(v + 1) % n] - r[v];
-        const double ang = std::atan2(std::abs(e1.x() * e2.y() - e1.y() * e2.x()), e1.dot(e2)) * 180.0 / std::numbers::pi;
-        if (ang < kSpikeDeg) spikes.push_back({id[a], v});
-      }
-    }
-    if (!conflicts.empty()) return;
-    for (size_t a = 0; a < cur.size(); ++a) {
-      int depth = 0;
-      for (size_t b = 0; b < cur.size(); ++b)
-        if (b != a && contains(cur[b], cur[a][0])) ++depth;
-      const double sa = signed_area(cur[a]);
-      if ((sa > 0) != (depth % 2 == 0) || sa * raw_sign[id[a]] <= 0) bad_rings.push_back(id[a]);
-    }
-  };
-  constexpr int kPasses = 32;
-  std::vector<detail::RingConflict> conflicts;
-  std::vector<int> bad_rings;
-  std::vector<std::pair<int, int>> spikes;
-  for (int pass = 0;; ++pass) {
-    find_problems(conflicts, bad_rings, spikes);
-    if (conflicts.empty() && bad_rings.empty() && spikes.empty()) break;
-    if (pass >= kPasses) {
-      if (conflicts.empty() && bad_rings.empty()) break;  // spikes alone never cost a ring its snapping
-      // Whatever is still in conflict takes its unsnapped contour; once all are, stop (the trace is simple).
-      bool changed = false;
-      auto all_fallback = [&](int k) {
-        if (!fallback[k]) {
-          give_up(k);
-          changed = true;
-        }
-      };
-      for (const auto& c : conflicts) {
-        all_fallback(c.ring_a);
-        all_fallback(c.ring_b);
-      }
-      for (int k : bad_rings) all_fallback(k);
-      if (!changed) break;
-      for (int k = 0; k < nr; ++k)
-        if (fallback[k]) built[k] = build_ring(rings[k], snaps[k], allow[k]);
-      continue;
-    }
-    std::vector<char> dirty(nr, 0);
-    // Per conflict, first only the one vertex of the two edges that snapping moved farthest (the usual culprit: a
-    // vertex pulled onto a wall across a slit or spur); from pass kAllEnds on, every end of both edges; from pass
-    // kRanges on, every raw vertex the edges stand for (a stretch merged into one straight edge along the wall).
-    constexpr int kAllEnds = 16, kRanges = 24;
-    auto candidates = [&](int k, int e, std::vector<std::pair<int, int>>& out) {
-      const Built& bk = built[k];
-      const int n = static_cast<int>(bk.ring.size());
-      if (e < 0 || n < 3) return false;
-      const int m = static_cast<int>(rings[k].size());
-      const int o0 = bk.origin[e], o1 = bk.origin[(e + 1) % n];
-      out.push_back({k, o0});
-      out.push_back({k, o1});
-      if (pass >= kRanges)
-        for (int v = o0; v != o1; v = (v + 1) % m) out.push_back({k, v});
-      return true;
-    };
-    auto unsnap = [&](int k, int v) {
-      if (fallback[k] || !allow[k][v]) return false;
-      allow[k][v] = 0;
-      dirty[k] = 1;
-      return true;
-    };
-    for (const auto& c : conflicts) {
-      std::vector<std::pair<int, int>> cand;
-      bool ok = candidates(c.ring_a, c.edge_a, cand);
-      ok = candidates(c.ring_b, c.edge_b, cand) && ok;
-      if (!ok) {
-        for (int k : {c.ring_a, c.ring_b})
-          if (!fallback[k]) {
-            give_up(k);
-            dirty[k] = 1;
-          }
-        continue;
-      }
-      if (pass >= kAllEnds) {
-        for (const auto& [k, v] : cand) unsnap(k, v);
-        continue;
-      }
-      int best = -1;
-      for (size_t q = 0; q < cand.size(); ++q) {
-        const auto [k, v] = cand[q];
-        if (fallback[k] || !allow[k][v] || disp[k][v] <= 0.0) continue;
-        if (best < 0 || disp[k][v] > disp[cand[best].first][cand[best].second]) best = static_cast<int>(q);
-      }
-      if (best >= 0) unsnap(cand[best].first, cand[best].second);
-    }
-    for (int k : bad_rings)
-      if (!fallback[k]) {
-        give_up(k);
-        dirty[k] = 1;
-      }
-    // A spike: unsnap its tip, or when the tip is a raw vertex, the snapped neighbour that moved farthest.
-    for (const auto& [k, v] : spikes) {
-      if (fallback[k] || dirty[k]) continue;  // a ring changed this pass is looked at again next pass
-      const Built& bk = built[k];
-      const int n = static_cast<int>(bk.ring.size());
-      const int tip = bk.origin[v];
-      if (allow[k][tip] && disp[k][tip] > 0.0) {
-        unsnap(k, tip);
-        continue;
-      }
-      int best = -1;
-      for (int o : {bk.origin[(v + n - 1) % n], bk.origin[(v + 1) % n]})
-        if (allow[k][o] && disp[k][o] > 0.0 && (best < 0 || disp[k][o] > disp[k][best])) best = o;
-      if (best >= 0) unsnap(k, best);
-    }
-    bool any = false;
-    for (int k = 0; k < nr; ++k)
-      if (dirty[k]) {
-        built[k] = build_ring(rings[k], snaps[k], allow[k]);
-        any = true;
-      }
-    // Nothing left to unsnap at this level where the conflicts are: escalate at once (remaining spikes stay).
-    if (!any && conflicts.empty() && bad_rings.empty()) break;
-    if (!any) pass = pass < kAllEnds ? kAllEnds - 1 : pass < kRanges ? kRanges - 1 : kPasses - 1;
-  }
-
+  detail::SnappedRings snapped = detail::snap_rings_to_walls(rings, slice, grid, opt.snap_factor * rmin);
   std::vector<std::string> notes;
-  const int fell_back = static_cast<int>(std::count(fallback.begin(), fallback.end(), 1));
-  if (fell_back)
-    notes.push_back(std::to_string(fell_back) + " contour ring(s) kept unsnapped: snapping them onto the boundary "
-                    "made edges cross");
-  if (!conflicts.empty() || !bad_rings.empty())
-    notes.push_back("the contour is not simple even unsnapped (" + std::to_string(conflicts.size()) +
-                    " edge conflict(s), " + std::to_string(bad_rings.size()) + " misnested ring(s))");
-  std::vector<Ring2> final_rings;
-  std::vector<std::vector<int>> labels;
-  for (Built& bk : built)
-    if (bk.ring.size() >= 3) {
-      final_rings.push_back(std::move(bk.ring));
-      labels.push_back(std::move(bk.labels));
-    }
+  if (snapped.unsnapped)
+    notes.push_back(std::to_string(snapped.unsnapped) + " contour ring(s) kept unsnapped: snapping them onto the "
+                    "boundary made edges cross");
+  if (snapped.conflicts || snapped.misnested)
+    notes.push_back("the contour is not simple even unsnapped (" + std::to_string(snapped.conflicts) +
+                    " edge conflict(s), " + std::to_string(snapped.misnested) + " misnested ring(s))");
+  std::vector<Ring2> final_rings = std::move(snapped.rings);
+  std::vector<std::vector<int>> labels = std::move(snapped.labels);
   sec.polygons = detail::assemble_polygons(std::move(final_rings), std::move(labels));
   update_measures(sec);
   sec.diagnostics.bridges = detail::bridges_from_labels(sec.polygons);
-  const int regions = static_cast<int>(std::count(alive.begin(), alive.end(), 1));
+  const int regions = static_cast<int>(std::count(run.alive.begin(), run.alive.end(), 1));
   if (regions > 1) notes.insert(notes.begin(), std::to_string(regions - 1) + " enclosed side region(s) found");
   if (pockets > 0) notes.insert(notes.begin(), std::to_string(pockets) + " pocket(s) behind a neck left out");
   for (size_t k = 0; k < notes.size(); ++k) sec.diagnostics.message += (k ? "; " : "") + notes[k];
