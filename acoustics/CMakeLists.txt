@@ -4,6 +4,8 @@ add_library(vtrecon_acoustics
   src/tube_model.cpp
   src/find_formants.cpp
   src/synthesize_vowel.cpp
+  src/synthesize_vowel_3d.cpp
+  src/wall_pressure.cpp
   src/plot_spectrum.cpp
   src/analyse_tract.cpp
   src/acoustic_mesh.cpp

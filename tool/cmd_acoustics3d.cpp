@@ -2,7 +2,9 @@
 // transfer function, formants and bandwidths (|H| peaks and complex eigenvalues), lossless modes, pressure fields.
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <string>
 
@@ -11,7 +13,10 @@
 #include <vtrecon/acoustics/analyse_tract.hpp>
 #include <vtrecon/acoustics/compare_1d_3d.hpp>
 #include <vtrecon/error.hpp>
+#include <vtrecon/acoustics/wall_pressure.hpp>
+#include <vtrecon/mesh/labels.hpp>
 #include <vtrecon/mesh/read_tet_mesh.hpp>
+#include <vtrecon/viewer_offscreen/render_surface_field.hpp>
 
 namespace vtrecon::tool {
 namespace {
@@ -19,9 +24,49 @@ namespace {
 struct Acoustics3dArgs {
   std::string input, out, compare_1d, outlet = "zero", wall = "impedance", solver = "umfpack";
   int order = 2, count = 5, modes = 20, threads = 0, abc = 2;
-  double f_min = 20, f_max = 10000, df = 20, radius_mm = 0;
-  bool no_fields = false, no_png = false, no_complex = false, json = false;
+  double f_min = 20, f_max = 10000, df = 20, radius_mm = 0, f0 = 100, duration = 1;
+  bool no_fields = false, no_png = false, no_complex = false, json = false, no_wav = false;
 };
+
+// The view of a tract from its caps, so the lateral view shows its length whatever the mesh's axes: superior
+// against the glottis cap's outward normal, anterior along the lip cap's (made orthogonal). The documented scene
+// convention when either cap is missing or the two are parallel.
+AnatomicalFrame frame_from_caps(const TriMesh& s) {
+  Eigen::Vector3d n_in = Eigen::Vector3d::Zero(), n_out = Eigen::Vector3d::Zero();
+  for (int f = 0; f < s.num_faces(); ++f) {
+    const Eigen::Vector3d a = s.V.row(s.F(f, 0)), b = s.V.row(s.F(f, 1)), c = s.V.row(s.F(f, 2));
+    const Eigen::Vector3d n = (b - a).cross(c - a);  // 2 x area, outward
+    if (s.labels[f] == surface_label::inlet) n_in += n;
+    if (s.labels[f] == surface_label::outlet) n_out += n;
+  }
+  AnatomicalFrame fr;
+  const Eigen::Vector3d sup = -n_in.normalized();
+  const Eigen::Vector3d ant = n_out - n_out.dot(sup) * sup;
+  if (n_in.norm() == 0 || n_out.norm() == 0 || ant.norm() < 0.1 * n_out.norm()) return fr;
+  fr.superior = sup;
+  fr.anterior = ant.normalized();
+  fr.left = fr.superior.cross(fr.anterior);
+  fr.from_landmarks = true;
+  return fr;
+}
+
+// pressure_F<k>.png next to pressure_F<k>.vtu: |p| on the cavity's boundary at each formant, lateral view.
+void write_wall_pressure_pngs(const vtrecon::acoustics::Analysis3dResult& r, const std::string& out) {
+  for (size_t k = 0; k < r.fields.size() && k < r.formants.formants.size(); ++k) {
+    auto w = vtrecon::acoustics::wall_pressure(r.system.mesh, r.fields[k]);
+    for (double& v : w.abs_p) v *= 1e-6;  // Pa per m^3/s -> Pa per cm^3/s
+    SurfaceFieldOptions so;
+    so.frame = frame_from_caps(w.surface);
+    char title[160];
+    std::snprintf(title, sizeof title, "%s: |p| at F%zu = %.0f Hz (max %.3g Pa per cm^3/s)", r.system.mesh.name.c_str(),
+                  k + 1, r.formants.formants[k].frequency, *std::max_element(w.abs_p.begin(), w.abs_p.end()));
+    so.title = title;
+    so.unit = "|p|, Pa per cm^3/s";
+    so.value_min = 0.0;
+    const auto img = render_surface_field(w.surface, w.abs_p, so);
+    write_png(img.image, std::filesystem::path(out) / ("pressure_F" + std::to_string(k + 1) + ".png"));
+  }
+}
 
 int run_acoustics3d(const Acoustics3dArgs& a) {
   using namespace vtrecon::acoustics;
@@ -41,6 +86,9 @@ int run_acoustics3d(const Acoustics3dArgs& a) {
   o.modes = a.modes;
   o.fields = !a.no_fields;
   o.plot = !a.no_png;
+  o.vowel = !a.no_wav;
+  o.vowel_options.synthesis.glottis.f0 = a.f0;
+  o.vowel_options.synthesis.duration = a.duration;
   const TetMesh mesh = read_tet_mesh(a.input);
   const Analysis3dResult r = analyse_cavity_3d(mesh, o);
   for (const auto& w : r.warnings) spdlog::warn("{}", w);
@@ -53,6 +101,7 @@ int run_acoustics3d(const Acoustics3dArgs& a) {
                  "hemisphere", r.radiation.radius * 1e3, r.radiation.radius / r.radiation.outlet_radius,
                  r.radiation.radiation_tets, o.solver.abc_order);
   write_analysis_3d_outputs(r, o, a.out);
+  if (o.plot) write_wall_pressure_pngs(r, a.out);
   if (!a.compare_1d.empty()) {
     const Comparison1d3d c = compare_with_1d(load_area_function(a.compare_1d), r, o);
     write_comparison_outputs(c, r, a.out);
@@ -69,8 +118,9 @@ int run_acoustics3d(const Acoustics3dArgs& a) {
     std::printf("F%zu = %8.1f Hz  B%zu = %6.1f Hz   complex eigenvalue: %8.1f Hz, B = %6.1f Hz (lossless %8.1f Hz)\n",
                 k + 1, f.frequency, k + 1, f.bandwidth, f.complex_frequency, f.complex_bandwidth, f.modal_frequency);
   }
-  std::printf("wrote %s/{transfer_function_3d.csv, formants_3d.json%s%s}\n", a.out.c_str(),
-              o.plot ? ", spectrum_3d.png" : "", o.fields ? ", pressure_F*.vtu" : "");
+  std::printf("wrote %s/{transfer_function_3d.csv, formants_3d.json%s%s%s%s}\n", a.out.c_str(),
+              o.plot ? ", spectrum_3d.png" : "", o.fields ? ", pressure_F*.vtu" : "",
+              o.fields && o.plot ? ", pressure_F*.png" : "", r.vowel.samples.empty() ? "" : ", vowel_3d.wav");
   return 0;
 }
 
@@ -110,7 +160,10 @@ void register_acoustics3d(CLI::App& app, Action& action) {
   cmd->add_option("--threads", args->threads, "TBB threads for the sweep (0: all cores)")->capture_default_str();
   cmd->add_flag("--no-complex", args->no_complex, "Formants from |H| peaks only (no complex eigenvalues)");
   cmd->add_flag("--no-fields", args->no_fields, "Do not write pressure_F*.vtu");
-  cmd->add_flag("--no-png", args->no_png, "Do not plot spectrum_3d.png");
+  cmd->add_flag("--no-png", args->no_png, "Do not plot spectrum_3d.png and pressure_F*.png");
+  cmd->add_flag("--no-wav", args->no_wav, "Do not synthesize vowel_3d.wav");
+  cmd->add_option("--f0", args->f0, "vowel_3d.wav: glottal pulse rate, Hz")->capture_default_str();
+  cmd->add_option("--duration", args->duration, "vowel_3d.wav: duration, s")->capture_default_str();
   cmd->add_flag("--json", args->json, "Print formants_3d.json on stdout");
   cmd->footer("Example:\n  vtrecon reconstruct meshes/phantom_default/scene.json --out /tmp/rec --volume\n  vtrecon acoustics3d /tmp/rec/cavity.msh --out /tmp/rec/acoustics3d\n  vtrecon acoustics3d /tmp/rec/cavity.msh --out /tmp/rec/rad3d --outlet radiation --order 1 --fmax 5000");
   cmd->callback([args, &action] { action = [args] { return run_acoustics3d(*args); }; });

@@ -11,6 +11,7 @@ add_library(vtrecon_viewer_offscreen
   src/write_standard_pictures.cpp
   src/frame_section_plots.cpp
   src/plot_time_series.cpp
+  src/render_surface_field.cpp
 )
 target_include_directories(vtrecon_viewer_offscreen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vtrecon_viewer_offscreen PUBLIC vtrecon_cavity

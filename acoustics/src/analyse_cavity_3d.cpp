@@ -57,6 +57,13 @@ Analysis3dResult analyse_cavity_3d(const TetMesh& mesh, const Analysis3dOptions&
   }
   if (o.fields)
     for (const auto& fm : r.formants.formants) r.fields.push_back(solve_pressure(r.system, fm.frequency));
+  if (o.vowel) {
+    try {
+      r.vowel = synthesize_vowel_3d(r.sweep, o.vowel_options);
+    } catch (const RunError& e) {
+      r.warnings.push_back(std::string("acoustics3d: no vowel_3d.wav: ") + e.what());
+    }
+  }
   return r;
 }
 
@@ -115,6 +122,14 @@ nlohmann::json analysis_3d_to_json(const Analysis3dResult& r, const Analysis3dOp
                    {"sweep", r.sweep.seconds},
                    {"formants", r.seconds_formants},
                    {"modes", r.modes.seconds}};
+  if (!r.vowel.samples.empty())
+    j["vowel_3d"] = {{"file", "vowel_3d.wav"},
+                     {"sample_rate_Hz", r.vowel.sample_rate},
+                     {"duration_s", o.vowel_options.synthesis.duration},
+                     {"f0_Hz", o.vowel_options.synthesis.glottis.f0},
+                     {"pulses", r.vowel.pulses},
+                     {"response", "P_rad/U_in (simple source at the radiation distance), sweep interpolated"},
+                     {"pascal_per_unit", r.vowel.scale}};
   j["frequencies"] = r.sweep.response.size();
   j["extra_solves"] = r.formants.extra_solves;
   j["warnings"] = r.warnings;
@@ -140,6 +155,7 @@ void write_analysis_3d_outputs(const Analysis3dResult& r, const Analysis3dOption
                to_string(o.solver.wall) + " walls, order " + std::to_string(r.system.mesh.order) + ")";
     plot_spectrum_png(to_transfer_function(r.sweep), r.formants.quantity, marks, out / "spectrum_3d.png", po);
   }
+  if (!r.vowel.samples.empty()) write_wav(r.vowel.samples, r.vowel.sample_rate, out / "vowel_3d.wav");
   for (size_t k = 0; k < r.fields.size(); ++k)
     write_pressure_vtu(r.system.mesh, r.fields[k], out / ("pressure_F" + std::to_string(k + 1) + ".vtu"));
 }

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <random>
 
@@ -49,6 +50,32 @@ struct FftBuffers {
   }
 };
 
+void validate_synthesis(const SynthesisOptions& o) {
+  if (o.sample_rate < 8000 || o.sample_rate > 384000)
+    throw InputError("synthesis: sample_rate = " + std::to_string(o.sample_rate) + " Hz; expected 8000..384000");
+  if (!std::isfinite(o.duration) || o.duration <= 0.0 || o.duration > 60.0)
+    throw InputError("synthesis: duration = " + std::to_string(o.duration) + " s; expected 0 < duration <= 60");
+  const int nir = o.impulse_response_samples;
+  if (nir < 256 || nir > (1 << 22) || (nir & (nir - 1)) != 0)
+    throw InputError("synthesis: impulse_response_samples = " + std::to_string(nir) +
+                     "; expected a power of two in 256..4194304");
+  const auto& g = o.glottis;
+  if (!std::isfinite(g.f0) || g.f0 <= 0.0 || g.f0 > o.sample_rate / 4.0)
+    throw InputError("synthesis: f0 = " + std::to_string(g.f0) + " Hz; expected 0 < f0 <= sample_rate/4");
+  if (!(g.open_quotient > 0.0 && g.open_quotient <= 1.0))
+    throw InputError("synthesis: open_quotient = " + std::to_string(g.open_quotient) + "; expected 0 < OQ <= 1");
+  if (!(g.speed_quotient > 0.0 && std::isfinite(g.speed_quotient)))
+    throw InputError("synthesis: speed_quotient = " + std::to_string(g.speed_quotient) + "; expected > 0");
+  if (!(g.amplitude > 0.0 && std::isfinite(g.amplitude)))
+    throw InputError("synthesis: amplitude = " + std::to_string(g.amplitude) + " m^3/s; expected > 0");
+  if (!(g.jitter >= 0.0 && g.jitter < 0.5))
+    throw InputError("synthesis: jitter = " + std::to_string(g.jitter) + "; expected 0 <= jitter < 0.5");
+  if (!(o.peak > 0.0 && o.peak <= 1.0))
+    throw InputError("synthesis: peak = " + std::to_string(o.peak) + "; expected 0 < peak <= 1");
+  if (!(o.fade >= 0.0 && o.fade < o.duration / 2.0))
+    throw InputError("synthesis: fade = " + std::to_string(o.fade) + " s; expected 0 <= fade < duration/2");
+}
+
 }  // namespace
 
 std::vector<double> rosenberg_pulse_train(const GlottalPulseOptions& o, int sample_rate, double duration,
@@ -82,30 +109,13 @@ std::vector<double> rosenberg_pulse_train(const GlottalPulseOptions& o, int samp
 SynthesisResult synthesize_vowel(const AreaFunction& af, const TubeModelOptions& model, const SynthesisOptions& o) {
   validate(af);
   validate(model);
-  if (o.sample_rate < 8000 || o.sample_rate > 384000)
-    throw InputError("synthesis: sample_rate = " + std::to_string(o.sample_rate) + " Hz; expected 8000..384000");
-  if (!std::isfinite(o.duration) || o.duration <= 0.0 || o.duration > 60.0)
-    throw InputError("synthesis: duration = " + std::to_string(o.duration) + " s; expected 0 < duration <= 60");
-  const int nir = o.impulse_response_samples;
-  if (nir < 256 || nir > (1 << 22) || (nir & (nir - 1)) != 0)
-    throw InputError("synthesis: impulse_response_samples = " + std::to_string(nir) +
-                     "; expected a power of two in 256..4194304");
-  const auto& g = o.glottis;
-  if (!std::isfinite(g.f0) || g.f0 <= 0.0 || g.f0 > o.sample_rate / 4.0)
-    throw InputError("synthesis: f0 = " + std::to_string(g.f0) + " Hz; expected 0 < f0 <= sample_rate/4");
-  if (!(g.open_quotient > 0.0 && g.open_quotient <= 1.0))
-    throw InputError("synthesis: open_quotient = " + std::to_string(g.open_quotient) + "; expected 0 < OQ <= 1");
-  if (!(g.speed_quotient > 0.0 && std::isfinite(g.speed_quotient)))
-    throw InputError("synthesis: speed_quotient = " + std::to_string(g.speed_quotient) + "; expected > 0");
-  if (!(g.amplitude > 0.0 && std::isfinite(g.amplitude)))
-    throw InputError("synthesis: amplitude = " + std::to_string(g.amplitude) + " m^3/s; expected > 0");
-  if (!(g.jitter >= 0.0 && g.jitter < 0.5))
-    throw InputError("synthesis: jitter = " + std::to_string(g.jitter) + "; expected 0 <= jitter < 0.5");
-  if (!(o.peak > 0.0 && o.peak <= 1.0))
-    throw InputError("synthesis: peak = " + std::to_string(o.peak) + "; expected 0 < peak <= 1");
-  if (!(o.fade >= 0.0 && o.fade < o.duration / 2.0))
-    throw InputError("synthesis: fade = " + std::to_string(o.fade) + " s; expected 0 <= fade < duration/2");
+  return synthesize_from_response([&](double f) { return evaluate_tract(af, model, f).p_radiated; }, o);
+}
 
+SynthesisResult synthesize_from_response(const std::function<cplx(double)>& p_radiated, const SynthesisOptions& o) {
+  validate_synthesis(o);
+  const int nir = o.impulse_response_samples;
+  const auto& g = o.glottis;
   SynthesisResult res;
   res.sample_rate = o.sample_rate;
   res.glottal_flow = rosenberg_pulse_train(g, o.sample_rate, o.duration, &res.pulses);
@@ -116,7 +126,7 @@ SynthesisResult synthesize_vowel(const AreaFunction& af, const TubeModelOptions&
     FftBuffers fb(nir);
     const double df = static_cast<double>(o.sample_rate) / nir;
     for (int k = 0; k <= nir / 2; ++k) {
-      const cplx v = k == 0 ? cplx(0.0) : evaluate_tract(af, model, k * df).p_radiated;
+      const cplx v = k == 0 ? cplx(0.0) : p_radiated(k * df);
       fb.spec[k][0] = v.real();
       fb.spec[k][1] = k == nir / 2 ? 0.0 : v.imag();
     }

@@ -15,3 +15,8 @@ vtrecon_add_test(test_synthesize_utterance
 vtrecon_add_test(test_acoustics_radiation
   SOURCES test_helmholtz_radiation.cpp
   LIBS vtrecon_acoustics)
+
+# 3D against 1D on the phantom tract (coarse mesh), the 3D vowel (libsndfile, Praat) and the |p| wall pictures.
+vtrecon_add_test(test_acoustics3d_phantom
+  SOURCES test_acoustics3d_phantom.cpp
+  LIBS vtrecon_acoustics vtrecon_biomech vtrecon_viewer_offscreen PkgConfig::SNDFILE)

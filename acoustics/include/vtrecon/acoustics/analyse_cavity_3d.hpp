@@ -7,6 +7,7 @@
 //   formants_3d.json          formants, bandwidths (both paths), modes, mesh and solver diagnostics, options
 //   spectrum_3d.png           |U_out/U_in| with the formants marked
 //   pressure_F<k>.vtu         |p|, Re p, Im p, dB at F<k> (per unit glottal volume velocity), points in mm
+//   vowel_3d.wav              the synthesized vowel: glottal pulses through the 3D P_rad/U_in (synthesize_vowel_3d)
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -16,6 +17,7 @@
 #include <vtrecon/acoustics/helmholtz_formants.hpp>
 #include <vtrecon/acoustics/helmholtz_modes.hpp>
 #include <vtrecon/acoustics/helmholtz_solver.hpp>
+#include <vtrecon/acoustics/synthesize_vowel_3d.hpp>
 #include <vtrecon/mesh/tet_mesh.hpp>
 
 namespace vtrecon::acoustics {
@@ -31,6 +33,8 @@ struct Analysis3dOptions {
   int modes = 20;                   // lossless modes to report (0: none)
   bool fields = true;               // pressure_F<k>.vtu
   bool plot = true;                 // spectrum_3d.png
+  bool vowel = true;                // vowel_3d.wav (a lossless run still synthesises: the grid-sampled H is finite)
+  Vowel3dOptions vowel_options;     // 44.1 kHz, 1 s, f0 100 Hz, as the 1D path
   double nodes_per_wavelength = 6;  // resolution warning threshold
 };
 
@@ -42,6 +46,7 @@ struct Analysis3dResult {
   std::vector<Eigen::VectorXcd> fields;  // pressure at each formant
   MeshResolution resolution;
   RadiationDomain radiation;             // outlet radiation: the half-ball's figures (its mesh left empty)
+  SynthesisResult vowel;                 // empty unless options.vowel
   std::vector<std::string> warnings;     // one line each (resolution, missing formants)
   double seconds_assembly = 0, seconds_formants = 0;
 };

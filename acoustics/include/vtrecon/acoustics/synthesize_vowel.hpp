@@ -4,6 +4,7 @@
 // model sampled on the FFT grid, and applied by FFT convolution.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <vector>
 
 #include <vtrecon/acoustics/tube_model.hpp>
@@ -43,6 +44,12 @@ std::vector<double> rosenberg_pulse_train(const GlottalPulseOptions& options, in
 // Throws InputError for invalid options (non-positive rate, f0 outside (0, sample_rate/4), quotients out of range).
 SynthesisResult synthesize_vowel(const AreaFunction& af, const TubeModelOptions& model,
                                  const SynthesisOptions& options = {});
+
+// The same synthesis from any radiated-pressure response P_radiated/U_glottis (Pa s/m^3) given as a function of
+// frequency (Hz, called on the impulse response's FFT grid, 0 < f <= sample_rate/2), e.g. the 3D solver's sampled
+// H(f) (synthesize_vowel_3d.hpp). Same option checks and errors as synthesize_vowel.
+SynthesisResult synthesize_from_response(const std::function<cplx(double)>& p_radiated,
+                                         const SynthesisOptions& options = {});
 
 // 16-bit PCM mono WAV through libsndfile, written to a temporary name then renamed. RunError when writing fails.
 void write_wav(const std::vector<float>& samples, int sample_rate, const std::filesystem::path& file);
