@@ -110,7 +110,8 @@ TEST(Acoustics3dPhantom, F1ToF3AgreeWithThe1dModelWithin3PercentBelow4kHz) {
 }
 
 // The 3D vowel: a 1 s WAV at 44.1 kHz that libsndfile reads back, peak-normalised, and whose spectrum Praat's
-// formant tracker reads with F1 and F2 within 5 % of the 3D formants (the 1D path's test, on the 3D response).
+// formant tracker reads with F1 and F2 within 5 % of the 3D formants (the 1D path's test, on the 3D response),
+// here from a coarse 50 Hz sweep, which the interpolation of 1/H has to bridge.
 TEST(Acoustics3dPhantom, SynthesizedVowelFrom3dResponseIsReadableAndHasThe3dFormants) {
   const PhantomTract& t = phantom_tract();
   Analysis3dOptions o = coarse_options(OutletCondition::baffle);
@@ -150,21 +151,24 @@ TEST(Acoustics3dPhantom, SynthesizedVowelFrom3dResponseIsReadableAndHasThe3dForm
   EXPECT_NEAR(p2, F2, 0.05 * F2);
 }
 
-// The sampled response the vowel is made from: exact at the sweep frequencies, zero above f_max, tapered below it.
-TEST(Acoustics3dPhantom, SampledResponseInterpolatesAndTapers) {
+// The sampled response the vowel is made from: exact between samples for a one-pole H (the interpolation of 1/H),
+// linear to 0 below the sweep, zero above f_max and tapered below it.
+TEST(Acoustics3dPhantom, SampledResponseInterpolatesAPoleExactlyAndTapers) {
+  const cplx pole(1000.0, 25.0), a(3e4, 1e3);
+  auto exact = [&](double f) { return f * a / (f - pole); };  // P_rad = f x const x H, H one pole
   Sweep3d s;
   for (int k = 1; k <= 100; ++k) {
     Response3d x;
     x.frequency = 50.0 * k;
-    x.p_radiated = std::polar(1.0 + 0.01 * k, 0.3 * k);  // phase wraps every ~21 samples
+    x.p_radiated = exact(x.frequency);
     s.response.push_back(x);
   }
   const SampledRadiatedResponse h(s, 0.05);
-  EXPECT_NEAR(std::abs(h(1000.0) - s.response[19].p_radiated), 0.0, 1e-12);
-  EXPECT_NEAR(std::arg(h(1025.0) / s.response[19].p_radiated), 0.15, 1e-9);  // unwrapped phase, halfway
-  EXPECT_NEAR(std::abs(h(25.0)), 0.5 * 1.01, 1e-12);                       // linear to 0 at DC
+  for (double f : {1000.0, 1012.5, 987.0, 2222.2})
+    EXPECT_NEAR(std::abs(h(f) / exact(f) - 1.0), 0.0, 1e-9) << f;  // 50 Hz steps, B = 50 Hz: still exact
+  EXPECT_NEAR(std::abs(h(25.0) / (0.5 * exact(50.0)) - 1.0), 0.0, 1e-12);  // below the sweep: linear to DC
   EXPECT_EQ(std::abs(h(5001.0)), 0.0);
-  EXPECT_NEAR(std::abs(h(4875.0)), 0.5 * std::abs(s.response[96].p_radiated) * 1.0, 0.02);  // taper midpoint
+  EXPECT_NEAR(std::abs(h(4875.0) / exact(4875.0)), 0.5, 1e-9);  // the taper's midpoint (4750..5000 Hz)
   EXPECT_THROW(SampledRadiatedResponse(Sweep3d{}, 0.05), InputError);
 }
 

@@ -105,18 +105,21 @@ SurfaceFieldImage render_surface_field(const TriMesh& surface, const std::vector
   in.meshes.push_back(std::move(d));
   const int bar_w = std::clamp(o.width / 6, 120, 400);
   if (o.width - bar_w < 50) throw InputError("render_surface_field: width " + std::to_string(o.width) + " too small");
+  // The title gets its own band above the picture (stamp_text's font is height / 28), so it never covers the mesh.
+  const int title_h = o.title.empty() ? 0 : static_cast<int>(std::max(10.0, o.height / 28.0) * 2.2);
   RenderOptions ro;
   ro.width = o.width - bar_w;
-  ro.height = o.height;
+  ro.height = o.height - title_h;
+  if (ro.height < 50) throw InputError("render_surface_field: height " + std::to_string(o.height) + " too small");
   Eigen::AlignedBox3d box;
   for (int i = 0; i < surface.num_vertices(); ++i) box.extend(surface.V.row(i).transpose());
   const Camera cam = fit_camera(o.view, box, o.frame, static_cast<double>(ro.width) / ro.height);
   const Image mesh_image = render_meshes(in, cam, ro).image;
 
   out.image = Image(o.width, o.height);
-  for (int y = 0; y < o.height; ++y)
+  for (int y = 0; y < ro.height; ++y)
     std::copy_n(mesh_image.rgb.begin() + static_cast<long>(y) * ro.width * 3, ro.width * 3,
-                out.image.rgb.begin() + static_cast<long>(y) * o.width * 3);
+                out.image.rgb.begin() + static_cast<long>(y + title_h) * o.width * 3);
   draw_colour_bar(out.image, bar_w, out.value_min, out.value_max, o.unit);
   if (!o.title.empty()) stamp_text(out.image, o.title, Corner::top_left);
   return out;

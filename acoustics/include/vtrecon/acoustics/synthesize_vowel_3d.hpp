@@ -3,8 +3,11 @@
 // with the impulse response of the 3D radiated-pressure response P_rad/U_in = j w rho U_out / (4 pi r U_in)
 // (helmholtz_solver.hpp; the 1D model's simple source at the same distance), through synthesize_from_response
 // (synthesize_vowel.hpp). The sweep is sampled on a grid (20 Hz by default), the impulse response needs it on the
-// FFT grid (2.7 Hz at 44.1 kHz, 16384 samples), so it is interpolated: log-magnitude and unwrapped phase linearly
-// between sweep frequencies, which follows a resonance peak far better than the real and imaginary parts do.
+// FFT grid (2.7 Hz at 44.1 kHz, 16384 samples), so it is interpolated. Not H itself: near a formant H ~ a/(f - s)
+// (one complex pole s), so 1/H is linear in f there and linear interpolation of 1/H (here f/P_rad, the same up to
+// a constant) is exact for an isolated pole; H's zeros (side-branch antiresonances) become poles of 1/H, where
+// the interpolated |H| is small anyway. Measured on the branchless phantom tract with 50 Hz steps: Praat's F1/F2
+// of the vowel -2.1/-1.9 % from the 3D formants with this, -12/-6 % with log-magnitude/phase interpolation.
 #include <vector>
 
 #include <vtrecon/acoustics/helmholtz_solver.hpp>
@@ -20,8 +23,8 @@ struct Vowel3dOptions {
   double taper_fraction = 0.05;
 };
 
-// P_rad/U_in at f (Hz) from the sweep: interpolated as above inside the sweep, falling linearly in magnitude to 0
-// at f = 0 below the first frequency (P_rad ~ j w rho U_out / (4 pi r) vanishes at DC), tapered to 0 over
+// P_rad/U_in at f (Hz) from the sweep: interpolated as above inside the sweep, falling linearly to 0 at f = 0
+// below the first frequency (P_rad ~ j w rho U_out / (4 pi r) vanishes at DC), tapered to 0 over
 // [f_max (1 - taper_fraction), f_max] and 0 above. InputError for fewer than 2 frequencies.
 class SampledRadiatedResponse {
  public:
@@ -29,7 +32,8 @@ class SampledRadiatedResponse {
   cplx operator()(double f) const;
 
  private:
-  std::vector<double> f_, log_mag_, phase_;  // Hz, ln |P_rad|, unwrapped rad
+  std::vector<double> f_;   // Hz
+  std::vector<cplx> g_;     // f / P_rad(f), Hz per (Pa s/m^3)
   double taper_begin_ = 0;
 };
 
