@@ -195,18 +195,22 @@ Disk baffle_disk(const TetMesh& m, const OutletFrame& fr, const RadiationDomainO
   // The equal-angle sweep stretches radial disk spacing by up to pi/2 on the hemisphere: cap the rings at 2/pi.
   const std::vector<double> tau = graded(R - rho_mean, edge, o.ring_growth, cap * 2 / kPi);
   rings = static_cast<int>(tau.size()) - 1;
-  const int nodes = std::max({static_cast<int>(ring.size()), o.min_ring_nodes,
-                              static_cast<int>(std::ceil(2 * kPi * R / cap))});
+  const int needed = std::max(o.min_ring_nodes, static_cast<int>(std::ceil(2 * kPi * R / cap)));
+  const int nodes = std::max(static_cast<int>(ring.size()), needed);
   std::vector<double> a_in(ang.size());
   for (size_t i = 0; i < ang.size(); ++i) a_in[i] = (ang[i] - ang[0]) / (2 * kPi);
+  // A rim with enough nodes keeps its own polar angles on every ring: each ring node then moves outwards along its
+  // rim node's ray, so consecutive rings are nested sector by sector and no zipped triangle can fold, however
+  // elongated the lip opening (uniform angles against a wide, flat rim folded triangles beside its flat sides).
+  const bool rim_angles = static_cast<int>(ring.size()) >= needed;
   int next = m.num_nodes();
   for (int j = 1; j <= rings; ++j) {
     std::vector<int> out;
     std::vector<double> a_out;
     for (int k = 0; k <= nodes; ++k) {
-      a_out.push_back(static_cast<double>(k) / nodes);
+      a_out.push_back(rim_angles ? a_in[static_cast<size_t>(k)] : static_cast<double>(k) / nodes);
       if (k == nodes) break;
-      const double phi = ang[0] + 2 * kPi * k / nodes;
+      const double phi = rim_angles ? ang[static_cast<size_t>(k)] : ang[0] + 2 * kPi * k / nodes;
       const double rb = rim_radius(d, ring, ang, phi), r = j == rings ? R : rb + (R - rb) * tau[static_cast<size_t>(j)];
       out.push_back(add_disk_node(d, fr, fr.c + r * (std::cos(phi) * fr.u + std::sin(phi) * fr.v), next++,
                                   j == rings));
