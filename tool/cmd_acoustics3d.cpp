@@ -22,7 +22,7 @@ namespace vtrecon::tool {
 namespace {
 
 struct Acoustics3dArgs {
-  std::string input, out, compare_1d, outlet = "zero", wall = "impedance", solver = "umfpack";
+  std::string input, out, compare_1d, outlet = "zero", wall = "impedance", solver = "umfpack", baffle = "infinite";
   int order = 2, count = 5, modes = 20, threads = 0, abc = 2;
   double f_min = 20, f_max = 10000, df = 20, radius_mm = 0, f0 = 100, duration = 1;
   bool no_fields = false, no_png = false, no_complex = false, json = false, no_wav = false;
@@ -78,6 +78,9 @@ int run_acoustics3d(const Acoustics3dArgs& a) {
   o.solver.threads = a.threads;
   o.solver.abc_order = a.abc;
   o.radiation.radius = a.radius_mm * 1e-3;
+  if (a.baffle != "infinite" && a.baffle != "none")
+    throw InputError("--baffle '" + a.baffle + "'; expected infinite (half-space, flanged) or none (free field, unflanged)");
+  o.radiation.baffle = a.baffle == "infinite";
   o.formants.count = a.count;
   o.formants.complex_modes = !a.no_complex;
   o.f_min = a.f_min;
@@ -97,9 +100,10 @@ int run_acoustics3d(const Acoustics3dArgs& a) {
                (r.system.matrices.volume - r.system.matrices.radiation_volume) * 1e6, r.sweep.response.size(),
                r.sweep.seconds);
   if (o.solver.outlet == OutletCondition::radiation)
-    spdlog::info("radiation domain: half-ball R = {:.1f} mm ({:.1f} outlet radii), {} tetrahedra, BGT{} on the "
-                 "hemisphere", r.radiation.radius * 1e3, r.radiation.radius / r.radiation.outlet_radius,
-                 r.radiation.radiation_tets, o.solver.abc_order);
+    spdlog::info("radiation domain: {} R = {:.1f} mm ({:.1f} outlet radii), {} tetrahedra, BGT{} on the {}",
+                 r.radiation.baffle ? "half-ball" : "free-field ball", r.radiation.radius * 1e3,
+                 r.radiation.radius / r.radiation.outlet_radius, r.radiation.radiation_tets, o.solver.abc_order,
+                 r.radiation.baffle ? "hemisphere" : "sphere");
   write_analysis_3d_outputs(r, o, a.out);
   if (o.plot) write_wall_pressure_pngs(r, a.out);
   if (!a.compare_1d.empty()) {
@@ -146,6 +150,10 @@ void register_acoustics3d(CLI::App& app, Action& action) {
       ->capture_default_str();
   cmd->add_option("--radius", args->radius_mm,
                   "--outlet radiation: hemisphere radius, mm (0: 4 x the outlet's equivalent radius)")
+      ->capture_default_str();
+  cmd->add_option("--baffle", args->baffle,
+                  "--outlet radiation: infinite (a half-ball beyond an infinite rigid baffle: flanged lips) or none "
+                  "(free field: a whole ball, around the outside of a thin pipe continuing the lips: unflanged)")
       ->capture_default_str();
   cmd->add_option("--abc", args->abc, "--outlet radiation: Bayliss-Turkel order on the hemisphere, 1 or 2")
       ->capture_default_str();

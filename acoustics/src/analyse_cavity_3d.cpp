@@ -116,7 +116,9 @@ nlohmann::json analysis_3d_to_json(const Analysis3dResult& r, const Analysis3dOp
                              {"half_ball_volume_cm3", s.matrices.radiation_volume * 1e6},
                              {"hemisphere_area_cm2", s.matrices.far_area * 1e4},
                              {"baffle_area_cm2", s.matrices.baffle_area * 1e4},
-                             {"p_out", "mean pressure over the outlet (lips) face"}};
+                             {"p_out", "mean pressure over the outlet (lips) face"},
+                             {"baffle", r.radiation.baffle ? "infinite rigid baffle (half-space, flanged)"
+                                                           : "none (free field around a thin pipe, unflanged)"}};
   j["modes_Hz"] = r.modes.frequency;
   j["timing_s"] = {{"assembly", r.seconds_assembly},
                    {"sweep", r.sweep.seconds},

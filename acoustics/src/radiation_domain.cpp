@@ -92,6 +92,7 @@ struct Disk {
   std::vector<int> node;  // layer-0 node index in the output mesh
   std::vector<Vec3> p0;   // mm
   std::vector<double> rho, phi;
+  std::vector<double> rim_rho;  // the outlet rim's radius at this node's polar angle (free field's back sweep)
   std::vector<char> on_rim;
   std::vector<std::array<int, 3>> tris;  // disk indices, counter-clockwise about n
   size_t outlet_tris = 0;
@@ -103,6 +104,7 @@ int add_disk_node(Disk& d, const OutletFrame& fr, const Vec3& p, int index, bool
   d.p0.push_back(p);
   d.rho.push_back(std::hypot(q.dot(fr.u), q.dot(fr.v)));
   d.phi.push_back(std::atan2(q.dot(fr.v), q.dot(fr.u)));
+  d.rim_rho.push_back(d.rho.back());
   d.on_rim.push_back(rim ? 1 : 0);
   return static_cast<int>(d.node.size()) - 1;
 }
@@ -214,6 +216,7 @@ Disk baffle_disk(const TetMesh& m, const OutletFrame& fr, const RadiationDomainO
       const double rb = rim_radius(d, ring, ang, phi), r = j == rings ? R : rb + (R - rb) * tau[static_cast<size_t>(j)];
       out.push_back(add_disk_node(d, fr, fr.c + r * (std::cos(phi) * fr.u + std::sin(phi) * fr.v), next++,
                                   j == rings));
+      d.rim_rho.back() = rb;
     }
     zip_rings(d, ring, a_in, out, a_out);
     ring = out;
@@ -253,6 +256,36 @@ LayerIndex sweep_nodes(const Disk& d, const OutletFrame& fr, double R, const std
   return li;
 }
 
+// Free field: the baffle annulus swept backwards (against n) onto the back of the sphere, around the outside of
+// a thin-walled pipe continuing the outlet rim straight back along -n. A node at polar (rho, phi) with rim radius
+// rb(phi) goes to the sphere point at angle theta from -n, theta = theta0 + s (pi/2 - theta0), s = (rho - rb) /
+// (R - rb), theta0 = asin(rb / R) (where the pipe leaves the sphere): the rim runs straight back along the pipe
+// wall, the circle of radius R stays put. Rim nodes of layer 0 are the cavity's (the lip edge is shared); every
+// later layer's are new nodes, so the pipe's outside is a wall of its own, not joined to the cavity's inside.
+LayerIndex back_sweep_nodes(const Disk& d, const OutletFrame& fr, double R, const std::vector<double>& t_of,
+                            std::vector<Vec3>& new_nodes, int first_new) {
+  const int layers = static_cast<int>(t_of.size()) - 1;
+  std::vector<char> annulus(d.node.size(), 0);
+  for (size_t k = d.outlet_tris; k < d.tris.size(); ++k)
+    for (int v : d.tris[k]) annulus[static_cast<size_t>(v)] = 1;
+  LayerIndex li;
+  li.index.assign(static_cast<size_t>(layers) + 1, d.node);
+  for (int l = 1; l <= layers; ++l) {
+    const double t = t_of[static_cast<size_t>(l)];
+    for (size_t i = 0; i < d.node.size(); ++i) {
+      if (d.on_rim[i] || !annulus[i]) continue;
+      const double rb = std::min(d.rim_rho[i], d.rho[i]);
+      const double sfrac = std::clamp((d.rho[i] - rb) / std::max(R - rb, 1e-12), 0.0, 1.0);
+      const double th0 = std::asin(std::min(1.0, rb / R)), th = th0 + sfrac * (0.5 * kPi - th0);
+      const Vec3 target = fr.c + R * (std::sin(th) * (std::cos(d.phi[i]) * fr.u + std::sin(d.phi[i]) * fr.v) -
+                                      std::cos(th) * fr.n);
+      li.index[static_cast<size_t>(l)][i] = first_new + static_cast<int>(new_nodes.size());
+      new_nodes.push_back((1 - t) * d.p0[i] + t * target);
+    }
+  }
+  return li;
+}
+
 double signed_volume(const std::vector<Vec3>& x, const std::array<int, 4>& t) {
   return (x[static_cast<size_t>(t[1])] - x[static_cast<size_t>(t[0])])
              .cross(x[static_cast<size_t>(t[2])] - x[static_cast<size_t>(t[0])])
@@ -263,11 +296,15 @@ double signed_volume(const std::vector<Vec3>& x, const std::array<int, 4>& t) {
 // Prisms of every disk triangle and layer cut into 3 tetrahedra (sorted disk indices s0 < s1 < s2):
 // {lo s0, lo s1, lo s2, hi s0}, {lo s1, lo s2, hi s0, hi s1}, {lo s2, hi s0, hi s1, hi s2}; tetrahedron k is flat
 // when s_k is on the rim circle and dropped. Orientation follows the parity of the sort.
+// `first_tri`: sweep d.tris from there on (the free field's back sweep takes the annulus only); `flip`: the sweep
+// runs against n (the back), which mirrors every prism.
 std::vector<std::array<int, 4>> sweep_tets(const Disk& d, const LayerIndex& li, int layers,
-                                           const std::vector<Vec3>& x, const std::string& name) {
+                                           const std::vector<Vec3>& x, const std::string& name,
+                                           size_t first_tri = 0, bool flip = false) {
   std::vector<std::array<int, 4>> tets;
   int inverted = 0;
-  for (const auto& t : d.tris) {
+  for (size_t ti = first_tri; ti < d.tris.size(); ++ti) {
+    const auto& t = d.tris[ti];
     std::array<int, 3> s = t;
     std::sort(s.begin(), s.end());
     const bool even = (s[0] == t[0] && s[1] == t[1]) || (s[0] == t[1] && s[1] == t[2]) ||
@@ -281,7 +318,7 @@ std::vector<std::array<int, 4>> sweep_tets(const Disk& d, const LayerIndex& li, 
       for (int k = 0; k < 3; ++k) {
         if (d.on_rim[static_cast<size_t>(s[static_cast<size_t>(k)])]) continue;
         std::array<int, 4> tet = cut[static_cast<size_t>(k)];
-        if (!even) std::swap(tet[2], tet[3]);
+        if (!even != flip) std::swap(tet[2], tet[3]);
         if (!(signed_volume(x, tet) > 0)) ++inverted;
         tets.push_back(tet);
       }
@@ -310,8 +347,22 @@ double mean_outlet_edge(const TetMesh& m, const OutletFrame& fr) {
   return sum / (3.0 * static_cast<double>(fr.faces.size()));
 }
 
+// The sphere's faces of the free field's back sweep (the annulus' top layer), oriented away from the centre.
+void back_far_faces(const Disk& d, const LayerIndex& back, const std::vector<Vec3>& x, const Vec3& c,
+                    std::vector<std::array<int, 3>>& faces, std::vector<int>& labels) {
+  const int top = static_cast<int>(back.index.size()) - 1;
+  for (size_t k = d.outlet_tris; k < d.tris.size(); ++k) {
+    std::array<int, 3> f{back(top, d.tris[k][0]), back(top, d.tris[k][1]), back(top, d.tris[k][2])};
+    const Vec3 a = x[static_cast<size_t>(f[0])], b = x[static_cast<size_t>(f[1])], e = x[static_cast<size_t>(f[2])];
+    if ((b - a).cross(e - a).dot((a + b + e) / 3.0 - c) < 0) std::swap(f[1], f[2]);
+    faces.push_back(f);
+    labels.push_back(radiation_far_label);
+  }
+}
+
 void append_mesh(RadiationDomain& r, const TetMesh& cavity, const Disk& d, const LayerIndex& li,
-                 const std::vector<Vec3>& x, const std::vector<std::array<int, 4>>& tets) {
+                 const std::vector<Vec3>& x, const std::vector<std::array<int, 4>>& tets,
+                 const LayerIndex* back = nullptr) {
   TetMesh& m = r.mesh;
   const int n0 = cavity.num_nodes(), t0 = cavity.num_tets(), f0 = cavity.num_boundary_faces();
   m.name = cavity.name;
@@ -329,13 +380,14 @@ void append_mesh(RadiationDomain& r, const TetMesh& cavity, const Disk& d, const
   const int top = static_cast<int>(li.index.size()) - 1;
   for (size_t k = 0; k < d.tris.size(); ++k) {
     const auto& t = d.tris[k];
-    if (k >= d.outlet_tris) {  // baffle annulus, normal -n (out of the half-ball)
+    if (k >= d.outlet_tris && !back) {  // baffle annulus, normal -n (out of the half-ball)
       faces.push_back({li(0, t[0]), li(0, t[2]), li(0, t[1])});
       labels.push_back(radiation_baffle_label);
     }
     faces.push_back({li(top, t[0]), li(top, t[1]), li(top, t[2])});
     labels.push_back(radiation_far_label);
   }
+  if (back) back_far_faces(d, *back, x, r.centre, faces, labels);
   m.B.resize(f0 + static_cast<Eigen::Index>(faces.size()), 3);
   m.boundary_labels.resize(m.B.rows());
   m.B.topRows(f0) = cavity.B;
@@ -346,8 +398,8 @@ void append_mesh(RadiationDomain& r, const TetMesh& cavity, const Disk& d, const
   }
   r.cavity_tets = t0;
   r.radiation_tets = static_cast<int>(tets.size());
-  r.baffle_faces = static_cast<int>(d.tris.size() - d.outlet_tris);
-  r.far_faces = static_cast<int>(d.tris.size());
+  r.baffle_faces = back ? 0 : static_cast<int>(d.tris.size() - d.outlet_tris);
+  r.far_faces = static_cast<int>(d.tris.size() + (back ? d.tris.size() - d.outlet_tris : 0));
   (void)n0;
 }
 
@@ -376,9 +428,20 @@ RadiationDomain build_radiation_domain(const TetMesh& cavity, const RadiationDom
   std::vector<Vec3> added;
   const LayerIndex li = sweep_nodes(d, fr, R, t_of, added, cavity.num_nodes());
   x.insert(x.end(), added.begin(), added.end());
-  const auto tets = sweep_tets(d, li, r.layers, x, name_of(cavity));
-  append_mesh(r, cavity, d, li, x, tets);
+  auto tets = sweep_tets(d, li, r.layers, x, name_of(cavity));
   r.centre = fr.c;
+  if (o.baffle) {
+    append_mesh(r, cavity, d, li, x, tets);
+  } else {  // free field: the back half around the pipe's outside, joined to the front through the annulus
+    std::vector<Vec3> back_added;
+    const LayerIndex back =
+        back_sweep_nodes(d, fr, R, t_of, back_added, static_cast<int>(x.size()));
+    x.insert(x.end(), back_added.begin(), back_added.end());
+    const auto back_tets = sweep_tets(d, back, r.layers, x, name_of(cavity), d.outlet_tris, true);
+    tets.insert(tets.end(), back_tets.begin(), back_tets.end());
+    append_mesh(r, cavity, d, li, x, tets, &back);
+  }
+  r.baffle = o.baffle;
   r.normal = fr.n;
   r.radius = R * 1e-3;
   r.outlet_radius = fr.a_eq * 1e-3;

@@ -20,3 +20,8 @@ vtrecon_add_test(test_acoustics_radiation
 vtrecon_add_test(test_acoustics3d_phantom
   SOURCES test_acoustics3d_phantom.cpp
   LIBS vtrecon_acoustics vtrecon_biomech vtrecon_viewer_offscreen PkgConfig::SNDFILE)
+
+# The free-field (unflanged) radiation outlet on the analytic cylinder: end correction 0.61 a.
+vtrecon_add_test(test_acoustics_free_field
+  SOURCES test_helmholtz_free_field.cpp
+  LIBS vtrecon_acoustics)

@@ -4,6 +4,9 @@
 // outlet; the half-ball has radius R about the outlet's centroid and is closed by a hemisphere on which the solver
 // applies a Bayliss-Turkel absorbing boundary condition (helmholtz_solver.hpp).
 //
+// Free field (RadiationDomainOptions::baffle = false): the baffle annulus is no wall but the interface with a
+// second sweep behind it, onto the back of the sphere around a thin pipe continuing the lip rim (see the option).
+//
 // Meshing (conforming: the outlet's own nodes are the first layer of the radiation domain, no Steiner points):
 //  1. The baffle disk of radius R is triangulated: the outlet's triangles, then rings between the outlet rim and
 //     the circle of radius R (the rim morphed radially into the circle; spacing growing geometrically from one rim
@@ -35,6 +38,11 @@ struct RadiationDomainOptions {
                                  // quadratic nodes per wavelength at 10 kHz (2 c / (6 f) = 11.7 mm), and more
                                  // than 6 linear ones below 5.8 kHz, so the outgoing wave is resolved to R
   double planarity_tolerance = 0.05;  // max outlet node distance from its fitted plane, x a_eq (else InputError)
+  // true: a half-ball in front of an infinite rigid baffle (flanged end, 0.82 a); false: free field (unflanged,
+  // 0.61 a): a whole ball about the outlet centre, the half behind the lip plane meshed around the outside of a
+  // thin rigid pipe that continues the lip rim straight back along -n (exact for a straight tube; for a head, the
+  // textbook unflanged-pipe idealisation). Default baffled: the thesis' and the 1D piston model's condition.
+  bool baffle = true;
 };
 
 struct RadiationDomain {
@@ -46,6 +54,7 @@ struct RadiationDomain {
   double outlet_radius = 0;     // m, equivalent radius sqrt(A_out / pi)
   int rings = 0, layers = 0;    // baffle rings beyond the outlet rim, layers between baffle and hemisphere
   int baffle_faces = 0, far_faces = 0, radiation_tets = 0;
+  bool baffle = true;           // false: free field (RadiationDomainOptions::baffle)
 };
 
 // Throws InputError (one line) when the outlet is not a single planar star-shaped patch, R is not larger than the
