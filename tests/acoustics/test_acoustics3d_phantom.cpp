@@ -27,6 +27,7 @@
 #include <vtrecon/mesh/mesh_volume.hpp>
 #include <vtrecon/mesh/write_tet_mesh.hpp>
 #include <vtrecon/viewer_offscreen/image.hpp>
+#include <vtrecon/viewer_offscreen/render_surface_field.hpp>
 
 using namespace vtrecon;
 using namespace vtrecon::acoustics;
@@ -211,4 +212,39 @@ TEST(Acoustics3dPhantom, WallPressurePicturesAndVowelFromTheCommand) {
   }
   EXPECT_TRUE(fs::exists(dir / "out/vowel_3d.wav"));
   EXPECT_NE(out.find("vowel_3d.wav"), std::string::npos) << out;
+}
+
+// The colour map and the field picture: viridis' end and middle anchors; two squares facing the lateral camera,
+// one at the field's minimum and one at its maximum, fill the picture with violet and yellow (lit, so scaled),
+// far more than the colour bar alone could; a value per vertex is required.
+TEST(SurfaceFieldPicture, ColoursFacesByTheirValues) {
+  EXPECT_EQ(viridis(0.0).to8(), (Rgb8{0x44, 0x01, 0x54}));
+  EXPECT_EQ(viridis(1.0).to8(), (Rgb8{0xFD, 0xE7, 0x25}));
+  EXPECT_EQ(viridis(0.5).to8(), (Rgb8{0x21, 0x91, 0x8C}));
+  EXPECT_EQ(viridis(7.0).to8(), viridis(1.0).to8());  // clamped
+  TriMesh sq;  // x-z plane (y = 0): the default frame's lateral camera looks along +y
+  sq.V.resize(8, 3);
+  sq.V << 0, 0, 0, 10, 0, 0, 10, 0, 10, 0, 0, 10, 12, 0, 0, 22, 0, 0, 22, 0, 10, 12, 0, 10;
+  sq.F.resize(4, 3);
+  sq.F << 0, 1, 2, 0, 2, 3, 4, 5, 6, 4, 6, 7;
+  sq.name = "squares";
+  const std::vector<double> v = {0, 0, 0, 0, 5, 5, 5, 5};
+  SurfaceFieldOptions o;
+  o.width = 600;
+  o.height = 400;
+  o.unit = "|p|, Pa";
+  const SurfaceFieldImage img = render_surface_field(sq, v, o);
+  EXPECT_EQ(img.value_min, 0.0);
+  EXPECT_EQ(img.value_max, 5.0);
+  long violet = 0, yellow = 0;
+  for (int y = 0; y < img.image.height; ++y)
+    for (int x = 0; x < img.image.width; ++x) {
+      const Rgb8 c = img.image.at(x, y);
+      if (c.b > 30 && c.g * 5 < c.b && c.r > c.g) ++violet;
+      if (c.g > 100 && c.b * 3 < c.g && c.r > c.b) ++yellow;
+    }
+  const double n = static_cast<double>(img.image.width) * img.image.height;
+  EXPECT_GT(violet / n, 0.05) << violet;
+  EXPECT_GT(yellow / n, 0.05) << yellow;
+  EXPECT_THROW(render_surface_field(sq, {0, 1}, o), InputError);
 }
