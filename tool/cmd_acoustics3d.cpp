@@ -146,7 +146,8 @@ void register_acoustics3d(CLI::App& app, Action& action) {
       ->capture_default_str();
   cmd->add_option("--outlet", args->outlet, "Lip condition: zero (p = 0), baffle (piston in an infinite baffle), "
                                             "rigid (closed), radiation (a meshed half-ball beyond an infinite "
-                                            "baffle, absorbing boundary on its hemisphere)")
+                                            "baffle, or a whole ball with --baffle none; absorbing boundary on its "
+                                            "outer sphere)")
       ->capture_default_str();
   cmd->add_option("--radius", args->radius_mm,
                   "--outlet radiation: hemisphere radius, mm (0: 4 x the outlet's equivalent radius)")
@@ -155,7 +156,7 @@ void register_acoustics3d(CLI::App& app, Action& action) {
                   "--outlet radiation: infinite (a half-ball beyond an infinite rigid baffle: flanged lips) or none "
                   "(free field: a whole ball, around the outside of a thin pipe continuing the lips: unflanged)")
       ->capture_default_str();
-  cmd->add_option("--abc", args->abc, "--outlet radiation: Bayliss-Turkel order on the hemisphere, 1 or 2")
+  cmd->add_option("--abc", args->abc, "--outlet radiation: Bayliss-Turkel order on the outer sphere, 1 or 2")
       ->capture_default_str();
   cmd->add_option("--wall", args->wall, "Walls: impedance (the 1D model's 24 kg/m^2, 5e4 Pa s/m, 1e6 Pa/m) or rigid")
       ->capture_default_str();
@@ -173,7 +174,7 @@ void register_acoustics3d(CLI::App& app, Action& action) {
   cmd->add_option("--f0", args->f0, "vowel_3d.wav: glottal pulse rate, Hz")->capture_default_str();
   cmd->add_option("--duration", args->duration, "vowel_3d.wav: duration, s")->capture_default_str();
   cmd->add_flag("--json", args->json, "Print formants_3d.json on stdout");
-  cmd->footer("Example:\n  vtrecon reconstruct meshes/phantom_default/scene.json --out /tmp/rec --volume\n  vtrecon acoustics3d /tmp/rec/cavity.msh --out /tmp/rec/acoustics3d\n  vtrecon acoustics3d /tmp/rec/cavity.msh --out /tmp/rec/rad3d --outlet radiation --order 1 --fmax 5000");
+  cmd->footer("Example:\n  vtrecon reconstruct meshes/phantom_default/scene.json --out /tmp/rec --volume\n  vtrecon acoustics3d /tmp/rec/cavity.msh --out /tmp/rec/acoustics3d\n  vtrecon acoustics3d /tmp/rec/cavity.msh --out /tmp/rec/rad3d --outlet radiation --order 1 --fmax 5000\n  vtrecon acoustics3d /tmp/rec/cavity.msh --out /tmp/rec/free3d --outlet radiation --baffle none --order 1 --fmax 5000");
   cmd->callback([args, &action] { action = [args] { return run_acoustics3d(*args); }; });
 }
 
