@@ -100,6 +100,12 @@ void register_volume(CLI::App& app, Action& action) {
   sub->add_option("--edge-size", o.edge_size_mm, "Upper bound on edge length along label borders, mm")->capture_default_str();
   sub->add_option("--radius-edge", o.cell_radius_edge_ratio, "Upper bound on tetrahedron radius-edge ratio (>= 2)")->capture_default_str();
   sub->add_option("--cell-size", o.cell_size_mm, "Upper bound on tetrahedron circumradius, mm")->capture_default_str();
+  sub->add_option("--max-vertices", o.max_vertices,
+                  "Budget: refinement vertices before Mesh_3 is stopped (RunError); 0 = automatic (10x expected)")
+      ->capture_default_str();
+  sub->add_option("--max-feature-edges", o.max_feature_edges,
+                  "Budget: input edges on protected feature curves before protection is refused (RunError)")
+      ->capture_default_str();
   sub->add_option("--label-border-angle", o.label_border_angle_deg,
                   "Protect the inlet/outlet cap rims where the surface bends by more than this many degrees; 0 "
                   "protects them everywhere")

@@ -102,6 +102,7 @@ void validate(const VolumeMeshOptions& o) {
   require(std::isfinite(o.boundary_relative_error) && o.boundary_relative_error >= 1e-10 &&
               o.boundary_relative_error <= 1e-3,
           "boundary_relative_error", "in [1e-10, 1e-3]", o.boundary_relative_error);
+  require(o.max_feature_edges >= 0, "max_feature_edges", ">= 0", o.max_feature_edges);
 }
 
 // Protects Mesh_3 (and the caller's memory) from options that would ask for an absurd number of elements.
@@ -255,7 +256,10 @@ VolumeMeshResult mesh_volume(const TriMesh& surface, const VolumeMeshOptions& op
       area += 0.5 * (b - a).cross(c - a).norm();
     }
   }
-  const std::size_t max_vertices = check_budget(surface, options, volume, area);
+  // The element-count check refuses absurd sizes whatever the vertex budget; an explicit max_vertices replaces
+  // only the automatic budget.
+  const std::size_t automatic_max_vertices = check_budget(surface, options, volume, area);
+  const std::size_t max_vertices = options.max_vertices > 0 ? options.max_vertices : automatic_max_vertices;
 
   // Mesh_3 surface patches are numbered 1..K (0 means "no patch" inside CGAL), one per distinct label.
   std::vector<int> face_patch(surface.num_faces(), 1);
@@ -282,6 +286,11 @@ VolumeMeshResult mesh_volume(const TriMesh& surface, const VolumeMeshOptions& op
     put(pid, fh, face_patch[f]);
   }
   auto curves = feature_curves(surface, face_patch, options, diag.feature_edges);
+  if (diag.feature_edges > options.max_feature_edges)
+    throw RunError("mesh_volume: surface '" + name + "': protection stopped before it began: " +
+                   std::to_string(diag.feature_edges) + " input edges on feature curves, more than max_feature_edges = " +
+                   std::to_string(options.max_feature_edges) +
+                   "; raise label_border_angle_deg / feature_angle_deg or remesh the surface");
   diag.feature_curves = static_cast<int>(curves.size());
   report(0.05);
 
@@ -577,6 +586,8 @@ nlohmann::json to_json(const VolumeMeshOptions& o) {
           {"exude_before_perturb", o.exude_before_perturb},
           {"boundary_relative_error", o.boundary_relative_error},
           {"seed", o.seed},
+          {"max_vertices", o.max_vertices},
+          {"max_feature_edges", o.max_feature_edges},
           {"check_input", o.check_input}};
 }
 

@@ -46,6 +46,8 @@ VolumeMeshOptions volume_options(const nlohmann::json& kwargs) {
   o.perturb_bound_deg = j["perturb_bound_deg"];
   o.perturb_max_radius_edge = j["perturb_max_radius_edge"];
   o.seed = j["seed"];
+  o.max_vertices = j["max_vertices"];
+  o.max_feature_edges = j["max_feature_edges"];
   o.check_input = j["check_input"];
   return o;
 }

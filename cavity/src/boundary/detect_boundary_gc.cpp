@@ -322,8 +322,8 @@ Section detect_gc(const PlaneSlice& slice, const Point2& seed, const GcOptions& 
     throw InputError("GC: r_min must be a positive number of mm, got " + std::to_string(opt.r_min));
   if (opt.samples_per_disk < 6)
     throw InputError("GC: samples_per_disk must be at least 6, got " + std::to_string(opt.samples_per_disk));
-  if (!(opt.grid_step >= 0.0) || !(opt.snap_factor >= 0.0) || opt.max_disks < 1)
-    throw InputError("GC: grid_step and snap_factor must be >= 0 and max_disks >= 1");
+  if (!(opt.grid_step >= 0.0) || !(opt.snap_factor >= 0.0) || opt.max_disks < 1 || opt.max_grid_cells < 1)
+    throw InputError("GC: grid_step and snap_factor must be >= 0, max_disks and max_grid_cells >= 1");
   if (!(opt.pocket_neck_ratio >= 0.0 && opt.pocket_neck_ratio < 1.0))
     throw InputError("GC: pocket_neck_ratio must be in [0, 1), got " + std::to_string(opt.pocket_neck_ratio));
   const BoundaryWindow& win = opt.window;
@@ -586,6 +586,17 @@ Section detect_gc(const PlaneSlice& slice, const Point2& seed, const GcOptions& 
         ub.extend(d.c + Point2(d.r, d.r));
       }
     h = std::max(rmin / 4.0, (ub.isEmpty() ? extent : ub.sizes().maxCoeff()) / 512.0);
+  }
+  {
+    Eigen::AlignedBox2d ub;
+    for (const Disk& d : disks)
+      if (alive[d.region]) ub.extend(d.c - Point2(d.r, d.r)), ub.extend(d.c + Point2(d.r, d.r));
+    const Point2 size = ub.isEmpty() ? Point2(extent, extent) : Point2(ub.sizes());
+    const double cells = (size.x() / h + 1.0) * (size.y() / h + 1.0);
+    if (!(cells <= static_cast<double>(opt.max_grid_cells)))
+      throw RunError("GC: the contour grid would have " + std::to_string(static_cast<long long>(std::min(cells, 1e18))) +
+                     " cells (" + std::to_string(size.x()) + " x " + std::to_string(size.y()) + " mm at grid_step " +
+                     std::to_string(h) + " mm), more than max_grid_cells = " + std::to_string(opt.max_grid_cells));
   }
   std::vector<Ring2> rings = trace_union(disks, alive, h);
 

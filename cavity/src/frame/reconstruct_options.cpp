@@ -155,6 +155,7 @@ ReconstructOptions reconstruct_options_from_json(const nlohmann::json& j, const 
     g.number("r_min_mm", o.gc.r_min, true);
     g.integer("samples_per_disk", o.gc.samples_per_disk, 4);
     g.integer("max_disks", o.gc.max_disks, 1);
+    g.integer("max_grid_cells", o.gc.max_grid_cells, 1);
     g.number("grid_step_mm", o.gc.grid_step);
     g.number("snap_factor", o.gc.snap_factor, true);
     g.boolean("find_enclosed", o.gc.find_enclosed);
@@ -277,6 +278,7 @@ nlohmann::json to_json(const ReconstructOptions& o) {
        {{"r_min_mm", o.gc.r_min},
         {"samples_per_disk", o.gc.samples_per_disk},
         {"max_disks", o.gc.max_disks},
+        {"max_grid_cells", o.gc.max_grid_cells},
         {"grid_step_mm", o.gc.grid_step},
         {"snap_factor", o.gc.snap_factor},
         {"find_enclosed", o.gc.find_enclosed},

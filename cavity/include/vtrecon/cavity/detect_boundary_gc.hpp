@@ -23,6 +23,10 @@ struct GcOptions {
   int samples_per_disk = 24;   // border points tried per disk
   int max_disks = 50000;       // per plane; exceeding it is a RunError (r_min far too small for the window)
   double grid_step = 0.0;      // mm, contour tracing grid; 0: automatic (about r_min / 4, at most 512 cells across)
+  // Budget of the contour grid: more cells than this (over the box of the region's disks) is a RunError naming
+  // the plane's grid size. 4M = 2000 x 2000, 16 times the automatic grid's most (512 x 512); only an explicit
+  // grid_step far below r_min / 4 reaches it (the grid's memory grows as 1 / grid_step^2).
+  int max_grid_cells = 4'000'000;
   double snap_factor = 2.0;    // contour vertices closer than snap_factor * r_min to an articulator are snapped
   // Also grow regions from every enclosed free area of the window that the seed's region does not reach (side
   // cavities that are separate in this plane, e.g. the piriform fossae below the aryepiglottic folds). Regions

@@ -69,6 +69,14 @@ struct VolumeMeshOptions {
   // saves ~3 of ~23 queries per boundary point.
   double boundary_relative_error = 1e-7;
   unsigned seed = 0;                    // fixed seed of every random choice: same input, same mesh
+  // Budgets that stop runaway work with a RunError naming where it stopped (docs/robustness.md):
+  //  * max_vertices: refinement vertices; 0 = automatic, 10x the count the sizes ask for and at least 200000,
+  //    which only a refinement that cannot terminate reaches (acute unprotected creases, nearly touching sheets);
+  //  * max_feature_edges: input edges on protected feature curves. Protection places balls along every one of them
+  //    and is the phase that stalls on dense label borders; the default phantom protects ~1000 edges and the
+  //    Badin scene a few thousand, so 200000 leaves a factor 50 and still stops before minutes of protection.
+  std::size_t max_vertices = 0;
+  int max_feature_edges = 200000;
   bool check_input = true;              // refuse surfaces that check_mesh does not certify
 };
 
