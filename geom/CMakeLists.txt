@@ -5,6 +5,7 @@ add_library(vtrecon_geom
   src/slice_mesh.cpp
   src/polygon.cpp
   src/intersection_area.cpp
+  src/deadline.cpp
 )
 target_include_directories(vtrecon_geom PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vtrecon_geom PUBLIC Eigen3::Eigen PRIVATE embree TBB::tbb)

@@ -144,13 +144,18 @@ void register_sequence(CLI::App& app, Action& action) {
       "Reconstruct every frame of a sequence (SEQUENCE.json, docs/sequence.schema.json): surfaces with fixed "
       "connectivity, area_functions.csv and a heat map; --volume a deforming tet mesh (cavity.pvd), --acoustics "
       "formants.csv, formant tracks and utterance.wav, --render movie frames (+ mp4). A failing frame is recorded in "
-      "sequence_report.json and the others complete (exit 1). --resume skips frames whose outputs match the "
-      "manifest.\nExample:\n  vtrecon phantom --from a --to i --frames 30 --out ai\n  vtrecon sequence "
+      "sequence_report.json and the others complete (exit 1); --frame-timeout bounds each frame's time. --resume "
+      "skips frames whose outputs match the manifest.\nExample:\n  vtrecon phantom --from a --to i --frames 30 --out ai\n  vtrecon sequence "
       "ai/sequence.json --out ai_run --threads 2 --volume --acoustics --render");
   c->add_option("sequence", *seq, "Sequence file (JSON)")->required();
   c->add_option("--out", *out, "Output folder")->required();
   c->add_option("--threads", o->threads, "Frames reconstructed in parallel (0 = all cores)")->capture_default_str();
   c->add_flag("--resume", o->resume, "Keep frames whose outputs match DIR/manifest.json; redo the rest");
+  c->add_option("--frame-timeout", o->frame_timeout_s,
+                "Wall-clock seconds per frame (surface stage, loading included); a frame still running stops at its "
+                "next plane or loft and is recorded as failed (--resume retries it); 0 = no limit")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   c->add_flag("--volume", o->volume, "Deforming tetrahedral mesh: volume/cavity_NNNN.msh/.vtu and cavity.pvd");
   c->add_flag("--render", o->render, "Movie frames movie/frame_NNNN.png (+ movie.mp4 with ffmpeg)");
   c->add_flag("--acoustics", o->acoustics, "formants.csv, formant_tracks.png and utterance.wav");

@@ -140,6 +140,8 @@ std::vector<FrameState> run_surface_stage(const SequenceDescription& seq, const 
   const ReconstructOptions ro = sequence_options(seq);
   SequenceOptions so;
   so.threads = o.threads;
+  so.frame_time_limit_s = o.frame_timeout_s;
+  so.frame_numbers = pending;  // messages name the sequence's frame numbers, not the positions in `pending`
   FrameProgress bar("sequence", n);
   bar.update(done, failed);
   const FrameSource source = [&](int i) {

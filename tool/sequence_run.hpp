@@ -28,6 +28,9 @@ struct SequenceRunOptions {
   TetDeformOptions deform;
   int render_width = 960, render_height = 540;  // pixels of each movie frame's 3D view
   double fps = 10.0;                            // of the mp4
+  // Wall-clock seconds per frame of the surface stage (SequenceOptions::frame_time_limit_s), 0 = none. Not part of
+  // the run's identity: a resume with another limit retries the frames that ran out and keeps the others.
+  double frame_timeout_s = 0;
 };
 
 // What the surface stage knows of a frame (from this run or the manifest).

@@ -2,6 +2,7 @@
 // released while it runs. Options are the keys of the scene's "reconstruction" object (docs/reconstruct.md),
 // parsed by the same reconstruct_options_from_json, so names, checks and messages are the CLI's.
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -39,14 +40,17 @@ ReconstructOptions options_of(const Scene& scene, const nlohmann::json& kwargs) 
   return reconstruct_options_from_json(merged, scene.source.empty() ? "scene" : scene.source.string());
 }
 
-Result run(const Scene& scene, const nlohmann::json& kwargs) {
+// `deadline`: the call's wall-clock limit (ReconstructOptions::deadline), checked after the BVH build too.
+Result run(const Scene& scene, const nlohmann::json& kwargs, const Deadline& deadline) {
   Result r;
   r.options = options_of(scene, kwargs);
+  r.options.deadline = deadline;
   r.scene = scene.source.string();
   for (const Articulator& a : scene.articulators) r.names.push_back(a.name);
   const auto t0 = std::chrono::steady_clock::now();
   const EmbreeScene bvh = build_scene_bvh(scene);
   const double bvh_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  deadline.check("building the ray-casting BVH");
   r.frame = reconstruct_frame(scene, bvh, r.options);
   r.frame.times.bvh = bvh_seconds;
   return r;
@@ -128,13 +132,21 @@ void bind_reconstruct(py::module_& m) {
            "`out` (created), as `vtrecon reconstruct` does; returns the paths.",
            py::call_guard<py::gil_scoped_release>());
 
+  // time_limit_s: wall-clock seconds of the call (0 = none), of which elapsed_s were already spent by the caller
+  // (loading the scene); `what` names the frame in the message.
   m.def("_reconstruct",
-        [](const Scene& scene, const py::dict& options) {
+        [](const Scene& scene, const py::dict& options, double time_limit_s, double elapsed_s, const std::string& what) {
           const nlohmann::json kwargs = to_json_value(options, "reconstruct() keyword arguments");
+          const auto start = std::chrono::steady_clock::now() -
+                             std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                 std::chrono::duration<double>(std::isfinite(elapsed_s) ? elapsed_s : 0.0));
+          const Deadline deadline = Deadline::after(time_limit_s, what, start);
           py::gil_scoped_release nogil;
-          return run(scene, kwargs);
+          deadline.check("loading the scene");
+          return run(scene, kwargs, deadline);
         },
-        py::arg("scene"), py::arg("options"));
+        py::arg("scene"), py::arg("options"), py::arg("time_limit_s") = 0.0, py::arg("elapsed_s") = 0.0,
+        py::arg("what") = "frame");
 }
 
 }  // namespace vtrecon::python

@@ -116,3 +116,42 @@ def test_command_line_with_manifest_and_resume(sequence, serial, tmp_path):
     bad = subprocess.run([sys.executable, "-m", "vtrecon.sweep", str(tmp_path / "none.json"), "--out", str(out)],
                          capture_output=True, text=True)
     assert bad.returncode == 2 and "none.json" in bad.stderr
+
+
+def test_frame_timeout_fails_frames_and_a_rerun_retries_them(sequence, serial, tmp_path):
+    frames, ref = serial
+    # A limit every frame has passed by its first check: each frame fails alone, naming itself, the limit, the stage.
+    res = vtrecon.sweep(frames[:3], OPTIONS, out=str(tmp_path / "out"), frame_timeout=1e-9)
+    assert [r["ok"] for r in res] == [False] * 3
+    for r in res:
+        assert r["error_type"] == "RunError"
+        assert r["error"].startswith(f"frame {r['index']}: stopped at the time limit of 1e-09 s (wall clock, "), r
+        assert " s elapsed) in " in r["error"]
+    manifest = json.loads((tmp_path / "out" / "manifest.json").read_text())
+    assert [f["status"] for f in manifest["frames"]] == ["failed"] * 3
+    assert all(f["files"] == [] for f in manifest["frames"])
+    assert not (tmp_path / "out" / "frame_0000").exists()  # nothing half-written
+    # A generous limit changes nothing; the same `out` without a limit retries the failed frames.
+    res = vtrecon.sweep(frames[:3], OPTIONS, out=str(tmp_path / "out"), frame_timeout=1e5)
+    assert [r["ok"] and not r.get("resumed") for r in res] == [True] * 3
+    for a, b in zip(ref[:3], res):
+        same(a, b)
+    with pytest.raises(vtrecon.InputError):
+        vtrecon.sweep(frames[:1], OPTIONS, frame_timeout=-1)
+    with pytest.raises(vtrecon.RunError, match="frame: stopped at the time limit of 1e-09 s"):
+        vtrecon.reconstruct(frames[0]["scene"], time_limit_s=1e-9, **OPTIONS)
+
+
+def test_command_line_frame_timeout_exits_1(sequence, tmp_path):
+    seq = json.loads((sequence / "seq.json").read_text())
+    seq["frames"] = seq["frames"][:2]
+    (sequence / "seq2.json").write_text(json.dumps(seq))
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "vtrecon.sweep", str(sequence / "seq2.json"), "--out", str(out),
+           "--frame-timeout", "0.000001"]
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    assert p.returncode == 1, p.stdout + p.stderr
+    assert "frame 1 (t = 0.01 s): FAILED: frame 1: stopped at the time limit of 1e-06 s" in p.stdout, p.stdout
+    assert "0 of 2 frames done, 2 failed" in p.stdout
+    p = subprocess.run(cmd[:-2], capture_output=True, text=True)  # no limit: the failed frames are run again
+    assert p.returncode == 0 and "2 of 2 frames done, 0 failed" in p.stdout, p.stdout

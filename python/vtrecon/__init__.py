@@ -15,16 +15,20 @@ __all__ = ["InputError", "RunError", "Mesh", "Scene", "Result", "TetMesh", "load
            "__version__"]
 
 
-def reconstruct(scene, **options):
+def reconstruct(scene, *, time_limit_s=0.0, **options):
     """Reconstructs one frame, as ``vtrecon reconstruct`` does.
 
     ``scene`` is a :class:`Scene` or a scene file path. Keyword arguments are the keys of the scene's
     ``reconstruction`` object (docs/reconstruct.md: ``method="LoS"``, ``spacing_mm=1.5``, ``gc={"r_min_mm": 0.3}``,
     ...); they replace the scene's values. The GIL is released while the frame is reconstructed.
+    ``time_limit_s`` > 0: wall-clock seconds for the call, loading included; past them the frame stops at its next
+    stage boundary (a plane, a loft) with a :class:`RunError` naming the limit and the stage. 0: no limit.
     """
+    import time
+    t0 = time.perf_counter()
     if not isinstance(scene, Scene):
         scene = load_scene(str(scene))
-    return _vtrecon._reconstruct(scene, options)
+    return _vtrecon._reconstruct(scene, options, float(time_limit_s), time.perf_counter() - t0, "frame")
 
 
 def check_mesh(mesh, faces=None, *, self_intersections=True):

@@ -18,6 +18,7 @@ Command line::
 
     python3 -m vtrecon.sweep SEQUENCE.json --scheduler tcp://host:8786 --out DIR
     python3 -m vtrecon.sweep SEQUENCE.json --local 2 --out DIR      # a LocalCluster of 2 worker processes
+    python3 -m vtrecon.sweep SEQUENCE.json --out DIR --frame-timeout 600   # a frame gets at most 10 min
 
 SEQUENCE.json: ``{"frames": [{"scene": "f000/scene.json", "time_s": 0.0}, ...], "reconstruction": {...}}``; scene
 paths are relative to the sequence file's folder; the optional "reconstruction" object holds options for every
@@ -81,9 +82,11 @@ def _frame_dir(out, index):
     return os.path.join(out, f"frame_{index:04d}")
 
 
-def run_frame(frame, options, out=None, return_surface=True):
+def run_frame(frame, options, out=None, return_surface=True, frame_timeout=0.0):
     """One frame, in whatever process runs it (a Dask worker or this one). Never raises InputError/RunError:
-    they come back as ``ok=False`` with the message, so one bad frame does not stop a sweep."""
+    they come back as ``ok=False`` with the message, so one bad frame does not stop a sweep. ``frame_timeout`` > 0:
+    wall-clock seconds for the frame, loading included; past them it stops at its next stage boundary with a
+    RunError naming the frame, the limit and the stage (see vtrecon.reconstruct's ``time_limit_s``)."""
     import vtrecon
     t0 = time.perf_counter()
     scene = frame["scene"]
@@ -91,7 +94,10 @@ def run_frame(frame, options, out=None, return_surface=True):
          "scene": scene if isinstance(scene, str) else (scene.source or "<arrays>"),
          "ok": False, "error": None, "error_type": None, "files": [], "pid": os.getpid()}
     try:
-        res = vtrecon.reconstruct(scene, **options)
+        if not isinstance(scene, vtrecon.Scene):
+            scene = vtrecon.load_scene(str(scene))
+        res = vtrecon._vtrecon._reconstruct(scene, options, float(frame_timeout), time.perf_counter() - t0,
+                                            f"frame {frame['index']}")
         r["certified"] = res.certified
         r["area_function"] = res.area_function
         if return_surface:
@@ -132,14 +138,22 @@ def _resumable(entry, frame, out):
             and all(os.path.exists(os.path.join(out, p)) for p in entry.get("files", [])) and entry.get("files"))
 
 
-def sweep(frames, options=None, client=None, out=None, retries=2, return_surface=True, on_result=None):
+def sweep(frames, options=None, client=None, out=None, retries=2, return_surface=True, on_result=None,
+          frame_timeout=0.0):
     """Reconstructs every frame; returns one dict per frame, in frame order.
 
     Each dict: index, time_s, scene, ok, error (the one-line message when not ok), error_type, certified,
     area_function (numpy arrays, as Result.area_function), surface (vertices/faces/labels arrays, with
     return_surface), files (paths written under out), seconds, pid, and resumed=True for frames skipped because the
     manifest in ``out`` lists them as done. ``on_result(result)`` is called in this process as each frame finishes.
+    ``frame_timeout`` (seconds, 0 = none): a frame still running after it stops at its next stage boundary and is
+    returned with ok=False (RunError), recorded as failed in the manifest, so the next run with ``out`` retries it.
     """
+    if not isinstance(frame_timeout, (int, float)) or isinstance(frame_timeout, bool) or not frame_timeout >= 0 \
+            or frame_timeout == float("inf"):
+        from . import InputError
+        raise InputError(f"sweep: frame_timeout must be a finite number of seconds >= 0 (0 = none), "
+                         f"got {frame_timeout!r}")
     options = dict(options or {})
     frames = _normalise(frames)
     if out is not None:
@@ -167,11 +181,11 @@ def sweep(frames, options=None, client=None, out=None, retries=2, return_surface
         finish(r)
     if client is None:
         for fr in todo:
-            finish(run_frame(fr, options, out, return_surface))
+            finish(run_frame(fr, options, out, return_surface, frame_timeout))
     else:
         from distributed import as_completed
         futures = client.map(run_frame, todo, options=options, out=out, return_surface=return_surface,
-                             retries=retries, pure=False, key=[f"vtrecon-frame-{fr['index']}-{id(todo)}" for fr in todo])
+                             frame_timeout=frame_timeout, retries=retries, pure=False, key=[f"vtrecon-frame-{fr['index']}-{id(todo)}" for fr in todo])
         for fut in as_completed(futures):
             finish(fut.result())
     return sorted(results, key=lambda r: r["index"])
@@ -188,6 +202,9 @@ def main(argv=None):
     g.add_argument("--local", type=int, default=0, metavar="N",
                    help="start a LocalCluster of N worker processes (0: run serially in this process)")
     p.add_argument("--retries", type=int, default=2, help="retries of a frame after an unexpected worker error")
+    p.add_argument("--frame-timeout", type=float, default=0.0, metavar="SECONDS",
+                   help="wall-clock limit per frame: a frame still running stops at its next stage and is recorded "
+                        "as failed (rerun with the same --out to retry it); 0 = no limit (default)")
     a = p.parse_args(argv)
     import vtrecon
     try:
@@ -205,7 +222,7 @@ def main(argv=None):
                 state = "resumed" if r.get("resumed") else "ok" if r["ok"] else "FAILED: " + r["error"]
                 print(f"frame {r['index']} (t = {r['time_s']:g} s): {state}", flush=True)
             results = sweep(frames, options, client=client, out=a.out, retries=a.retries, return_surface=False,
-                            on_result=report)
+                            on_result=report, frame_timeout=a.frame_timeout)
         finally:
             if client is not None:
                 client.close()

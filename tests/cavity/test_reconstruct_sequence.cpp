@@ -3,10 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
+#include <limits>
 #include <vector>
 
 #include <vtrecon/biomech/make_phantom.hpp>
 #include <vtrecon/cavity/reconstruct_sequence.hpp>
+#include <vtrecon/deadline.hpp>
 #include <vtrecon/error.hpp>
 
 using namespace vtrecon;
@@ -199,4 +202,69 @@ TEST(ReconstructSequence, BadInputStopsTheSequenceAndNamesTheFrame) {
   const SequenceResult none = reconstruct_sequence(std::span<const Scene>(), los_tube(), so);
   EXPECT_TRUE(none.frames.empty());
   EXPECT_GE(none.threads, 1);
+}
+
+// --frame-timeout's library side (SequenceOptions::frame_time_limit_s, ReconstructOptions::deadline): a limit that
+// has passed stops each frame at its next check with a RunError naming the frame (by the caller's numbers), the
+// limit and the stage; the other frames' fates are their own; a generous limit changes nothing.
+TEST(ReconstructSequence, AFramePastItsTimeLimitFailsNamingTheFrameTheLimitAndTheStage) {
+  const std::vector<Scene>& scenes = sequence_scenes();
+  SequenceOptions so;
+  so.threads = 2;
+  so.frame_time_limit_s = 1e-9;  // passed by the first check, whatever the machine
+  so.frame_numbers = {7, 8, 9};
+  const SequenceResult r = reconstruct_sequence(
+      3, [&](int k) { return scenes[static_cast<size_t>(k)]; }, los_tube(), so);
+  ASSERT_EQ(r.frames.size(), 3u);
+  EXPECT_EQ(r.failed_frames, (std::vector<int>{0, 1, 2}));
+  for (int k = 0; k < 3; ++k) {
+    const std::string& e = r.frames[static_cast<size_t>(k)].error;
+    EXPECT_EQ(e.rfind("frame " + std::to_string(7 + k) + ": stopped at the time limit of 1e-09 s (wall clock, ", 0),
+              0u) << e;
+    EXPECT_NE(e.find(" s elapsed) in loading the scene"), std::string::npos) << e;
+    EXPECT_TRUE(r.frames[static_cast<size_t>(k)].result.sections.empty());
+  }
+  // Inside reconstruct_frame: the first check is before the grid. A TimeLimitError is a RunError (exit code 1).
+  ReconstructOptions ro = los_tube();
+  ro.deadline = Deadline::after(1e-9, "frame 3");
+  const EmbreeScene bvh = build_scene_bvh(scenes[0]);
+  try {
+    reconstruct_frame(scenes[0], bvh, ro);
+    FAIL() << "expected TimeLimitError";
+  } catch (const RunError& e) {
+    EXPECT_NE(dynamic_cast<const TimeLimitError*>(&e), nullptr);
+    EXPECT_NE(std::string(e.what()).find("frame 3: stopped at the time limit of 1e-09 s"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("in building the slicing grid"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ReconstructSequence, AGenerousTimeLimitChangesNothing) {
+  const std::vector<Scene>& scenes = sequence_scenes();
+  std::vector<FrameResult> direct;
+  for (const Scene& s : scenes) direct.push_back(reconstruct_frame(s, build_scene_bvh(s), gc_tube()));
+  SequenceOptions so;
+  so.threads = 2;
+  so.frame_time_limit_s = 1e6;
+  const SequenceResult r = reconstruct_sequence(scenes, gc_tube(), so);
+  ASSERT_EQ(r.frames.size(), scenes.size());
+  EXPECT_TRUE(r.failed_frames.empty());
+  for (size_t k = 0; k < scenes.size(); ++k) expect_same_frame(direct[k], r.frames[k].result, static_cast<int>(k));
+}
+
+TEST(ReconstructSequence, BadTimeLimitsAreInputErrors) {
+  const std::vector<Scene>& scenes = sequence_scenes();
+  for (double bad : {-1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    SequenceOptions so;
+    so.frame_time_limit_s = bad;
+    EXPECT_THROW(reconstruct_sequence(scenes, los_tube(), so), InputError) << bad;
+    EXPECT_THROW(Deadline::after(bad, "frame 0"), InputError) << bad;
+  }
+  SequenceOptions so;
+  so.frame_numbers = {1, 2};  // 5 frames
+  EXPECT_THROW(reconstruct_sequence(scenes, los_tube(), so), InputError);
+  // No limit: check never throws, whatever the start.
+  Deadline none;
+  none.start = Deadline::Clock::now() - std::chrono::hours(1);
+  EXPECT_NO_THROW(none.check("anything"));
+  EXPECT_FALSE(none.expired());
 }

@@ -224,4 +224,46 @@ TEST(ToolSequence, KilledAtARandomFrameThenResumedIsByteIdentical) {
   EXPECT_EQ(run(dir, "sequence other.json --out resumed --resume"), 2);
 }
 
+// --frame-timeout: a limit every frame passes at once fails every frame, each recorded as failed in the manifest
+// with the message (frame, limit, stage), no surface file written, exit 1; a --resume without the limit retries them
+// and gives the bytes of an unlimited run, as does a generous limit.
+TEST(ToolSequence, FrameTimeoutFailsTheFramesAndResumeRetriesThem) {
+  const fs::path dir = scratch_dir("seq_timeout");
+  const std::string seq = (phantom() / "sequence.json").string();
+  std::string err;
+  ASSERT_EQ(run(dir, "sequence " + seq + " --out plain --threads 2", &err), 0) << err;
+  ASSERT_EQ(run(dir, "sequence " + seq + " --out generous --threads 2 --frame-timeout 100000", &err), 0) << err;
+  const auto plain = tree(dir / "plain");
+  {
+    const auto generous = tree(dir / "generous");
+    ASSERT_EQ(plain.size(), generous.size());
+    for (const auto& [name, bytes] : plain) EXPECT_TRUE(generous.count(name) && generous.at(name) == bytes) << name;
+  }
+  EXPECT_EQ(run(dir, "sequence " + seq + " --out timed --threads 2 --frame-timeout 0.000001", &err), 1) << err;
+  EXPECT_NE(err.find("frame 3 failed: frame 3: stopped at the time limit of 1e-06 s"), std::string::npos) << err;
+  const json r = read_json(dir / "timed/sequence_report.json");
+  EXPECT_EQ(r["summary"]["done"], 0);
+  EXPECT_EQ(r["summary"]["failed_frames"], json::array({0, 1, 2, 3, 4, 5}));
+  const json m = read_json(dir / "timed/manifest.json");
+  for (int k = 0; k < 6; ++k) {
+    char key[8];
+    std::snprintf(key, sizeof key, "%04d", k);
+    const json& e = m["stages"]["surface"][key];
+    EXPECT_EQ(e["status"], "failed") << key;
+    EXPECT_TRUE(e["files"].empty()) << key;
+    const std::string msg = e["info"]["error"].get<std::string>();
+    EXPECT_EQ(msg.rfind("frame " + std::to_string(k) + ": stopped at the time limit of 1e-06 s (wall clock, ", 0), 0u)
+        << msg;
+    EXPECT_NE(msg.find(" s elapsed) in "), std::string::npos) << msg;
+    EXPECT_FALSE(fs::exists(dir / "timed/frames" / ("frame_" + std::string(key)) / "cavity.ply")) << key;
+    EXPECT_FALSE(fs::exists(dir / "timed/frames" / ("frame_" + std::string(key)) / "area_function.csv")) << key;
+  }
+  ASSERT_EQ(run(dir, "sequence " + seq + " --out timed --threads 2 --resume", &err), 0) << err;
+  EXPECT_NE(err.find("resume: 0 of 6 frames complete, 6 to do"), std::string::npos) << err;
+  const auto resumed = tree(dir / "timed");
+  ASSERT_EQ(plain.size(), resumed.size());
+  for (const auto& [name, bytes] : plain) EXPECT_TRUE(resumed.count(name) && resumed.at(name) == bytes) << name;
+  EXPECT_EQ(run(dir, "sequence " + seq + " --out bad --frame-timeout -1"), 2);
+}
+
 }  // namespace

@@ -8,6 +8,7 @@
 #include <set>
 #include <vtrecon/cavity/drop_touching_polygons.hpp>
 #include <vtrecon/cavity/tract_polygon.hpp>
+#include <vtrecon/deadline.hpp>
 #include <vtrecon/error.hpp>
 #include <vtrecon/geom/point_segment.hpp>
 #include <vtrecon/geom/slice_mesh.hpp>
@@ -354,6 +355,8 @@ bool retry_shifted(const FrameContext& ctx, const NeighbourState& nb, size_t i, 
 Section detect_plane(const FrameContext& ctx, const NeighbourState& nb, size_t i, const GridPlane& gp, bool& shifted) {
   const ReconstructOptions& o = ctx.options;
   FrameResult& r = ctx.result;
+  o.deadline.check("boundary detection of plane " + std::to_string(i) + " of " + std::to_string(r.grid.planes.size()) +
+                   " (s = " + std::to_string(gp.s) + " mm)");
   const bool retries = !o.leak_retry_shifts.empty();
   Section s = process_plane(ctx, nb, gp.plane, r.slices[i], o.window_radius, !retries);
   s.s = gp.s;
@@ -388,6 +391,7 @@ Section detect_plane(const FrameContext& ctx, const NeighbourState& nb, size_t i
 void reexamine_plane(const FrameContext& ctx, size_t i) {
   const ReconstructOptions& o = ctx.options;
   FrameResult& r = ctx.result;
+  o.deadline.check("area-jump re-examination of plane " + std::to_string(i));
   Section& b = r.sections[i];
   const Section& a = r.sections[i - 1];
   const Section& c = r.sections[i + 1];
@@ -433,6 +437,8 @@ Section process_plane(const FrameContext& ctx, const NeighbourState& nb, const P
                       double window_radius, bool seal, bool impose, const Section* outline_from) {
   const ReconstructOptions& o = ctx.options;
   FrameResult& r = ctx.result;
+  // Every detection (retries, re-examinations, planes inserted by refinement) checks the frame's time limit.
+  o.deadline.check("boundary detection (a plane retried or inserted)");
   auto t = FrameClock::now();
   slice = slice_scene(ctx.bvh, plane).slice;
   r.times.slicing += seconds_since(t);
@@ -526,6 +532,7 @@ void check_plane_crossings(const FrameContext& ctx) {
 // side regions are not grown, they do not move the centre of the tract).
 std::optional<Eigen::Vector2d> sealed_section_centre(const ReconstructOptions& o, const EmbreeScene& bvh,
                                                      const Plane& plane, const Point2& seed0) {
+  o.deadline.check("the midline estimate (a section on the current line)");
   const PlaneSlice slice = slice_scene(bvh, plane).slice;
   const std::optional<Point2> seed = find_free_seed(slice, {seed0}, o);
   if (!seed) return std::nullopt;

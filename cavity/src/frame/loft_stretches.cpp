@@ -5,6 +5,7 @@
 #include <span>
 #include <string>
 #include <vtrecon/cavity/refine_sections.hpp>
+#include <vtrecon/deadline.hpp>
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/self_intersections.hpp>
 
@@ -63,6 +64,8 @@ Stretch loft_run(const FrameContext& ctx, const PlaneRun& pr, bool refine, LoftM
   for (int i = pr.first; i <= pr.last; ++i)
     if (!r.sections[i].polygons.empty() && !excluded.count(i)) kept_sections.push_back(r.sections[i]);
   const std::span<const Section> run(kept_sections);
+  o.deadline.check(std::string(refine ? "refinement and " : "") + loft_method_name(method) + " loft of planes " +
+                   std::to_string(pr.first) + ".." + std::to_string(pr.last));
   const double outside_loft = r.times.slicing + r.times.boundary + r.times.refine + r.times.certify;
   const auto t0 = FrameClock::now();
   // The sections are our own data: a loft that rejects them is a failed run, reported, not bad user input.
@@ -82,6 +85,8 @@ Stretch loft_run(const FrameContext& ctx, const PlaneRun& pr, bool refine, LoftM
       st.surface = std::move(lr.mesh);
       st.loft_diagnostics = to_json(lr.diagnostics);
     }
+  } catch (const TimeLimitError&) {
+    throw;  // the frame's time is up: not a failed loft
   } catch (const Error& e) {
     st.loft_error = std::string(loft_method_name(method)) + " loft failed: " + e.what();
     st.surface = TriMesh{};
@@ -90,6 +95,7 @@ Stretch loft_run(const FrameContext& ctx, const PlaneRun& pr, bool refine, LoftM
   r.times.loft +=
       seconds_since(t0) - (r.times.slicing + r.times.boundary + r.times.refine + r.times.certify - outside_loft);
   if (st.loft_error.empty() && !st.certification) {
+    o.deadline.check("certification of the loft of planes " + std::to_string(pr.first) + ".." + std::to_string(pr.last));
     const auto t1 = FrameClock::now();
     st.certification = check_surface(st.surface);
     r.times.certify += seconds_since(t1);

@@ -130,7 +130,9 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
   FrameResult r;
 
   const auto t0 = FrameClock::now();
+  o.deadline.check("building the slicing grid");
   r.grid = build_grid(scene, bvh, o, r);
+  o.deadline.check("building the slicing grid");
   // Midline grids start end_inset past the glottis: s is reported from the glottis.
   if (o.grid != GridKind::semi_polar)
     for (GridPlane& gp : r.grid.planes) gp.s += o.end_inset;

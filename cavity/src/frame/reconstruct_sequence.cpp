@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <exception>
 #include <memory>
 #include <optional>
@@ -28,6 +29,10 @@ struct Token {
   bool input_error = false;
 };
 
+std::string frame_name(const SequenceOptions& seq, int i) {
+  return "frame " + std::to_string(seq.frame_numbers.empty() ? i : seq.frame_numbers[static_cast<size_t>(i)]);
+}
+
 // `scene_of(k, storage)` returns frame k's scene, filling `storage` when it has to produce one.
 using SceneOf = std::function<const Scene&(int, std::optional<Scene>&)>;
 
@@ -37,6 +42,12 @@ SequenceResult run(int frames, const SceneOf& scene_of, const ReconstructOptions
   if (seq.threads < 0)
     throw InputError("reconstruct_sequence: threads must be >= 1 (or 0 for every core), got " +
                      std::to_string(seq.threads));
+  if (!std::isfinite(seq.frame_time_limit_s) || seq.frame_time_limit_s < 0)
+    throw InputError("reconstruct_sequence: frame_time_limit_s must be a finite number of seconds >= 0 (0 = none), "
+                     "got " + std::to_string(seq.frame_time_limit_s));
+  if (!seq.frame_numbers.empty() && static_cast<int>(seq.frame_numbers.size()) != frames)
+    throw InputError("reconstruct_sequence: frame_numbers names " + std::to_string(seq.frame_numbers.size()) +
+                     " frames, expected " + std::to_string(frames) + " (or none)");
   const auto t0 = Clock::now();
   SequenceResult out;
   // More threads than cores would only add tokens in flight: TBB has no more workers to give.
@@ -68,11 +79,20 @@ SequenceResult run(int frames, const SceneOf& scene_of, const ReconstructOptions
     SequenceFrame& f = t->frame;
     f.index = t->index;
     try {
+      // The frame's own copy of the options when it has its own deadline (the copy is small next to a frame).
+      std::optional<ReconstructOptions> timed;
+      if (seq.frame_time_limit_s > 0) {
+        timed.emplace(options);
+        timed->deadline = Deadline::after(seq.frame_time_limit_s, frame_name(seq, t->index));
+      }
+      const ReconstructOptions& fo = timed ? *timed : options;
       const Scene& scene = scene_of(t->index, t->owned);
+      fo.deadline.check("loading the scene");
       const auto tb = Clock::now();
       const EmbreeScene bvh = build_scene_bvh(scene);
       f.bvh_seconds = since(tb);
-      f.result = reconstruct_frame(scene, bvh, options);
+      fo.deadline.check("building the ray-casting BVH");
+      f.result = reconstruct_frame(scene, bvh, fo);
       f.result.times.bvh = f.bvh_seconds;
       if (!seq.keep_slices) std::vector<PlaneSlice>().swap(f.result.slices);
     } catch (const InputError& e) {

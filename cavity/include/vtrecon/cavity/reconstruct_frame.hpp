@@ -24,6 +24,7 @@
 #include <vtrecon/cavity/refine_sections.hpp>
 #include <vtrecon/cavity/section.hpp>
 #include <vtrecon/cavity/slicing_grid.hpp>
+#include <vtrecon/deadline.hpp>
 #include <vtrecon/geom/embree_scene.hpp>
 #include <vtrecon/mesh/scene.hpp>
 
@@ -135,6 +136,13 @@ struct ReconstructOptions {
   // Optional: a ground-truth description (JSON written by `vtrecon phantom`), path relative to the scene file.
   // reconstruct_frame ignores it; the tool compares the result with it.
   std::string ground_truth;
+
+  // Wall-clock limit of the call (deadline.hpp), checked before every plane's detection (grid planes, retries,
+  // inserted planes, the midline estimate's planes) and before every loft and certification; past it the frame
+  // stops with a TimeLimitError (a RunError) naming the limit and the stage. No limit by default (limit_s = 0):
+  // how long a frame may take is the caller's policy (`--frame-timeout` of `vtrecon sequence` and of the sweep),
+  // not a property of the scene, so it is neither read from nor written to the scene's "reconstruction" object.
+  Deadline deadline;
 };
 
 // Reads the scene's "reconstruction" object (docs/reconstruct.md lists every field). `where` names the source
@@ -194,7 +202,7 @@ struct FrameResult {
 };
 
 // Builds the grid, detects the boundary on every plane, lofts and certifies. Throws InputError for bad options or
-// landmarks; RunError when no plane could be reconstructed. Leaking planes do not throw: they are listed in
+// landmarks; RunError when no plane could be reconstructed; TimeLimitError past options.deadline. Leaking planes do not throw: they are listed in
 // `leaked_planes` with the reason in their Section's diagnostics, and every run of >= 2 consecutive reconstructed
 // planes is lofted and certified as its own stretch (a warning says which planes were left out). `scene_bvh` must have been built from
 // `scene.articulators` in order. A surface that fails certification is returned with its report (check

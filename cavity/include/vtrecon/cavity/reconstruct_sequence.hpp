@@ -23,6 +23,15 @@ struct SequenceOptions {
   // FrameResult::slices (every articulator's cut on every plane) are the bulk of a result and rarely needed once the
   // sections exist: dropped unless asked for.
   bool keep_slices = false;
+  // Wall-clock seconds per frame, from the moment the frame's scene is requested (loading and BVH build included);
+  // 0 = none (the default: a frame's time depends on the scene and the machine, so only the caller can set a
+  // sensible bound). > 0: each frame gets its own ReconstructOptions::deadline, checked after loading, after the
+  // BVH build and at reconstruct_frame's stage boundaries; a frame past it fails with its TimeLimitError message
+  // (a RunError: recorded, the others go on). 0 leaves options.deadline as the caller set it.
+  double frame_time_limit_s = 0;
+  // How frames are named in those messages: frame i is "frame <frame_numbers[i]>" (a caller running a subset, e.g.
+  // the frames a resume left, passes their own numbers); empty: "frame i".
+  std::vector<int> frame_numbers;
 };
 
 struct SequenceFrame {
