@@ -18,7 +18,7 @@ namespace {
 
 struct Acoustics3dArgs {
   std::string input, out, compare_1d, outlet = "zero", wall = "impedance", solver = "umfpack";
-  int order = 2, count = 5, modes = 20, threads = 0, abc = 2;
+  int order = 2, count = 5, modes = 20, threads = 0, abc = 2, max_frequencies = 5000;
   double f_min = 20, f_max = 10000, df = 20, radius_mm = 0;
   bool no_fields = false, no_png = false, no_complex = false, json = false;
 };
@@ -38,6 +38,7 @@ int run_acoustics3d(const Acoustics3dArgs& a) {
   o.f_min = a.f_min;
   o.f_max = a.f_max;
   o.df = a.df;
+  o.max_frequencies = a.max_frequencies;
   o.modes = a.modes;
   o.fields = !a.no_fields;
   o.plot = !a.no_png;
@@ -105,6 +106,9 @@ void register_acoustics3d(CLI::App& app, Action& action) {
   cmd->add_option("--fmin", args->f_min, "First frequency, Hz")->capture_default_str();
   cmd->add_option("--fmax", args->f_max, "Last frequency, Hz")->capture_default_str();
   cmd->add_option("--df", args->df, "Frequency step, Hz")->capture_default_str();
+  cmd->add_option("--max-frequencies", args->max_frequencies,
+                  "Budget: a sweep of more frequencies is refused before the first solve (exit 2)")
+      ->capture_default_str();
   cmd->add_option("--formants", args->count, "Number of formants")->capture_default_str();
   cmd->add_option("--modes", args->modes, "Lossless modes to report (0: none)")->capture_default_str();
   cmd->add_option("--threads", args->threads, "TBB threads for the sweep (0: all cores)")->capture_default_str();

@@ -17,10 +17,18 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 
 void validate(const Analysis3dOptions& o) {
-  if (!(o.f_min > 0) || !(o.f_max > o.f_min) || !(o.df > 0) || (o.f_max - o.f_min) / o.df > 1e6)
+  if (!(o.f_min > 0) || !(o.f_max > o.f_min) || !(o.df > 0) || !std::isfinite(o.f_max) || o.max_frequencies < 1)
     throw InputError("acoustics3d: frequency grid f_min " + std::to_string(o.f_min) + ", f_max " +
-                     std::to_string(o.f_max) + ", df " + std::to_string(o.df) +
-                     " Hz; expected 0 < f_min < f_max and df > 0 (at most 1e6 frequencies)");
+                     std::to_string(o.f_max) + ", df " + std::to_string(o.df) + " Hz, max_frequencies " +
+                     std::to_string(o.max_frequencies) +
+                     "; expected 0 < f_min < f_max (finite), df > 0 and max_frequencies >= 1");
+  const double count = std::floor((o.f_max - o.f_min) / o.df + 1e-9) + 1;
+  if (count > o.max_frequencies)
+    throw InputError("acoustics3d: the sweep " + std::to_string(o.f_min) + ".." + std::to_string(o.f_max) +
+                     " Hz in steps of " + std::to_string(o.df) + " Hz has " +
+                     std::to_string(static_cast<long long>(std::min(count, 1e18))) +
+                     " frequencies, more than the budget max_frequencies = " + std::to_string(o.max_frequencies) +
+                     " (stopped before the first solve); expected a larger df or a narrower range");
   if (o.modes < 0) throw InputError("acoustics3d: modes " + std::to_string(o.modes) + "; expected >= 0");
 }
 

@@ -17,5 +17,5 @@ vtrecon_add_test(test_determinism
 # Budgets that stop runaway work (docs/robustness.md), each tripped by a case.
 vtrecon_add_test(test_budgets
   SOURCES test_budgets.cpp
-  LIBS vtrecon_cavity vtrecon_mesh)
-target_include_directories(test_budgets PRIVATE ${CMAKE_SOURCE_DIR}/tests/cavity)
+  LIBS vtrecon_cavity vtrecon_mesh vtrecon_acoustics vtrecon_biomech)
+target_include_directories(test_budgets PRIVATE ${CMAKE_SOURCE_DIR}/tests/cavity ${CMAKE_SOURCE_DIR}/tests/biomech)

@@ -28,6 +28,10 @@ struct Analysis3dOptions {
   double f_min = 20.0;              // Hz, first sweep frequency
   double f_max = 10000.0;           // Hz, the range
   double df = 20.0;                 // Hz: 500 frequencies to 10 kHz
+  // Budget of the sweep: a grid of more frequencies than this is refused before any solve (InputError naming it).
+  // 5000: ten times the default sweep; at the measured 0.33 s per solve of a 3.6k-node cylinder (docs/acoustics3d.md)
+  // that is already ~30 min on one core, and a grid step typed in kHz instead of Hz asks for 1000 times more.
+  int max_frequencies = 5000;
   int modes = 20;                   // lossless modes to report (0: none)
   bool fields = true;               // pressure_F<k>.vtu
   bool plot = true;                 // spectrum_3d.png
