@@ -2,6 +2,8 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <map>
 #include <cstdio>
 #include <iostream>
@@ -155,7 +157,15 @@ void register_sequence(CLI::App& app, Action& action) {
                 "Wall-clock seconds per frame (surface stage, loading included); a frame still running stops at its "
                 "next plane or loft and is recorded as failed (--resume retries it); 0 = no limit")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            char* end = nullptr;
+            const double x = std::strtod(v.c_str(), &end);
+            return end != v.c_str() && *end == '\0' && std::isfinite(x) && x >= 0
+                       ? std::string()
+                       : "expected a number of seconds >= 0 (0 = no limit), found '" + v + "'";
+          },
+          "SECONDS"));
   c->add_flag("--volume", o->volume, "Deforming tetrahedral mesh: volume/cavity_NNNN.msh/.vtu and cavity.pvd");
   c->add_flag("--render", o->render, "Movie frames movie/frame_NNNN.png (+ movie.mp4 with ffmpeg)");
   c->add_flag("--acoustics", o->acoustics, "formants.csv, formant_tracks.png and utterance.wav");
