@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # ThreadSanitizer run of the threaded paths (docs/robustness.md, "Sanitizers"), in build-tsan/ (-O1). Not part of CI
-# (a second instrumented build of the CGAL units: about an hour at -j1 on the 2-core VM).
+# (a second instrumented build of the CGAL units: ~40 min at -j1 on the loaded 2-core VM).
 #   * TSAN_TESTS (default: test_reconstruct_sequence test_tool_sequence): test executables to build and run; the
 #     tool is built too, instrumented, so the tests that run `vtrecon sequence` check its frame-parallel stage.
 #     GTEST_FILTER (gtest's own variable) narrows the tests inside them.
@@ -30,10 +30,17 @@ for t in $tests; do
   echo "tsan: $t took $(( $(date +%s) - start )) s"
 done
 if [ "$python" = 1 ]; then
+  # Dask reschedules the frames of a worker that a report stopped, so the tests could still pass: every process
+  # writes its reports to its own file under $logs instead, and any such file fails the run.
   lib=$(gcc -print-file-name=libtsan.so)
-  echo "tsan: python/tests/test_sweep.py with LD_PRELOAD=$lib"
-  LD_PRELOAD="$lib" PYTHONPATH="$PWD/build-tsan/python" VTRECON_TOOL="$PWD/build-tsan/tool/vtrecon" \
+  logs="$PWD/build-tsan/tsan-python"
+  rm -rf "$logs" && mkdir -p "$logs"
+  echo "tsan: python/tests/test_sweep.py with LD_PRELOAD=$lib, reports in $logs"
+  start=$(date +%s)
+  TSAN_OPTIONS="$TSAN_OPTIONS:log_path=$logs/report" LD_PRELOAD="$lib" PYTHONPATH="$PWD/build-tsan/python" \
     /usr/bin/python3 -m pytest -q -p no:cacheprovider python/tests/test_sweep.py ||
     { rc=$?; echo "tsan: test_sweep.py FAILED (exit $rc)"; status=$rc; }
+  if [ -n "$(ls -A "$logs")" ]; then echo "tsan: reports in $logs:"; ls "$logs"; status=1; fi
+  echo "tsan: test_sweep.py took $(( $(date +%s) - start )) s"
 fi
 exit $status

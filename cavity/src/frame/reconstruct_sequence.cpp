@@ -16,6 +16,27 @@
 namespace vtrecon {
 namespace {
 
+// ThreadSanitizer builds (scripts/tsan.sh): Debian's TBB is not instrumented, so TSan cannot see the ordering TBB
+// guarantees between the thread that starts a pipeline and its workers, from one filter to the next for a token, and
+// between the successive runs of a serial filter; every datum handed over that way would be reported as a race. These
+// annotations state exactly those guarantees (release where TBB hands over, acquire where it takes over) and nothing
+// more, so races between our own accesses that TBB does not order are still reported. No-ops in other builds.
+// The filter steps that carry the annotations are not instrumented themselves (NOT_TSAN_CHECKED): their only own
+// accesses are to their captures, which TBB copies into its filter objects after any annotation could run; the
+// filter bodies they call (produce, reconstruct, deliver and all below) are instrumented as usual (GCC does not
+// inline an instrumented function into one that is not).
+#if defined(__SANITIZE_THREAD__)
+extern "C" void __tsan_acquire(void* addr);
+extern "C" void __tsan_release(void* addr);
+void happens_before(void* p) { __tsan_release(p); }
+void happens_after(void* p) { __tsan_acquire(p); }
+#define NOT_TSAN_CHECKED __attribute__((no_sanitize("thread")))
+#else
+void happens_before(void*) {}
+void happens_after(void*) {}
+#define NOT_TSAN_CHECKED
+#endif
+
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -65,16 +86,21 @@ SequenceResult run(int frames, const SceneOf& scene_of, const ReconstructOptions
   bool failure_is_input = false;
   int failure_frame = -1;
 
-  auto produce = [&](tbb::flow_control& fc) -> std::shared_ptr<Token> {
+  // The tokens in flight, owned here (slot k: frame k from produce until deliver). TBB passes plain pointers, which
+  // it hands over inside the library; an owning pointer type would be copied through TBB's own buffers by header
+  // code, a hand-off ThreadSanitizer cannot see. Whatever stops the pipeline, the slots free what is left.
+  std::vector<std::unique_ptr<Token>> tokens(static_cast<size_t>(frames));
+  auto produce = [&](tbb::flow_control& fc) -> Token* {
     if (next >= frames || stop.load()) {
       fc.stop();
       return nullptr;
     }
-    auto t = std::make_shared<Token>();
-    t->index = next++;
-    return t;
+    std::unique_ptr<Token>& slot = tokens[static_cast<size_t>(next)];
+    slot = std::make_unique<Token>();
+    slot->index = next++;
+    return slot.get();
   };
-  auto reconstruct = [&](std::shared_ptr<Token> t) -> std::shared_ptr<Token> {
+  auto reconstruct = [&](Token* t) -> Token* {
     if (stop.load()) return t;
     SequenceFrame& f = t->frame;
     f.index = t->index;
@@ -109,7 +135,7 @@ SequenceResult run(int frames, const SceneOf& scene_of, const ReconstructOptions
     return t;
   };
   // serial_in_order: frames arrive here in index order, so the first failure seen is the lowest failing frame.
-  auto deliver = [&](std::shared_ptr<Token> t) {
+  auto deliver = [&](Token* t) {
     if (failure_frame >= 0) return;
     if (t->failure) {
       failure = t->failure;
@@ -126,14 +152,46 @@ SequenceResult run(int frames, const SceneOf& scene_of, const ReconstructOptions
     if (progress) progress(double(done) / double(frames));
   };
 
+  auto deliver_and_free = [&](Token* t) {
+    const size_t k = static_cast<size_t>(t->index);
+    deliver(t);
+    tokens[k].reset();
+  };
+
+  // The hand-offs TBB guarantees, stated for ThreadSanitizer (see happens_before above).
+  char started = 0, produced = 0, delivered = 0;
+  auto produce_step = [&](tbb::flow_control& fc) NOT_TSAN_CHECKED {
+    happens_after(&started);
+    happens_after(&produced);
+    Token* t = produce(fc);
+    if (t) happens_before(t);
+    happens_before(&produced);
+    return t;
+  };
+  auto reconstruct_step = [&](Token* t) NOT_TSAN_CHECKED {
+    happens_after(&started);
+    happens_after(t);
+    t = reconstruct(t);
+    happens_before(t);
+    return t;
+  };
+  auto deliver_step = [&](Token* t) NOT_TSAN_CHECKED {
+    happens_after(&started);
+    happens_after(&delivered);
+    happens_after(t);
+    deliver_and_free(t);
+    happens_before(&delivered);
+  };
+  happens_before(&started);
   arena.execute([&] {
     tbb::parallel_pipeline(
         static_cast<size_t>(2 * out.threads),
-        tbb::make_filter<void, std::shared_ptr<Token>>(tbb::filter_mode::serial_in_order, produce) &
-            tbb::make_filter<std::shared_ptr<Token>, std::shared_ptr<Token>>(tbb::filter_mode::parallel,
-                                                                              reconstruct) &
-            tbb::make_filter<std::shared_ptr<Token>, void>(tbb::filter_mode::serial_in_order, deliver));
+        tbb::make_filter<void, Token*>(tbb::filter_mode::serial_in_order, produce_step) &
+            tbb::make_filter<Token*, Token*>(tbb::filter_mode::parallel, reconstruct_step) &
+            tbb::make_filter<Token*, void>(tbb::filter_mode::serial_in_order, deliver_step));
   });
+  happens_after(&produced);
+  happens_after(&delivered);
 
   if (failure) {
     if (failure_is_input)
