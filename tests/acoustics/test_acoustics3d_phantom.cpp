@@ -7,6 +7,8 @@
 // property of the tube. Meshed coarsely (5 mm) so the suite runs in seconds; the 1D model is the phantom's exact
 // area function (the one the reconstruction recovers to 0.06 % median area error).
 #include <gtest/gtest.h>
+
+#include <run_command.hpp>
 #include <sndfile.h>
 
 #include <cmath>
@@ -79,15 +81,8 @@ Analysis3dOptions coarse_options(OutletCondition outlet) {
   return o;
 }
 
-std::pair<int, std::string> run(const std::string& cmd) {
-  std::string out;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return {-1, out};
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int st = pclose(p);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
-}
+// Runs a shell command: exit status and stdout.
+std::pair<int, std::string> run(const std::string& cmd) { return vtrecon::test::run_command(cmd); }
 
 }  // namespace
 

@@ -1,5 +1,7 @@
 // Synthesis (glottal pulses, WAV) and the `vtrecon acoustics` command, with Praat as the independent analyser.
 #include <gtest/gtest.h>
+
+#include <run_command.hpp>
 #include <sndfile.h>
 
 #include <cmath>
@@ -18,16 +20,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Runs a shell command; returns exit status and stdout.
-std::pair<int, std::string> run(const std::string& cmd) {
-  std::string out;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return {-1, out};
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int st = pclose(p);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
-}
+// Runs a shell command: exit status and stdout.
+std::pair<int, std::string> run(const std::string& cmd) { return vtrecon::test::run_command(cmd); }
 
 std::string tool() { return vtrecon::test::tool_path().string(); }
 

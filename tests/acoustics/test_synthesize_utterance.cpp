@@ -2,6 +2,8 @@
 // frequency-domain model of the same area functions (Praat's Burg tracker on the WAV, in the steady holds).
 #include <gtest/gtest.h>
 
+#include <run_command.hpp>
+
 #include <sys/wait.h>
 
 #include <cmath>
@@ -18,15 +20,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::pair<int, std::string> run(const std::string& cmd) {
-  std::string out;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return {-1, out};
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int st = pclose(p);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
-}
+// Runs a shell command: exit status and stdout.
+std::pair<int, std::string> run(const std::string& cmd) { return vtrecon::test::run_command(cmd); }
 
 // Two-tube vowels (Fant's nomograms): /a/ narrow back, wide front; /i/ wide back, narrow front. 1 cm sections.
 AreaFunction two_tube(double back_cm2, double front_cm2, int back_cm, int front_cm) {

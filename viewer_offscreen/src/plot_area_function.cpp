@@ -1,5 +1,7 @@
 #include <vtrecon/viewer_offscreen/plot_area_function.hpp>
 
+#include "tick_step.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -33,14 +35,7 @@ void check_curve(const AreaCurve& c, const std::string& what) {
       throw InputError("plot_area_function: " + what + " point " + std::to_string(i) + " is not finite");
 }
 
-// Tick step 1, 2 or 5 x 10^n giving about `target` intervals over `span`.
-double tick_step(double span, int target) {
-  const double raw = span / std::max(target, 1);
-  const double p = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * p >= raw) return m * p;
-  return 10 * p;
-}
+using detail::tick_step;
 
 std::string num(double v) {
   char buf[32];

@@ -1,5 +1,7 @@
 #include <vtrecon/viewer_offscreen/plot_time_series.hpp>
 
+#include "tick_step.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -13,13 +15,7 @@ namespace vtrecon {
 
 namespace {
 
-double tick_step(double span, int target) {
-  const double raw = span / std::max(target, 1);
-  const double p = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * p >= raw) return m * p;
-  return 10 * p;
-}
+using detail::tick_step;
 
 std::string num(double v) {
   char b[32];

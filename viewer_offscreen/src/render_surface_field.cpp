@@ -1,5 +1,7 @@
 #include <vtrecon/viewer_offscreen/render_surface_field.hpp>
 
+#include "tick_step.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -35,14 +37,7 @@ void check_field(const TriMesh& s, const std::vector<double>& v) {
       throw InputError("render_surface_field: value " + std::to_string(i) + " of '" + s.name + "' is not finite");
 }
 
-// Tick step 1, 2 or 5 x 10^n giving about `target` intervals over `span`.
-double tick_step(double span, int target) {
-  const double raw = span / std::max(target, 1);
-  const double p = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * p >= raw) return m * p;
-  return 10 * p;
-}
+using detail::tick_step;
 
 // The colour bar in the right `bar_w` pixels of `image`: a gradient, a frame, ticks with values, the unit above.
 void draw_colour_bar(Image& image, int bar_w, double lo, double hi, const std::string& unit) {
