@@ -6,6 +6,7 @@ Prints the serial and cluster wall times, the speed-up, and whether the results 
 test: speed-ups depend on the machine and its load (docs/python.md quotes a measured figure and its conditions).
 """
 import argparse
+import os
 import tempfile
 import time
 
@@ -20,7 +21,8 @@ def main():
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--frames", type=int, default=8)
     p.add_argument("--resolution", type=float, default=1.0)
-    p.add_argument("--repeat", type=int, default=1, help="best of this many runs of each")
+    p.add_argument("--repeat", type=int, default=3,
+                   help="best of this many runs of each (default 3: the first cluster run pays the workers' start-up)")
     a = p.parse_args()
     with tempfile.TemporaryDirectory() as d:
         frames = []
@@ -43,8 +45,9 @@ def main():
         same = all(np.array_equal(x["surface"]["vertices"], y["surface"]["vertices"]) and
                    np.array_equal(x["area_function"]["area_mm2"], y["area_function"]["area_mm2"])
                    for x, y in zip(serial, res))
+        load = os.getloadavg()[0]
         print(f"{a.frames} frames: serial {t_serial:.2f} s, {a.workers} workers {t_cluster:.2f} s, "
-              f"speed-up {t_serial / t_cluster:.2f}x, identical: {same}")
+              f"speed-up {t_serial / t_cluster:.2f}x, identical: {same} (load average {load:.2f} on {os.cpu_count()} cores)")
 
 
 if __name__ == "__main__":

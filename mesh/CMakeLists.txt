@@ -20,6 +20,7 @@ add_library(vtrecon_mesh
   src/sequence_io.cpp
   src/map_boundary_nodes.cpp
   src/deform_tet_mesh.cpp
+  src/untangle_tet_mesh.cpp
   src/output_manifest.cpp
   src/validate_scene.cpp
 )

@@ -27,7 +27,9 @@ json run_identity(const SequenceRunOptions& o) {
           {"volume", o.volume}, {"render", o.render}, {"acoustics", o.acoustics},
           {"volume_mesh", to_json(o.volume_mesh)},
           {"deform", {{"stiffening", o.deform.stiffening}, {"remesh_min_dihedral_deg", o.deform.remesh_min_dihedral_deg},
-                      {"remesh_max_radius_edge", o.deform.remesh_max_radius_edge}}},
+                      {"remesh_max_radius_edge", o.deform.remesh_max_radius_edge},
+                      {"remesh_max_volume_error", o.deform.remesh_max_volume_error},
+                      {"untangle_sweeps", o.deform.untangle_sweeps}}},
           {"render_size", {o.render_width, o.render_height}}, {"fps", o.fps}};
 }
 
@@ -171,6 +173,11 @@ void register_sequence(CLI::App& app, Action& action) {
   c->add_flag("--acoustics", o->acoustics, "formants.csv, formant_tracks.png and utterance.wav");
   c->add_option("--remesh-min-dihedral", o->deform.remesh_min_dihedral_deg,
                 "Remesh a frame whose deformed mesh has a smaller dihedral angle (degrees)")->capture_default_str();
+  c->add_option("--untangle-sweeps", o->deform.untangle_sweeps,
+                "Before remeshing, repair a frame's bad elements for at most this many sweeps, sliding wall nodes "
+                "along the surface (0 = remesh at once)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   c->add_option("--stiffening", o->deform.stiffening, "Element stiffening exponent of the mesh motion (0 = harmonic)")
       ->capture_default_str();
   c->footer("Example:\n  vtrecon phantom --from a --to i --frames 30 --out /tmp/seq\n  vtrecon sequence /tmp/seq/sequence.json --out /tmp/seq_rec");

@@ -78,7 +78,11 @@ json VolumeStage::deform_frame(const FrameState& st, std::vector<std::string>& f
   TetDeformResult r = deformer_->deform(surface);
   bool remeshed = ref_ == k;
   if (r.below_bound && !remeshed) {
-    spdlog::warn("frame {}: deformed mesh below the quality bound ({}): remeshing", k, r.bound_reason);
+    if (r.untangled)
+      spdlog::warn("frame {}: deformed mesh below the quality bound ({}; {} after a local repair of {} sweeps): "
+                   "remeshing", k, r.bound_reason_before_untangle, r.bound_reason, r.untangle.sweeps);
+    else
+      spdlog::warn("frame {}: deformed mesh below the quality bound ({}): remeshing", k, r.bound_reason);
     events_.push_back({{"frame", k}, {"event", "remesh"}, {"reason", r.bound_reason}, {"previous_reference", ref_}});
     make_reference(k, surface, files);
     r = deformer_->deform(surface);
@@ -105,7 +109,13 @@ json VolumeStage::deform_frame(const FrameState& st, std::vector<std::string>& f
           {"boundary_distance_max_mm", check.max_distance_mm}, {"tet_volume_mm3", r.quality.volume_mm3},
           {"surface_volume_mm3", sv},
           {"volume_error_percent", sv > 0 ? 100 * (r.quality.volume_mm3 - sv) / sv : 0.0},
-          {"step_displacement_max_mm", step.rowwise().norm().maxCoeff()}};
+          {"step_displacement_max_mm", step.rowwise().norm().maxCoeff()},
+          {"untangled", r.untangled},
+          {"untangle", {{"bound_reason_before", r.bound_reason_before_untangle},
+                        {"bad_elements_before", r.untangle.bad_before}, {"bad_elements_after", r.untangle.bad_after},
+                        {"inverted_before", r.untangle.inverted_before},
+                        {"inverted_after", r.untangle.inverted_after}, {"moved_nodes", r.untangle.moved_nodes},
+                        {"slid_boundary_nodes", r.untangle.slid_boundary_nodes}, {"sweeps", r.untangle.sweeps}}}};
 }
 
 void VolumeStage::write_outputs(const json& per_frame) {

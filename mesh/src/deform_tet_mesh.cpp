@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <vtrecon/error.hpp>
+#include <vtrecon/mesh/signed_volume.hpp>
 
 namespace vtrecon {
 
@@ -34,6 +35,25 @@ Eigen::Matrix<double, 4, 3> p1_gradients(const TetMesh& m, int t) {
   return G;
 }
 
+// Measures the deformed mesh and records which part of the remesh bound it violates, with the numbers.
+void apply_quality_bound(TetDeformResult& r, const TetDeformOptions& o, double reference_volume_error) {
+  r.quality = tet_quality(r.mesh);
+  r.volume_error = r.surface_volume_mm3 > 0 ? (r.quality.volume_mm3 - r.surface_volume_mm3) / r.surface_volume_mm3 : 0;
+  std::ostringstream why;
+  if (r.quality.inverted > 0) why << r.quality.inverted << " inverted elements; ";
+  if (r.quality.min_dihedral_min_deg < o.remesh_min_dihedral_deg)
+    why << "min dihedral " << r.quality.min_dihedral_min_deg << " < " << o.remesh_min_dihedral_deg << " degrees; ";
+  if (r.quality.radius_edge_max > o.remesh_max_radius_edge)
+    why << "radius-edge " << r.quality.radius_edge_max << " > " << o.remesh_max_radius_edge << "; ";
+  if (o.remesh_max_volume_error > 0 && std::abs(r.volume_error) > o.remesh_max_volume_error &&
+      std::abs(r.volume_error) > std::abs(reference_volume_error) + 1e-4)
+    why << "volume " << 100 * r.volume_error << " % off the surface's (bound " << 100 * o.remesh_max_volume_error
+        << " %); ";
+  r.bound_reason = why.str();
+  r.below_bound = !r.bound_reason.empty();
+  if (r.below_bound) r.bound_reason.resize(r.bound_reason.size() - 2);
+}
+
 }  // namespace
 
 struct TetDeformer::Impl {
@@ -46,6 +66,7 @@ struct TetDeformer::Impl {
   SpMat K_ib;                        // interior x boundary coupling (columns in map.nodes order)
   Eigen::SimplicialLDLT<SpMat> solver;
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> affine_fit;  // of [x_b 1] over the reference boundary nodes
+  double reference_volume_error = 0;  // the reference mesh's own, against the reference surface
 
   void assemble();
   void prepare_affine_fit();
@@ -115,14 +136,19 @@ TetDeformer::TetDeformer(const TetMesh& reference, const TriMesh& reference_surf
   if (!(options.stiffening >= 0 && options.stiffening <= 4))
     throw InputError("deform_tet_mesh: stiffening " + std::to_string(options.stiffening) + ", expected 0..4");
   if (!(options.remesh_min_dihedral_deg >= 0 && options.remesh_min_dihedral_deg < 70) ||
-      !(options.remesh_max_radius_edge > 0.6))
-    throw InputError("deform_tet_mesh: remesh bounds out of range (min dihedral 0..70 degrees, radius-edge > 0.6)");
+      !(options.remesh_max_radius_edge > 0.6) || options.untangle_sweeps < 0 ||
+      !(options.remesh_max_volume_error >= 0 && options.remesh_max_volume_error < 1))
+    throw InputError("deform_tet_mesh: remesh bounds out of range (min dihedral 0..70 degrees, radius-edge > 0.6, untangle sweeps >= 0, volume error 0..1)");
   impl_->reference = reference;
   impl_->options = options;
   impl_->faces = reference_surface.F;
   impl_->map = map_boundary_nodes(reference, reference_surface);
   impl_->assemble();
   impl_->prepare_affine_fit();
+  const Eigen::Vector3d c =
+      0.5 * (reference_surface.V.colwise().minCoeff() + reference_surface.V.colwise().maxCoeff()).transpose();
+  const double sv = signed_volume(reference_surface, c);
+  if (sv > 0) impl_->reference_volume_error = (tet_quality(reference).volume_mm3 - sv) / sv;
 }
 
 TetDeformer::~TetDeformer() = default;
@@ -168,17 +194,21 @@ TetDeformResult TetDeformer::deform(const TriMesh& surface) const {
       r.mesh.V.row(v) = m.reference.V.row(v) + d;
     }
   }
-  r.quality = tet_quality(r.mesh);
-  std::ostringstream why;
-  if (r.quality.inverted > 0) why << r.quality.inverted << " inverted elements; ";
-  if (r.quality.min_dihedral_min_deg < m.options.remesh_min_dihedral_deg)
-    why << "min dihedral " << r.quality.min_dihedral_min_deg << " < " << m.options.remesh_min_dihedral_deg
-        << " degrees; ";
-  if (r.quality.radius_edge_max > m.options.remesh_max_radius_edge)
-    why << "radius-edge " << r.quality.radius_edge_max << " > " << m.options.remesh_max_radius_edge << "; ";
-  r.bound_reason = why.str();
-  r.below_bound = !r.bound_reason.empty();
-  if (r.below_bound) r.bound_reason.resize(r.bound_reason.size() - 2);
+  const Eigen::Vector3d centre = 0.5 * (surface.V.colwise().minCoeff() + surface.V.colwise().maxCoeff()).transpose();
+  r.surface_volume_mm3 = signed_volume(surface, centre);
+  apply_quality_bound(r, m.options, m.reference_volume_error);
+  if (r.below_bound && m.options.untangle_sweeps > 0) {
+    const MatrixX3d extended = r.mesh.V;
+    UntangleOptions uo;
+    uo.max_sweeps = m.options.untangle_sweeps;
+    uo.bad_dihedral_deg = m.options.remesh_min_dihedral_deg + 1.0;
+    r.untangled = true;
+    r.bound_reason_before_untangle = r.bound_reason;
+    r.untangle = untangle_tet_mesh(r.mesh, surface, m.map, uo);
+    for (int v = 0; v < r.mesh.num_nodes(); ++v)
+      if (r.mesh.V.row(v) != extended.row(v)) r.displacement.row(v) = r.mesh.V.row(v) - m.reference.V.row(v);
+    apply_quality_bound(r, m.options, m.reference_volume_error);
+  }
   return r;
 }
 

@@ -146,6 +146,35 @@ TEST(MidlinePlanes, NormalToAnArcWithoutTwistAndCrossingAtItsCentre) {
   EXPECT_THROW(planes_along_midline({{1, 1, 1}, {1, 1, 1}}), InputError);
 }
 
+// Without a hint, the planes' in-plane axes come from the midline's own plane (its normal: the lateral axis), not from
+// the world axes: a rotated midline gives the rotated frames, so whatever is laid out on the planes (GC's lattice,
+// LoS's rays) turns with the scene. Before, u was an arbitrary orthogonal axis, 70 degrees apart on a rotated Badin.
+TEST(PlanesAlongMidline, FramesTurnWithARotatedMidline) {
+  std::vector<Eigen::Vector3d> bend;
+  for (int k = 0; k <= 40; ++k) {  // glottis up the pharynx, a quarter turn, forward to the lips (x-z plane)
+    const double t = k / 40.0 * M_PI / 2;
+    bend.emplace_back(30.0 * (1 - std::cos(t)) - 5.0 * (k == 0), 0.0, 30.0 * std::sin(t));
+  }
+  const SlicingGrid g = planes_along_midline(bend, {2.0, Eigen::Vector3d::Zero()});
+  ASSERT_GT(g.planes.size(), 20u);
+  for (const GridPlane& p : g.planes) EXPECT_NEAR(std::abs(p.plane.u.y()), 1.0, 1e-9);  // lateral
+  for (const Eigen::Vector3d axis : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0.3, -0.5, 0.8), Eigen::Vector3d(0, 0, 1)}) {
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(1.234, axis.normalized()).toRotationMatrix();
+    std::vector<Eigen::Vector3d> turned;
+    for (const Eigen::Vector3d& p : bend) turned.push_back(R * p + Eigen::Vector3d(3, -4, 5));
+    const SlicingGrid h = planes_along_midline(turned, {2.0, Eigen::Vector3d::Zero()});
+    ASSERT_EQ(h.planes.size(), g.planes.size());
+    for (size_t i = 0; i < g.planes.size(); ++i) {
+      EXPECT_LT((h.planes[i].plane.u - R * g.planes[i].plane.u).norm(), 1e-9) << "plane " << i;
+      EXPECT_LT((h.planes[i].plane.v - R * g.planes[i].plane.v).norm(), 1e-9) << "plane " << i;
+    }
+  }
+  // A straight midline has no plane: some orthogonal axis, still a valid frame.
+  const SlicingGrid s = planes_along_midline({{0, 0, 0}, {0, 0, 20}}, {2.0, Eigen::Vector3d::Zero()});
+  EXPECT_NEAR(s.planes[0].plane.u.dot(s.planes[0].plane.normal), 0.0, 1e-12);
+  EXPECT_TRUE(midline_lateral_axis({{0, 0, 0}, {0, 0, 10}, {0, 0, 20}}).isZero());
+}
+
 TEST(EstimateMidline, BentTubeConvergesToItsCentreLine) {
   const BentLine line;
   const std::vector<Eigen::Vector3d> centre = line.sample(-5.0, 0.5);

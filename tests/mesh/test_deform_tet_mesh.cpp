@@ -5,10 +5,12 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <iostream>
 
 #include "volume_test_shapes.hpp"
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/deform_tet_mesh.hpp>
+#include <vtrecon/mesh/labels.hpp>
 #include <vtrecon/mesh/mesh_volume.hpp>
 
 namespace vtrecon {
@@ -110,12 +112,66 @@ TEST(DeformTetMesh, CrushingMotionAsksForARemesh) {
   EXPECT_FALSE(r.bound_reason.empty());
 }
 
+// The walls shear past each other (a twist concentrated around the middle: every surface vertex moves along the
+// cylinder, so the domain is unchanged). Elements with all four nodes on the wall cannot be helped by the interior
+// extension and invert; the local repair slides their nodes along the wall, keeps the openings' rims and planes, and
+// the mesh stays above the remesh bound.
+TEST(DeformTetMesh, WallShearIsRepairedBySlidingAlongTheWall) {
+  const Fixture& f = fixture();
+  TriMesh moved = f.surface;
+  for (int i = 0; i < moved.num_vertices(); ++i) {
+    const double z = moved.V(i, 2), a = 0.6 * (1.0 + std::tanh((z - 10.0) / 1.0));  // 69 degrees over ~4 mm
+    const double x = moved.V(i, 0), y = moved.V(i, 1);
+    moved.V(i, 0) = std::cos(a) * x - std::sin(a) * y;
+    moved.V(i, 1) = std::sin(a) * x + std::cos(a) * y;
+  }
+  // This coarse fixture's twisted quads lose 1.3 % of the volume to their chords (the reference mesh 0.8 %), which the
+  // volume part of the bound flags, rightly: it is switched off here to see the repair alone, and checked below.
+  TetDeformOptions on;
+  on.remesh_max_volume_error = 0;
+  TetDeformOptions off = on;
+  off.untangle_sweeps = 0;
+  const TetDeformResult r0 = TetDeformer(f.mesh, f.surface, off).deform(moved);
+  ASSERT_TRUE(r0.below_bound) << "the shear must break the extension alone, or the test shows nothing";
+  EXPECT_FALSE(r0.untangled);
+  const TetDeformResult with_volume_bound = TetDeformer(f.mesh, f.surface).deform(moved);
+  EXPECT_TRUE(with_volume_bound.below_bound);
+  EXPECT_NE(with_volume_bound.bound_reason.find("volume -1.2"), std::string::npos) << with_volume_bound.bound_reason;
+  const TetDeformResult r = TetDeformer(f.mesh, f.surface, on).deform(moved);
+  std::cout << "[untangle] extension alone: " << r0.bound_reason << "; repaired: " << r.untangle.moved_nodes
+            << " nodes moved (" << r.untangle.slid_boundary_nodes << " on the wall) in " << r.untangle.sweeps
+            << " sweeps, min dihedral " << r.quality.min_dihedral_min_deg << "\n";
+  EXPECT_TRUE(r.untangled);
+  EXPECT_FALSE(r.below_bound) << r.bound_reason;
+  EXPECT_EQ(r.quality.inverted, 0);
+  EXPECT_GE(r.quality.min_dihedral_min_deg, 5.0);
+  EXPECT_GT(r.untangle.slid_boundary_nodes, 0);
+  EXPECT_EQ(r.mesh.T, f.mesh.T);
+  EXPECT_EQ(r.mesh.B, f.mesh.B);
+  EXPECT_LT(map_boundary_nodes(r.mesh, moved).max_distance_mm, 1e-9);  // slid nodes are still on the surface
+  // Openings keep their planes and rims: every node of an inlet or outlet triangle is where the extension put it.
+  for (int b = 0; b < r.mesh.num_boundary_faces(); ++b) {
+    const int l = r.mesh.boundary_labels[b];
+    if (l != surface_label::inlet && l != surface_label::outlet) continue;
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(r.mesh.V.row(r.mesh.B(b, k)), r0.mesh.V.row(r.mesh.B(b, k)));
+  }
+  // Sliding along the wall keeps the domain: no element folds over another (the tet volume is the volume inside the
+  // boundary triangles) and the volume is the extension's (measured: 1535.8 against 1535.0 mm^3; both sit 1.3 %
+  // under the twisted surface's 1555.3, the chord error of this coarse fixture's twisted quads).
+  EXPECT_LT(std::abs(r.quality.volume_mm3 - boundary_volume(r.mesh)) / r.quality.volume_mm3, 1e-9);
+  EXPECT_LT(std::abs(r.quality.volume_mm3 - r0.quality.volume_mm3) / r0.quality.volume_mm3, 0.002);
+  EXPECT_LT((r.mesh.V - f.mesh.V - r.displacement).cwiseAbs().maxCoeff(), 1e-12);
+}
+
 TEST(DeformTetMesh, OtherConnectivityIsAnInputError) {
   const Fixture& f = fixture();
   const TetDeformer d(f.mesh, f.surface);
   EXPECT_THROW(d.deform(test::labelled_cylinder(5.0, 20.0, 40, 16)), InputError);
   TetDeformOptions bad;
   bad.stiffening = -1;
+  EXPECT_THROW(TetDeformer(f.mesh, f.surface, bad), InputError);
+  bad = {};
+  bad.untangle_sweeps = -1;
   EXPECT_THROW(TetDeformer(f.mesh, f.surface, bad), InputError);
 }
 

@@ -1,5 +1,6 @@
 #include <vtrecon/cavity/slicing_grid.hpp>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -146,6 +147,25 @@ SlicingGrid semi_polar_grid(const Landmarks& lm, const SemiPolarGridOptions& opt
   return grid;
 }
 
+// The normal of the plane the polyline lies in, signed along chord x first tangent: a frame fixed to the curve, so
+// the planes' in-plane axes (and the lattices and ray fans laid on them) turn with the scene. Zero for a polyline
+// without such a plane (straight, or its bend too shallow to fix a normal), which falls back to any orthogonal axis.
+Eigen::Vector3d midline_lateral_axis(const std::vector<Eigen::Vector3d>& pts) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : pts) mean += p;
+  mean /= static_cast<double>(pts.size());
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3d& p : pts) C += (p - mean) * (p - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
+  const Eigen::Vector3d ev = es.eigenvalues();  // ascending
+  const Eigen::Vector3d side = (pts.back() - pts.front()).cross(pts[1] - pts[0]);
+  // The in-plane spread must dominate the out-of-plane one, and the first tangent must leave the chord.
+  if (!(ev(1) > 100.0 * ev(0)) || side.norm() < 1e-3 * (pts.back() - pts.front()).norm() * (pts[1] - pts[0]).norm())
+    return Eigen::Vector3d::Zero();
+  Eigen::Vector3d n = es.eigenvectors().col(0);
+  return n.dot(side) < 0 ? Eigen::Vector3d(-n) : n;
+}
+
 SlicingGrid planes_along_midline(const std::vector<Eigen::Vector3d>& midline, const MidlinePlanesOptions& opt) {
   if (!(opt.spacing > 0.0) || !std::isfinite(opt.spacing))
     throw InputError("planes_along_midline: spacing must be a positive number of mm, got " + std::to_string(opt.spacing));
@@ -161,7 +181,7 @@ SlicingGrid planes_along_midline(const std::vector<Eigen::Vector3d>& midline, co
   const double step = total / n;
   SlicingGrid grid;
   grid.length = total;
-  Eigen::Vector3d u = opt.u_hint;
+  Eigen::Vector3d u = opt.u_hint.norm() > 0 ? opt.u_hint : midline_lateral_axis(pts);
   for (int k = 0; k <= n; ++k) {
     const double s = step * k;
     const Eigen::Vector3d c = at_length(pts, cum, s);

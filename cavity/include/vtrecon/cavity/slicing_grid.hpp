@@ -54,8 +54,15 @@ SlicingGrid semi_polar_grid(const Landmarks& landmarks, const SemiPolarGridOptio
 
 struct MidlinePlanesOptions {
   double spacing = 2.0;                                  // mm between planes, along the polyline
-  Eigen::Vector3d u_hint = Eigen::Vector3d::Zero();      // first plane's u axis (e.g. the lateral axis); any if 0
+  // First plane's u axis. When 0: the normal of the plane the polyline lies in (a vocal tract's midline is a planar
+  // curve in the mid-sagittal plane, so this is the lateral axis), so that the planes' frames, and whatever is laid
+  // out on them, turn with the scene: a rotated scene gives the rotated result. Only a polyline with no such plane
+  // (straight) gets an arbitrary orthogonal axis.
+  Eigen::Vector3d u_hint = Eigen::Vector3d::Zero();
 };
+
+// The lateral axis of a planar polyline as planes_along_midline uses it (zero when it has no plane).
+Eigen::Vector3d midline_lateral_axis(const std::vector<Eigen::Vector3d>& points);
 
 // Resamples the polyline at `spacing` (the ends are kept), one plane per sample, normal to the local tangent
 // (central difference over one spacing). Throws InputError for fewer than 2 distinct points or non-finite input.

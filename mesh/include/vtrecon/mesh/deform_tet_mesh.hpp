@@ -26,6 +26,7 @@
 #include <vtrecon/mesh/tet_mesh.hpp>
 #include <vtrecon/mesh/tet_quality.hpp>
 #include <vtrecon/mesh/trimesh.hpp>
+#include <vtrecon/mesh/untangle_tet_mesh.hpp>
 
 namespace vtrecon {
 
@@ -39,14 +40,31 @@ struct TetDeformOptions {
   // long as none inverts).
   double remesh_min_dihedral_deg = 5.0;
   double remesh_max_radius_edge = 10.0;  // a generous bound: a sliver shows in the dihedral angle first
+  // And a tet volume off the frame's surface volume by more than this fraction, and by more than the reference
+  // mesh's own error (a coarse reference that starts outside the bound is not remeshed for what remeshing cannot
+  // change): the boundary nodes stay on the surface, but the chords between them drift from it as a reference ages.
+  // 0.5 % is issue 17's bound. 0 = none.
+  double remesh_max_volume_error = 0.005;
+  // A frame below the bound is first repaired locally (untangle_tet_mesh.hpp): the nodes around its bad elements
+  // move, boundary nodes sliding along the frame's surface, for at most this many sweeps; 0 = no repair (remesh at
+  // once). Elements whose four nodes lie on the wall invert when the walls shear (the tongue sliding under the
+  // palate) and only sliding can save them; 30 sweeps is untangle_tet_mesh's own default, see there.
+  int untangle_sweeps = 30;
 };
 
 struct TetDeformResult {
   TetMesh mesh;                    // the reference connectivity with the frame's node positions
   MatrixX3d displacement;          // node positions minus the reference's, mm
   TetQuality quality;
+  double surface_volume_mm3 = 0;   // enclosed by the frame's surface
+  double volume_error = 0;         // (tet volume - surface volume) / surface volume
   bool below_bound = false;        // the quality bound above is violated: remesh this frame
   std::string bound_reason;        // which part of the bound, with the numbers
+  // The local repair, when the extension alone fell below the bound: the bound before it, and what it moved
+  // (boundary nodes then sit at other points of the same surface than the reference map's).
+  bool untangled = false;
+  std::string bound_reason_before_untangle;
+  UntangleResult untangle;
 };
 
 class TetDeformer {
