@@ -1,20 +1,20 @@
-#include <vtrecon/cavity/detect_boundary_los.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
 #include <string>
-
+#include <vtrecon/cavity/detect_boundary_los.hpp>
 #include <vtrecon/error.hpp>
 
 #include "boundary/boundary_common.hpp"
 #include "boundary/boundary_gb_core.hpp"
 
 namespace vtrecon {
+namespace {
 
-Section detect_boundary_los(const EmbreeScene& scene, const Plane& plane, const Point2& view, const LosOptions& opt) {
-  const auto t0 = std::chrono::steady_clock::now();
+using Clock = std::chrono::steady_clock;
+
+void validate_los_input(const Plane& plane, const Point2& view, const LosOptions& opt) {
   detail::validate_point(view, "view point", "LoS");
   if (!plane.origin.allFinite() || !plane.u.allFinite() || !plane.v.allFinite() || !plane.normal.allFinite())
     throw InputError("LoS: the plane's origin and frame must be finite");
@@ -23,16 +23,10 @@ Section detect_boundary_los(const EmbreeScene& scene, const Plane& plane, const 
     throw InputError("LoS: max_distance must be a positive number of mm, got " + std::to_string(opt.max_distance));
   if (!(opt.jump_abs > 0.0) || !(opt.jump_rel >= 0.0) || !(opt.max_bridge_angle_deg > 0.0) || !(opt.max_gap >= 0.0))
     throw InputError("LoS: jump_abs and max_bridge_angle_deg must be positive, jump_rel and max_gap >= 0");
+}
 
-  const int n = opt.rays;
-  Section sec;
-  sec.plane = plane;
-  sec.seed = view;
-  sec.diagnostics.method = "LoS";
-  sec.diagnostics.rays_cast = n;
-
-  const Eigen::Vector3d origin = plane.to_3d(view);
-  std::vector<Ray> rays(n);
+// The n ray directions in plane coordinates, ray i at angle 2 pi i / n.
+std::vector<Point2> ray_directions(int n) {
   std::vector<Point2> dir2(n);
   // With n a multiple of 4 the other quadrants are the first one turned by exact quarter turns: a quarter of the
   // sin/cos calls (they were ~4 % of a LoS frame), directions within an ulp of cos/sin of their own angles.
@@ -45,104 +39,128 @@ Section detect_boundary_los(const EmbreeScene& scene, const Plane& plane, const 
     const Point2& d = dir2[i - q];
     dir2[i] = Point2(-d.y(), d.x());
   }
+  return dir2;
+}
+
+// What every ray of the fan hit: its distance (infinity when it escaped), whether it escaped (bad), the geometry hit,
+// and per geometry the number of rays that hit its inner side.
+struct FanHits {
+  std::vector<double> t;
+  std::vector<char> bad;
+  std::vector<int> geom;
+  int hit_count = 0;
+  std::vector<int> back;
+};
+
+FanHits cast_fan(const EmbreeScene& scene, const Plane& plane, const Point2& view, const std::vector<Point2>& dir2,
+                 double max_distance) {
+  const int n = static_cast<int>(dir2.size());
+  const Eigen::Vector3d origin = plane.to_3d(view);
+  std::vector<Ray> rays(n);
   for (int i = 0; i < n; ++i) {
     rays[i].origin = origin;
     rays[i].direction = dir2[i].x() * plane.u + dir2[i].y() * plane.v;
     rays[i].t_near = 0.0;
-    rays[i].t_far = opt.max_distance;
+    rays[i].t_far = max_distance;
   }
   std::vector<RayHit> hits(n);
   scene.intersect(rays, hits);
 
-  std::vector<double> t(n);
-  std::vector<char> bad(n, 0);
-  std::vector<int> geom(n, -1);
-  int hit_count = 0;
-  std::vector<int> back(std::max(scene.num_geometries(), 1), 0);  // rays hitting each geometry's inner side
+  FanHits f;
+  f.t.resize(n);
+  f.bad.assign(n, 0);
+  f.geom.assign(n, -1);
+  f.back.assign(std::max(scene.num_geometries(), 1), 0);  // rays hitting each geometry's inner side
   for (int i = 0; i < n; ++i) {
-    bad[i] = !hits[i].hit() || !(hits[i].t <= opt.max_distance);
-    t[i] = bad[i] ? std::numeric_limits<double>::infinity() : hits[i].t;
-    geom[i] = hits[i].geometry;
-    if (!bad[i]) {
-      ++hit_count;
-      if (hits[i].normal.dot(rays[i].direction) > 0 && geom[i] < static_cast<int>(back.size())) ++back[geom[i]];
+    f.bad[i] = !hits[i].hit() || !(hits[i].t <= max_distance);
+    f.t[i] = f.bad[i] ? std::numeric_limits<double>::infinity() : hits[i].t;
+    f.geom[i] = hits[i].geometry;
+    if (!f.bad[i]) {
+      ++f.hit_count;
+      if (hits[i].normal.dot(rays[i].direction) > 0 && f.geom[i] < static_cast<int>(f.back.size())) ++f.back[f.geom[i]];
     }
   }
-  // Outward-oriented meshes: rays leaving an articulator hit its triangles from behind.
-  const auto inside = std::max_element(back.begin(), back.end());
+  return f;
+}
+
+// Outward-oriented meshes: rays leaving an articulator hit its triangles from behind.
+void reject_view_inside_articulator(const FanHits& f, const Point2& view, int n) {
+  const auto inside = std::max_element(f.back.begin(), f.back.end());
   if (*inside >= 0.9 * n)
     throw RunError("LoS: the view point " + detail::point_text(view) + " lies inside articulator " +
-                   std::to_string(inside - back.begin()) + " (" + std::to_string(*inside) + " of " +
+                   std::to_string(inside - f.back.begin()) + " (" + std::to_string(*inside) + " of " +
                    std::to_string(n) + " rays hit its inner side); seed the plane from the previous section's " +
                    "centroid or the midline");
+}
 
-  auto finish = [&]() {
-    update_measures(sec);
-    sec.diagnostics.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return sec;
-  };
-  if (hit_count == 0) {
-    sec.diagnostics.leaked = true;
-    sec.diagnostics.leak_point = view + opt.max_distance * dir2[0];
-    sec.diagnostics.message = "LoS: no ray hits an articulator within max_distance = " +
-                              std::to_string(opt.max_distance) + " mm: the plane cuts no articulator around the view point";
-    return finish();
+Section finish(Section& sec, Clock::time_point t0) {
+  update_measures(sec);
+  sec.diagnostics.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return sec;
+}
+
+double jump_threshold(const LosOptions& opt, double a, double b) {
+  return std::max(opt.jump_abs, opt.jump_rel * std::min(a, b));
+}
+
+// One pass over the runs of good rays: marks bad every maximal jump-free run lying farther than its neighbours on
+// both sides (a neighbour may also be an escaped run). Returns whether a run was marked; false also when the good
+// rays form one closed jump-free run.
+bool drop_far_side_runs_once(const std::vector<double>& t, std::vector<char>& bad, const LosOptions& opt) {
+  const int n = static_cast<int>(t.size());
+  auto thr = [&](double a, double b) { return jump_threshold(opt, a, b); };
+  // Runs start where the previous ray is bad or a jump lies between them.
+  std::vector<int> starts;
+  for (int i = 0; i < n; ++i) {
+    const int p = (i + n - 1) % n;
+    if (bad[i]) continue;
+    if (bad[p] || std::abs(t[i] - t[p]) > thr(t[i], t[p])) starts.push_back(i);
   }
-
-  // Far side seen through a gap: maximal jump-free runs of good rays that lie farther than their neighbours on
-  // both sides (a neighbour may also be an escaped run). Repeated until stable, for gaps seen through gaps.
-  auto thr = [&](double a, double b) { return std::max(opt.jump_abs, opt.jump_rel * std::min(a, b)); };
-  for (int pass = 0; pass < 16; ++pass) {
-    // Runs start where the previous ray is bad or a jump lies between them.
-    std::vector<int> starts;
-    for (int i = 0; i < n; ++i) {
-      const int p = (i + n - 1) % n;
-      if (bad[i]) continue;
-      if (bad[p] || std::abs(t[i] - t[p]) > thr(t[i], t[p])) starts.push_back(i);
+  if (starts.empty()) return false;  // one closed jump-free run
+  bool changed = false;
+  for (int s : starts) {
+    int e = s;  // last ray of the run
+    while (true) {
+      const int nx = (e + 1) % n;
+      if (bad[nx] || std::abs(t[nx] - t[e]) > thr(t[nx], t[e]) || nx == s) break;
+      e = nx;
     }
-    if (starts.empty()) break;  // one closed jump-free run
-    bool changed = false;
-    for (int s : starts) {
-      int e = s;  // last ray of the run
-      while (true) {
-        const int nx = (e + 1) % n;
-        if (bad[nx] || std::abs(t[nx] - t[e]) > thr(t[nx], t[e]) || nx == s) break;
-        e = nx;
+    const int before = (s + n - 1) % n, after = (e + 1) % n;
+    const bool left_far = !bad[before] && t[s] > t[before] + thr(t[s], t[before]);
+    const bool right_far = !bad[after] && t[e] > t[after] + thr(t[e], t[after]);
+    const bool left_ok = bad[before] || left_far, right_ok = bad[after] || right_far;
+    if ((left_far || right_far) && left_ok && right_ok) {
+      for (int k = s;; k = (k + 1) % n) {
+        bad[k] = 1;
+        if (k == e) break;
       }
-      const int before = (s + n - 1) % n, after = (e + 1) % n;
-      const bool left_far = !bad[before] && t[s] > t[before] + thr(t[s], t[before]);
-      const bool right_far = !bad[after] && t[e] > t[after] + thr(t[e], t[after]);
-      const bool left_ok = bad[before] || left_far, right_ok = bad[after] || right_far;
-      if ((left_far || right_far) && left_ok && right_ok) {
-        for (int k = s;; k = (k + 1) % n) {
-          bad[k] = 1;
-          if (k == e) break;
-        }
-        changed = true;
-      }
+      changed = true;
     }
-    if (!changed) break;
   }
+  return changed;
+}
 
-  // Bridge every run of bad rays from the good rays on either side.
-  std::vector<Point2> pts(n);
-  std::vector<char> bridged(n, 0);
-  for (int i = 0; i < n; ++i)
-    if (!bad[i]) pts[i] = view + t[i] * dir2[i];
-  int good0 = -1;
-  for (int i = 0; i < n; ++i)
-    if (!bad[i]) {
-      good0 = i;
-      break;
-    }
-  if (good0 < 0) {
-    sec.diagnostics.leaked = true;
-    sec.diagnostics.leak_point = view + opt.max_distance * dir2[0];
-    sec.diagnostics.message = "LoS: every ray escaped (no jump-free boundary around the view point)";
-    return finish();
-  }
+// Far side seen through a gap, repeated until stable, for gaps seen through gaps.
+void drop_far_side_runs(const std::vector<double>& t, std::vector<char>& bad, const LosOptions& opt) {
+  for (int pass = 0; pass < 16; ++pass)
+    if (!drop_far_side_runs_once(t, bad, opt)) break;
+}
+
+// The boundary being built: one point per ray, whether it was bridged, and whether every point lies on its own ray
+// (a bridge's midpoint fallback is the exception).
+struct RayRing {
+  std::vector<Point2> pts;
+  std::vector<char> bridged;
+  bool all_on_rays = true;
+};
+
+// Bridges every run of bad rays from the good rays on either side, starting after good ray good0. Returns false,
+// with the leak recorded in sec, when a run is wider than max_bridge_angle_deg.
+bool bridge_escaped_runs(RayRing& ring, const std::vector<char>& bad, int good0, const std::vector<Point2>& dir2,
+                         const Point2& view, const LosOptions& opt, Section& sec) {
+  const int n = static_cast<int>(bad.size());
+  std::vector<Point2>& pts = ring.pts;
   const double dtheta = 360.0 / n;
-  bool all_on_rays = true;  // every pts[i] lies on ray i (a bridge's midpoint fallback is the exception)
   for (int k = 1; k <= n; ++k) {
     const int i = (good0 + k) % n;
     if (!bad[i]) continue;
@@ -158,12 +176,12 @@ Section detect_boundary_los(const EmbreeScene& scene, const Plane& plane, const 
     if (len * dtheta > opt.max_bridge_angle_deg) {
       sec.diagnostics.leaked = true;
       sec.diagnostics.leak_point = view + opt.max_distance * dir2[(i + len / 2) % n];
-      sec.diagnostics.message = "LoS: " + std::to_string(len) + " consecutive rays (" +
-                                std::to_string(len * dtheta) + " deg) escape between " + detail::point_text(A) +
-                                " and " + detail::point_text(B) + ": more than max_bridge_angle_deg = " +
-                                std::to_string(opt.max_bridge_angle_deg) + ", the region is not closed";
+      sec.diagnostics.message = "LoS: " + std::to_string(len) + " consecutive rays (" + std::to_string(len * dtheta) +
+                                " deg) escape between " + detail::point_text(A) + " and " + detail::point_text(B) +
+                                ": more than max_bridge_angle_deg = " + std::to_string(opt.max_bridge_angle_deg) +
+                                ", the region is not closed";
       sec.polygons.clear();
-      return finish();
+      return false;
     }
     for (int m = 0, r = i; m < len; ++m, r = (r + 1) % n) {
       // view + s d = A + u (B - A)
@@ -172,97 +190,186 @@ Section detect_boundary_los(const EmbreeScene& scene, const Plane& plane, const 
       double s = std::numeric_limits<double>::quiet_NaN();
       if (std::abs(den) > 1e-15) s = (w.x() * e.y() - w.y() * e.x()) / den;
       pts[r] = (s > 0) ? Point2(view + s * d) : mid;
-      if (!(s > 0)) all_on_rays = false;
-      bridged[r] = 1;
+      if (!(s > 0)) ring.all_on_rays = false;
+      ring.bridged[r] = 1;
     }
     sec.diagnostics.rays_bridged += len;
     k += len - 1;
   }
+  return true;
+}
 
-  // Narrow slits entered at grazing angles: the rays' distances grow smoothly into the slit, so no jump marks
-  // them. Between two boundary points closer than max_gap, a much longer path lying behind their chord is a slit.
-  if (opt.max_gap > 0.0) {
-    std::vector<double> L(2 * n + 1, 0.0);  // path length prefix over two turns
-    std::vector<double> edge(n);  // each edge once; the second turn reuses the same lengths
-    for (int k = 0; k < n; ++k) edge[k] = (pts[k + 1 < n ? k + 1 : 0] - pts[k]).norm();
-    for (int k = 0; k < 2 * n; ++k) L[k + 1] = L[k] + edge[k < n ? k : k - n];
-    const int M = std::max(4, n / 16);
-    // Early exit of the search below, exact: a point at distance r on ray i is at least r * sin(delta) from ray j
-    // (delta = the angle between them, <= 90 degrees), so once r * sin(m * 2 pi / n) exceeds max_gap no j = i + m
-    // farther on can close a chord <= max_gap. Most of LoS's own time went into scanning those m.
-    std::vector<double> sin_m(M + 1, 0.0);
-    for (int m = 0; m <= M; ++m) {
-      const double delta = 2.0 * std::numbers::pi * m / n;
-      sin_m[m] = delta <= 0.5 * std::numbers::pi ? std::sin(delta) : 0.0;  // 0: no bound beyond 90 degrees
-    }
-    const double gap_bound = opt.max_gap * (1.0 + 1e-9) + 1e-12;
-    auto chord_hit = [&](int r, const Point2& A, const Point2& B, double& s) {
-      const Point2 d = dir2[r], e = B - A, w = A - view;
-      const double den = d.x() * e.y() - d.y() * e.x();
-      if (std::abs(den) <= 1e-15) return false;
-      s = (w.x() * e.y() - w.y() * e.x()) / den;
-      return s > 0;
-    };
-    // A slit's path is longer than the slit is wide: only m with L[i + m] - L[i] > max_gap qualify. The path grows
-    // with m and L[i] with i, so the first such i + m never moves back: one pointer over the whole sweep.
-    int first_long = 0;
-    for (int i = 0; i < n;) {
-      int best = -1;
-      const double g2 = opt.max_gap * opt.max_gap;
-      const double ri = all_on_rays ? (pts[i] - view).norm() : 0.0;
-      first_long = std::max(first_long, i + 2);
-      while (first_long <= i + M && L[first_long] - L[i] <= opt.max_gap) ++first_long;
-      for (int m = first_long - i; m <= M; ++m) {
-        if (ri * sin_m[m] > gap_bound) break;
-        const int j = i + m < n ? i + m : i + m - n;
-        const double path = L[i + m] - L[i];
-        const double c2 = (pts[j] - pts[i]).squaredNorm();
-        if (c2 > g2) continue;
-        const double chord = std::sqrt(c2);
-        if (path <= 2.0 * chord + opt.max_gap) continue;
-        bool behind = true;
-        for (int k = 1; k < m && behind; ++k) {
-          const int r = (i + k) % n;
-          double s = 0;
-          behind = chord_hit(r, pts[i], pts[j], s) && (pts[r] - view).norm() >= s - 1e-9;
-        }
-        if (behind) best = m;
-      }
-      if (best < 0) {
-        ++i;
-        continue;
-      }
-      const int j = (i + best) % n;
-      for (int k = 1; k < best; ++k) {
-        const int r = (i + k) % n;
-        double s = 0;
-        if (chord_hit(r, pts[i], pts[j], s)) pts[r] = view + s * dir2[r];
-        if (!bridged[r]) ++sec.diagnostics.rays_bridged;
-        bridged[r] = 1;
-      }
-      i += best;
-    }
+// Where ray r crosses the line through A and B, as its distance s from the view point; false when it does not
+// cross it in front of the view point.
+bool chord_hit(const std::vector<Point2>& dir2, const Point2& view, int r, const Point2& A, const Point2& B,
+               double& s) {
+  const Point2 d = dir2[r], e = B - A, w = A - view;
+  const double den = d.x() * e.y() - d.y() * e.x();
+  if (std::abs(den) <= 1e-15) return false;
+  s = (w.x() * e.y() - w.y() * e.x()) / den;
+  return s > 0;
+}
+
+// The tables the slit search reads: path length prefix over two turns, and the sines bounding how far a chord
+// from ray i to ray i + m can be.
+struct SlitTables {
+  std::vector<double> L;      // path length prefix over two turns
+  std::vector<double> sin_m;  // 0 beyond 90 degrees: no bound there
+  int M = 0;                  // longest slit searched, in rays
+  double gap_bound = 0.0;
+};
+
+SlitTables slit_tables(const std::vector<Point2>& pts, const LosOptions& opt) {
+  const int n = static_cast<int>(pts.size());
+  SlitTables tab;
+  tab.L.assign(2 * n + 1, 0.0);
+  std::vector<double> edge(n);  // each edge once; the second turn reuses the same lengths
+  for (int k = 0; k < n; ++k) edge[k] = (pts[k + 1 < n ? k + 1 : 0] - pts[k]).norm();
+  for (int k = 0; k < 2 * n; ++k) tab.L[k + 1] = tab.L[k] + edge[k < n ? k : k - n];
+  tab.M = std::max(4, n / 16);
+  // Early exit of the search below, exact: a point at distance r on ray i is at least r * sin(delta) from ray j
+  // (delta = the angle between them, <= 90 degrees), so once r * sin(m * 2 pi / n) exceeds max_gap no j = i + m
+  // farther on can close a chord <= max_gap. Most of LoS's own time went into scanning those m.
+  tab.sin_m.assign(tab.M + 1, 0.0);
+  for (int m = 0; m <= tab.M; ++m) {
+    const double delta = 2.0 * std::numbers::pi * m / n;
+    tab.sin_m[m] = delta <= 0.5 * std::numbers::pi ? std::sin(delta) : 0.0;  // 0: no bound beyond 90 degrees
   }
+  tab.gap_bound = opt.max_gap * (1.0 + 1e-9) + 1e-12;
+  return tab;
+}
 
+// The longest slit starting at ray i, as its length in rays, or -1. Only m from first_long on qualify (a slit's
+// path is longer than the slit is wide).
+int longest_slit_from(int i, int first_long, const RayRing& ring, const SlitTables& tab,
+                      const std::vector<Point2>& dir2, const Point2& view, const LosOptions& opt) {
+  const int n = static_cast<int>(ring.pts.size());
+  const std::vector<Point2>& pts = ring.pts;
+  int best = -1;
+  const double g2 = opt.max_gap * opt.max_gap;
+  const double ri = ring.all_on_rays ? (pts[i] - view).norm() : 0.0;
+  for (int m = first_long - i; m <= tab.M; ++m) {
+    if (ri * tab.sin_m[m] > tab.gap_bound) break;
+    const int j = i + m < n ? i + m : i + m - n;
+    const double path = tab.L[i + m] - tab.L[i];
+    const double c2 = (pts[j] - pts[i]).squaredNorm();
+    if (c2 > g2) continue;
+    const double chord = std::sqrt(c2);
+    if (path <= 2.0 * chord + opt.max_gap) continue;
+    bool behind = true;
+    for (int k = 1; k < m && behind; ++k) {
+      const int r = (i + k) % n;
+      double s = 0;
+      behind = chord_hit(dir2, view, r, pts[i], pts[j], s) && (pts[r] - view).norm() >= s - 1e-9;
+    }
+    if (behind) best = m;
+  }
+  return best;
+}
+
+// Replaces the rays strictly between i and i + len by their crossings with the chord.
+void bridge_slit(int i, int len, RayRing& ring, const std::vector<Point2>& dir2, const Point2& view, Section& sec) {
+  const int n = static_cast<int>(ring.pts.size());
+  std::vector<Point2>& pts = ring.pts;
+  const int j = (i + len) % n;
+  for (int k = 1; k < len; ++k) {
+    const int r = (i + k) % n;
+    double s = 0;
+    if (chord_hit(dir2, view, r, pts[i], pts[j], s)) pts[r] = view + s * dir2[r];
+    if (!ring.bridged[r]) ++sec.diagnostics.rays_bridged;
+    ring.bridged[r] = 1;
+  }
+}
+
+// Narrow slits entered at grazing angles: the rays' distances grow smoothly into the slit, so no jump marks
+// them. Between two boundary points closer than max_gap, a much longer path lying behind their chord is a slit.
+void bridge_slits(RayRing& ring, const std::vector<Point2>& dir2, const Point2& view, const LosOptions& opt,
+                  Section& sec) {
+  const int n = static_cast<int>(ring.pts.size());
+  const SlitTables tab = slit_tables(ring.pts, opt);
+  // A slit's path is longer than the slit is wide: only m with L[i + m] - L[i] > max_gap qualify. The path grows
+  // with m and L[i] with i, so the first such i + m never moves back: one pointer over the whole sweep.
+  int first_long = 0;
+  for (int i = 0; i < n;) {
+    first_long = std::max(first_long, i + 2);
+    while (first_long <= i + tab.M && tab.L[first_long] - tab.L[i] <= opt.max_gap) ++first_long;
+    const int best = longest_slit_from(i, first_long, ring, tab, dir2, view, opt);
+    if (best < 0) {
+      ++i;
+      continue;
+    }
+    bridge_slit(i, best, ring, dir2, view, sec);
+    i += best;
+  }
+}
+
+// The ring as a polygon labelled by articulator (bridged edges kBridgeEdge), simplified.
+SectionPolygon ring_polygon(const RayRing& ring, const std::vector<int>& geom) {
+  const int n = static_cast<int>(ring.pts.size());
   SectionPolygon poly;
-  poly.shape.outer = pts;
+  poly.shape.outer = ring.pts;
   poly.shape.outer_labels.resize(n);
   for (int i = 0; i < n; ++i) {
     const int j = (i + 1) % n;
-    poly.shape.outer_labels[i] = (bridged[i] || bridged[j]) ? kBridgeEdge : geom[i];
+    poly.shape.outer_labels[i] = (ring.bridged[i] || ring.bridged[j]) ? kBridgeEdge : geom[i];
   }
   detail::simplify_ring(poly.shape.outer, poly.shape.outer_labels, 1e-9);
+  return poly;
+}
+
+}  // namespace
+
+Section detect_boundary_los(const EmbreeScene& scene, const Plane& plane, const Point2& view, const LosOptions& opt) {
+  const auto t0 = Clock::now();
+  validate_los_input(plane, view, opt);
+  const int n = opt.rays;
+  Section sec;
+  sec.plane = plane;
+  sec.seed = view;
+  sec.diagnostics.method = "LoS";
+  sec.diagnostics.rays_cast = n;
+
+  const std::vector<Point2> dir2 = ray_directions(n);
+  FanHits hits = cast_fan(scene, plane, view, dir2, opt.max_distance);
+  reject_view_inside_articulator(hits, view, n);
+  if (hits.hit_count == 0) {
+    sec.diagnostics.leaked = true;
+    sec.diagnostics.leak_point = view + opt.max_distance * dir2[0];
+    sec.diagnostics.message =
+        "LoS: no ray hits an articulator within max_distance = " + std::to_string(opt.max_distance) +
+        " mm: the plane cuts no articulator around the view point";
+    return finish(sec, t0);
+  }
+  drop_far_side_runs(hits.t, hits.bad, opt);
+
+  RayRing ring;
+  ring.pts.resize(n);
+  ring.bridged.assign(n, 0);
+  for (int i = 0; i < n; ++i)
+    if (!hits.bad[i]) ring.pts[i] = view + hits.t[i] * dir2[i];
+  const auto good0 = std::find(hits.bad.begin(), hits.bad.end(), 0);
+  if (good0 == hits.bad.end()) {
+    sec.diagnostics.leaked = true;
+    sec.diagnostics.leak_point = view + opt.max_distance * dir2[0];
+    sec.diagnostics.message = "LoS: every ray escaped (no jump-free boundary around the view point)";
+    return finish(sec, t0);
+  }
+  if (!bridge_escaped_runs(ring, hits.bad, static_cast<int>(good0 - hits.bad.begin()), dir2, view, opt, sec))
+    return finish(sec, t0);
+  if (opt.max_gap > 0.0) bridge_slits(ring, dir2, view, opt, sec);
+
+  SectionPolygon poly = ring_polygon(ring, hits.geom);
   if (signed_area(poly.shape.outer) < 0) {
     // The view point is outside its own boundary (it sits in a concavity seen from behind): report, do not return.
     sec.diagnostics.leaked = true;
     sec.diagnostics.leak_point = view;
     sec.diagnostics.message = "LoS: the hit points do not wind around the view point; it is not inside the region";
-    return finish();
+    return finish(sec, t0);
   }
   sec.polygons.push_back(std::move(poly));
   update_measures(sec);
   sec.diagnostics.bridges = detail::bridges_from_labels(sec.polygons);
-  return finish();
+  return finish(sec, t0);
 }
 
 }  // namespace vtrecon
