@@ -1,7 +1,5 @@
-#include <vtrecon/cavity/reconstruct_sequence.hpp>
-
-#include <tbb/parallel_pipeline.h>
 #include <tbb/info.h>
+#include <tbb/parallel_pipeline.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -11,6 +9,7 @@
 #include <exception>
 #include <memory>
 #include <optional>
+#include <vtrecon/cavity/reconstruct_sequence.hpp>
 #include <vtrecon/error.hpp>
 
 namespace vtrecon {
@@ -57,18 +56,185 @@ std::string frame_name(const SequenceOptions& seq, int i) {
 // `scene_of(k, storage)` returns frame k's scene, filling `storage` when it has to produce one.
 using SceneOf = std::function<const Scene&(int, std::optional<Scene>&)>;
 
-SequenceResult run(int frames, const SceneOf& scene_of, const ReconstructOptions& options,
-                   const SequenceOptions& seq, const FrameSink& sink, const std::function<void(double)>& progress) {
+void validate_sequence_input(int frames, const SequenceOptions& seq) {
   if (frames < 0) throw InputError("reconstruct_sequence: the frame count must be >= 0, got " + std::to_string(frames));
   if (seq.threads < 0)
     throw InputError("reconstruct_sequence: threads must be >= 1 (or 0 for every core), got " +
                      std::to_string(seq.threads));
   if (!std::isfinite(seq.frame_time_limit_s) || seq.frame_time_limit_s < 0)
-    throw InputError("reconstruct_sequence: frame_time_limit_s must be a finite number of seconds >= 0 (0 = none), "
-                     "got " + std::to_string(seq.frame_time_limit_s));
+    throw InputError(
+        "reconstruct_sequence: frame_time_limit_s must be a finite number of seconds >= 0 (0 = none), "
+        "got " +
+        std::to_string(seq.frame_time_limit_s));
   if (!seq.frame_numbers.empty() && static_cast<int>(seq.frame_numbers.size()) != frames)
     throw InputError("reconstruct_sequence: frame_numbers names " + std::to_string(seq.frame_numbers.size()) +
                      " frames, expected " + std::to_string(frames) + " (or none)");
+}
+
+// Reconstructs frame t.index into t.frame: a RunError is the frame's own failure (recorded, the sequence goes on),
+// an InputError or anything else is kept in the token to stop the sequence.
+void reconstruct_token(Token& t, const SceneOf& scene_of, const ReconstructOptions& options,
+                       const SequenceOptions& seq) {
+  SequenceFrame& f = t.frame;
+  f.index = t.index;
+  try {
+    // The frame's own copy of the options when it has its own deadline (the copy is small next to a frame).
+    std::optional<ReconstructOptions> timed;
+    if (seq.frame_time_limit_s > 0) {
+      timed.emplace(options);
+      timed->deadline = Deadline::after(seq.frame_time_limit_s, frame_name(seq, t.index));
+    }
+    const ReconstructOptions& fo = timed ? *timed : options;
+    const Scene& scene = scene_of(t.index, t.owned);
+    fo.deadline.check("loading the scene");
+    const auto tb = Clock::now();
+    const EmbreeScene bvh = build_scene_bvh(scene);
+    f.bvh_seconds = since(tb);
+    fo.deadline.check("building the ray-casting BVH");
+    f.result = reconstruct_frame(scene, bvh, fo);
+    f.result.times.bvh = f.bvh_seconds;
+    if (!seq.keep_slices) std::vector<PlaneSlice>().swap(f.result.slices);
+  } catch (const InputError& e) {
+    t.failure = std::current_exception();
+    t.failure_text = e.what();
+    t.input_error = true;
+  } catch (const RunError& e) {
+    f.result = FrameResult{};
+    f.error = e.what();
+  } catch (...) {
+    t.failure = std::current_exception();
+  }
+  t.owned.reset();  // the scene is not needed once the frame is done: keep the tokens in flight small
+}
+
+// The three-stage TBB pipeline over the frames (produce a token, reconstruct it, deliver it in index order) and the
+// state its serial stages share: the next frame to produce, the frames delivered, the first failure.
+class SequencePipeline {
+ public:
+  SequencePipeline(int frames, const SceneOf& scene_of, const ReconstructOptions& options, const SequenceOptions& seq,
+                   const FrameSink& sink, const std::function<void(double)>& progress, SequenceResult& out)
+      : frames_(frames),
+        scene_of_(scene_of),
+        options_(options),
+        seq_(seq),
+        sink_(sink),
+        progress_(progress),
+        out_(out),
+        tokens_(static_cast<size_t>(frames)) {}
+
+  // Runs the pipeline in `arena` with 2 tokens in flight per thread.
+  void run(tbb::task_arena& arena) {
+    // The hand-offs TBB guarantees, stated for ThreadSanitizer (see happens_before above).
+    auto produce_step = [this](tbb::flow_control& fc) NOT_TSAN_CHECKED {
+      happens_after(&started_);
+      happens_after(&produced_);
+      Token* t = produce(fc);
+      if (t) happens_before(t);
+      happens_before(&produced_);
+      return t;
+    };
+    auto reconstruct_step = [this](Token* t) NOT_TSAN_CHECKED {
+      happens_after(&started_);
+      happens_after(t);
+      t = reconstruct(t);
+      happens_before(t);
+      return t;
+    };
+    auto deliver_step = [this](Token* t) NOT_TSAN_CHECKED {
+      happens_after(&started_);
+      happens_after(&delivered_);
+      happens_after(t);
+      deliver_and_free(t);
+      happens_before(&delivered_);
+    };
+    happens_before(&started_);
+    arena.execute([&] {
+      tbb::parallel_pipeline(static_cast<size_t>(2 * out_.threads),
+                             tbb::make_filter<void, Token*>(tbb::filter_mode::serial_in_order, produce_step) &
+                                 tbb::make_filter<Token*, Token*>(tbb::filter_mode::parallel, reconstruct_step) &
+                                 tbb::make_filter<Token*, void>(tbb::filter_mode::serial_in_order, deliver_step));
+    });
+    happens_after(&produced_);
+    happens_after(&delivered_);
+  }
+
+  // Throws the first failure that stopped the sequence, if any.
+  void rethrow_failure() const {
+    if (!failure_) return;
+    if (failure_is_input_)
+      throw InputError("reconstruct_sequence: frame " + std::to_string(failure_frame_) + ": " + failure_text_);
+    std::rethrow_exception(failure_);
+  }
+
+ private:
+  Token* produce(tbb::flow_control& fc) {
+    if (next_ >= frames_ || stop_.load()) {
+      fc.stop();
+      return nullptr;
+    }
+    std::unique_ptr<Token>& slot = tokens_[static_cast<size_t>(next_)];
+    slot = std::make_unique<Token>();
+    slot->index = next_++;
+    return slot.get();
+  }
+
+  Token* reconstruct(Token* t) {
+    if (stop_.load()) return t;
+    reconstruct_token(*t, scene_of_, options_, seq_);
+    return t;
+  }
+
+  // serial_in_order: frames arrive here in index order, so the first failure seen is the lowest failing frame.
+  void deliver(Token* t) {
+    if (failure_frame_ >= 0) return;
+    if (t->failure) {
+      failure_ = t->failure;
+      failure_text_ = t->failure_text;
+      failure_is_input_ = t->input_error;
+      failure_frame_ = t->index;
+      stop_.store(true);
+      return;
+    }
+    if (!t->frame.error.empty()) out_.failed_frames.push_back(t->index);
+    if (sink_)
+      sink_(std::move(t->frame));
+    else
+      out_.frames.push_back(std::move(t->frame));
+    ++done_;
+    if (progress_) progress_(double(done_) / double(frames_));
+  }
+
+  void deliver_and_free(Token* t) {
+    const size_t k = static_cast<size_t>(t->index);
+    deliver(t);
+    tokens_[k].reset();
+  }
+
+  const int frames_;
+  const SceneOf& scene_of_;
+  const ReconstructOptions& options_;
+  const SequenceOptions& seq_;
+  const FrameSink& sink_;
+  const std::function<void(double)>& progress_;
+  SequenceResult& out_;
+
+  std::atomic<bool> stop_{false};
+  int next_ = 0, done_ = 0;
+  std::exception_ptr failure_;
+  std::string failure_text_;
+  bool failure_is_input_ = false;
+  int failure_frame_ = -1;
+
+  // The tokens in flight, owned here (slot k: frame k from produce until deliver). TBB passes plain pointers, which
+  // it hands over inside the library; an owning pointer type would be copied through TBB's own buffers by header
+  // code, a hand-off ThreadSanitizer cannot see. Whatever stops the pipeline, the slots free what is left.
+  std::vector<std::unique_ptr<Token>> tokens_;
+  char started_ = 0, produced_ = 0, delivered_ = 0;  // addresses only: the ThreadSanitizer hand-offs
+};
+
+SequenceResult run(int frames, const SceneOf& scene_of, const ReconstructOptions& options, const SequenceOptions& seq,
+                   const FrameSink& sink, const std::function<void(double)>& progress) {
+  validate_sequence_input(frames, seq);
   const auto t0 = Clock::now();
   SequenceResult out;
   // More threads than cores would only add tokens in flight: TBB has no more workers to give.
@@ -79,125 +245,9 @@ SequenceResult run(int frames, const SceneOf& scene_of, const ReconstructOptions
   if (frames == 0) return out;
   if (!sink) out.frames.reserve(static_cast<size_t>(frames));
 
-  std::atomic<bool> stop{false};
-  int next = 0, done = 0;
-  std::exception_ptr failure;
-  std::string failure_text;
-  bool failure_is_input = false;
-  int failure_frame = -1;
-
-  // The tokens in flight, owned here (slot k: frame k from produce until deliver). TBB passes plain pointers, which
-  // it hands over inside the library; an owning pointer type would be copied through TBB's own buffers by header
-  // code, a hand-off ThreadSanitizer cannot see. Whatever stops the pipeline, the slots free what is left.
-  std::vector<std::unique_ptr<Token>> tokens(static_cast<size_t>(frames));
-  auto produce = [&](tbb::flow_control& fc) -> Token* {
-    if (next >= frames || stop.load()) {
-      fc.stop();
-      return nullptr;
-    }
-    std::unique_ptr<Token>& slot = tokens[static_cast<size_t>(next)];
-    slot = std::make_unique<Token>();
-    slot->index = next++;
-    return slot.get();
-  };
-  auto reconstruct = [&](Token* t) -> Token* {
-    if (stop.load()) return t;
-    SequenceFrame& f = t->frame;
-    f.index = t->index;
-    try {
-      // The frame's own copy of the options when it has its own deadline (the copy is small next to a frame).
-      std::optional<ReconstructOptions> timed;
-      if (seq.frame_time_limit_s > 0) {
-        timed.emplace(options);
-        timed->deadline = Deadline::after(seq.frame_time_limit_s, frame_name(seq, t->index));
-      }
-      const ReconstructOptions& fo = timed ? *timed : options;
-      const Scene& scene = scene_of(t->index, t->owned);
-      fo.deadline.check("loading the scene");
-      const auto tb = Clock::now();
-      const EmbreeScene bvh = build_scene_bvh(scene);
-      f.bvh_seconds = since(tb);
-      fo.deadline.check("building the ray-casting BVH");
-      f.result = reconstruct_frame(scene, bvh, fo);
-      f.result.times.bvh = f.bvh_seconds;
-      if (!seq.keep_slices) std::vector<PlaneSlice>().swap(f.result.slices);
-    } catch (const InputError& e) {
-      t->failure = std::current_exception();
-      t->failure_text = e.what();
-      t->input_error = true;
-    } catch (const RunError& e) {
-      f.result = FrameResult{};
-      f.error = e.what();
-    } catch (...) {
-      t->failure = std::current_exception();
-    }
-    t->owned.reset();  // the scene is not needed once the frame is done: keep the tokens in flight small
-    return t;
-  };
-  // serial_in_order: frames arrive here in index order, so the first failure seen is the lowest failing frame.
-  auto deliver = [&](Token* t) {
-    if (failure_frame >= 0) return;
-    if (t->failure) {
-      failure = t->failure;
-      failure_text = t->failure_text;
-      failure_is_input = t->input_error;
-      failure_frame = t->index;
-      stop.store(true);
-      return;
-    }
-    if (!t->frame.error.empty()) out.failed_frames.push_back(t->index);
-    if (sink) sink(std::move(t->frame));
-    else out.frames.push_back(std::move(t->frame));
-    ++done;
-    if (progress) progress(double(done) / double(frames));
-  };
-
-  auto deliver_and_free = [&](Token* t) {
-    const size_t k = static_cast<size_t>(t->index);
-    deliver(t);
-    tokens[k].reset();
-  };
-
-  // The hand-offs TBB guarantees, stated for ThreadSanitizer (see happens_before above).
-  char started = 0, produced = 0, delivered = 0;
-  auto produce_step = [&](tbb::flow_control& fc) NOT_TSAN_CHECKED {
-    happens_after(&started);
-    happens_after(&produced);
-    Token* t = produce(fc);
-    if (t) happens_before(t);
-    happens_before(&produced);
-    return t;
-  };
-  auto reconstruct_step = [&](Token* t) NOT_TSAN_CHECKED {
-    happens_after(&started);
-    happens_after(t);
-    t = reconstruct(t);
-    happens_before(t);
-    return t;
-  };
-  auto deliver_step = [&](Token* t) NOT_TSAN_CHECKED {
-    happens_after(&started);
-    happens_after(&delivered);
-    happens_after(t);
-    deliver_and_free(t);
-    happens_before(&delivered);
-  };
-  happens_before(&started);
-  arena.execute([&] {
-    tbb::parallel_pipeline(
-        static_cast<size_t>(2 * out.threads),
-        tbb::make_filter<void, Token*>(tbb::filter_mode::serial_in_order, produce_step) &
-            tbb::make_filter<Token*, Token*>(tbb::filter_mode::parallel, reconstruct_step) &
-            tbb::make_filter<Token*, void>(tbb::filter_mode::serial_in_order, deliver_step));
-  });
-  happens_after(&produced);
-  happens_after(&delivered);
-
-  if (failure) {
-    if (failure_is_input)
-      throw InputError("reconstruct_sequence: frame " + std::to_string(failure_frame) + ": " + failure_text);
-    std::rethrow_exception(failure);
-  }
+  SequencePipeline pipeline(frames, scene_of, options, seq, sink, progress, out);
+  pipeline.run(arena);
+  pipeline.rethrow_failure();
   out.seconds = since(t0);
   out.frames_per_second = out.seconds > 0 ? frames / out.seconds : 0.0;
   return out;
@@ -223,8 +273,8 @@ SequenceResult reconstruct_sequence(std::span<const Scene> scenes, const Reconst
                                     const std::function<void(double)>& progress) {
   return run(
       static_cast<int>(scenes.size()),
-      [&](int k, std::optional<Scene>&) -> const Scene& { return scenes[static_cast<size_t>(k)]; }, options,
-      sequence, sink, progress);
+      [&](int k, std::optional<Scene>&) -> const Scene& { return scenes[static_cast<size_t>(k)]; }, options, sequence,
+      sink, progress);
 }
 
 }  // namespace vtrecon
