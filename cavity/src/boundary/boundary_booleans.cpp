@@ -39,47 +39,59 @@ template <class F>
 void for_each_boundary_halfedge(Arr::Face_handle f, F&& fn) {
   if (!f->is_unbounded()) {
     auto c = f->outer_ccb(), e = c;
-    do fn(Arr::Halfedge_handle(c)); while (++c != e);
+    do fn(Arr::Halfedge_handle(c));
+    while (++c != e);
   }
   for (auto ic = f->inner_ccbs_begin(); ic != f->inner_ccbs_end(); ++ic) {
     auto c = *ic, e = c;
-    do fn(Arr::Halfedge_handle(c)); while (++c != e);
+    do fn(Arr::Halfedge_handle(c));
+    while (++c != e);
   }
 }
 
 Point2 to_eigen(const K::Point_2& p) { return {CGAL::to_double(p.x()), CGAL::to_double(p.y())}; }
 
-}  // namespace
+// The edges of ring r as curves carrying solid index id (zero-length edges skipped, rings under 3 vertices ignored).
+void add_ring_curves(std::vector<Traits::Curve_2>& curves, const Ring2& r, int id) {
+  const size_t n = r.size();
+  if (n < 3) return;
+  for (size_t i = 0; i < n; ++i) {
+    const Point2& a = r[i];
+    const Point2& b = r[(i + 1) % n];
+    if (a == b) continue;
+    curves.emplace_back(SegTraits::Curve_2(K::Point_2(a.x(), a.y()), K::Point_2(b.x(), b.y())), id);
+  }
+}
 
-FreeComponent free_component(const std::vector<Solid>& solids, const Ring2& window, const Point2& seed) {
+// Every solid's edges (data: the solid's index) and the window's (data: solids.size()).
+std::vector<Traits::Curve_2> arrangement_curves(const std::vector<Solid>& solids, const Ring2& window) {
   const int W = static_cast<int>(solids.size());  // solid index of the window
   std::vector<Traits::Curve_2> curves;
-  auto add_ring = [&](const Ring2& r, int id) {
-    const size_t n = r.size();
-    if (n < 3) return;
-    for (size_t i = 0; i < n; ++i) {
-      const Point2& a = r[i];
-      const Point2& b = r[(i + 1) % n];
-      if (a == b) continue;
-      curves.emplace_back(SegTraits::Curve_2(K::Point_2(a.x(), a.y()), K::Point_2(b.x(), b.y())), id);
-    }
-  };
   for (int s = 0; s < W; ++s)
-    for (const Ring2& r : solids[s].rings) add_ring(r, s);
-  add_ring(window, W);
+    for (const Ring2& r : solids[s].rings) add_ring_curves(curves, r, s);
+  add_ring_curves(curves, window, W);
+  return curves;
+}
 
-  Arr arr;
-  CGAL::insert(arr, curves.begin(), curves.end());
-
-  // Membership of every face, propagated from the unbounded face (inside nothing) across edges: crossing an edge
-  // toggles membership in each solid the edge belongs to.
+// Per face of the arrangement (indexed by its data): the solids it lies inside, and whether it is free (inside the
+// window W and nothing else).
+struct FaceMembership {
   std::vector<Arr::Face_handle> faces;
+  std::vector<std::vector<int>> inside;
+  std::vector<char> free_face;
+};
+
+// Membership of every face, propagated from the unbounded face (inside nothing) across edges: crossing an edge
+// toggles membership in each solid the edge belongs to. Numbers the faces (their data) on the way.
+FaceMembership face_membership(Arr& arr, int W) {
+  FaceMembership m;
   for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) {
-    f->set_data(static_cast<int>(faces.size()));
-    faces.push_back(f);
+    f->set_data(static_cast<int>(m.faces.size()));
+    m.faces.push_back(f);
   }
-  std::vector<std::vector<int>> inside(faces.size());
-  std::vector<char> seen(faces.size(), 0), free_face(faces.size(), 0);
+  m.inside.resize(m.faces.size());
+  std::vector<char> seen(m.faces.size(), 0);
+  m.free_face.assign(m.faces.size(), 0);
   std::deque<Arr::Face_handle> queue;
   Arr::Face_handle ub = arr.unbounded_face();
   seen[ub->data()] = 1;
@@ -88,81 +100,81 @@ FreeComponent free_component(const std::vector<Solid>& solids, const Ring2& wind
     Arr::Face_handle f = queue.front();
     queue.pop_front();
     const int fi = f->data();
-    free_face[fi] = inside[fi].size() == 1 && inside[fi][0] == W;
+    m.free_face[fi] = m.inside[fi].size() == 1 && m.inside[fi][0] == W;
     for_each_boundary_halfedge(f, [&](Arr::Halfedge_handle h) {
       Arr::Face_handle g = h->twin()->face();
       const int gi = g->data();
       if (seen[gi]) return;
       seen[gi] = 1;
-      inside[gi] = inside[fi];
-      for (auto d = h->curve().data().begin(); d != h->curve().data().end(); ++d) toggle(inside[gi], *d);
+      m.inside[gi] = m.inside[fi];
+      for (auto d = h->curve().data().begin(); d != h->curve().data().end(); ++d) toggle(m.inside[gi], *d);
       queue.push_back(g);
     });
   }
+  return m;
+}
 
-  FreeComponent out;
-  CGAL::Arr_walk_along_line_point_location<Arr> pl(arr);
-  auto located = pl.locate(K::Point_2(seed.x(), seed.y()));
-  const Arr::Face_const_handle* fh = boost::get<Arr::Face_const_handle>(&located);
-  if (!fh) {
-    out.seed_on_edge = true;
-    return out;
-  }
-  const int seed_face = (*fh)->data();
-  if (!free_face[seed_face]) {
-    for (int s : inside[seed_face])
-      if (s != W) {
-        out.seed_solid = s;
-        break;
-      }
-    if (out.seed_solid < 0) out.leaked = true;  // outside the window: caller validated, cannot happen
-    return out;
-  }
-
-  std::vector<char> comp(faces.size(), 0);
+// The free faces connected to seed_face across edges, as a flag per face.
+std::vector<char> seed_component(const FaceMembership& m, int seed_face) {
+  std::vector<char> comp(m.faces.size(), 0);
+  std::deque<Arr::Face_handle> queue;
   comp[seed_face] = 1;
-  queue.push_back(faces[seed_face]);
+  queue.push_back(m.faces[seed_face]);
   while (!queue.empty()) {
     Arr::Face_handle f = queue.front();
     queue.pop_front();
     for_each_boundary_halfedge(f, [&](Arr::Halfedge_handle h) {
       const int gi = h->twin()->face()->data();
-      if (comp[gi] || !free_face[gi]) return;
+      if (comp[gi] || !m.free_face[gi]) return;
       comp[gi] = 1;
-      queue.push_back(faces[gi]);
+      queue.push_back(m.faces[gi]);
     });
   }
+  return comp;
+}
 
-  auto is_boundary = [&](Arr::Halfedge_handle h) {
-    return comp[h->face()->data()] && !comp[h->twin()->face()->data()];
-  };
-  auto label_of = [&](Arr::Halfedge_handle h, bool& on_window) {
-    int label = kBridgeEdge;
-    on_window = false;
-    for (auto d = h->curve().data().begin(); d != h->curve().data().end(); ++d) {
-      if (*d == W) {
-        on_window = true;
-        continue;
-      }
-      if (solids[*d].label >= 0) label = solids[*d].label;
+bool is_boundary(const std::vector<char>& comp, Arr::Halfedge_handle h) {
+  return comp[h->face()->data()] && !comp[h->twin()->face()->data()];
+}
+
+// The label of an edge: the last articulator solid it came from, else kBridgeEdge; on_window when it lies on the
+// window W.
+int edge_label(const std::vector<Solid>& solids, int W, Arr::Halfedge_handle h, bool& on_window) {
+  int label = kBridgeEdge;
+  on_window = false;
+  for (auto d = h->curve().data().begin(); d != h->curve().data().end(); ++d) {
+    if (*d == W) {
+      on_window = true;
+      continue;
     }
-    return label;
-  };
+    if (solids[*d].label >= 0) label = solids[*d].label;
+  }
+  return label;
+}
 
+// The component's boundary rings with their edge labels. A boundary edge on the window is a leak: `out` gets
+// leaked and the window edge midpoint nearest to the seed.
+struct TracedRings {
   std::vector<Ring2> rings;
   std::vector<std::vector<int>> labels;
+};
+
+TracedRings trace_component_boundary(Arr& arr, const std::vector<char>& comp, const std::vector<Solid>& solids,
+                                     const Point2& seed, FreeComponent& out) {
+  const int W = static_cast<int>(solids.size());
+  TracedRings traced;
   double best_leak = std::numeric_limits<double>::infinity();
   for (auto h = arr.halfedges_begin(); h != arr.halfedges_end(); ++h) h->set_data(0);
   for (auto h0 = arr.halfedges_begin(); h0 != arr.halfedges_end(); ++h0) {
     Arr::Halfedge_handle h = h0;
-    if (h->data() || !is_boundary(h)) continue;
+    if (h->data() || !is_boundary(comp, h)) continue;
     Ring2 ring;
     std::vector<int> lab;
     Arr::Halfedge_handle cur = h;
     do {
       cur->set_data(1);
       bool on_window = false;
-      const int l = label_of(cur, on_window);
+      const int l = edge_label(solids, W, cur, on_window);
       const Point2 a = to_eigen(cur->source()->point());
       if (on_window) {
         out.leaked = true;
@@ -178,14 +190,47 @@ FreeComponent free_component(const std::vector<Solid>& solids, const Ring2& wind
       // Next boundary halfedge leaving cur's target with the component on its left: rotate around the vertex
       // through interior edges of the component.
       Arr::Halfedge_handle nxt = cur->next();
-      while (!is_boundary(nxt)) nxt = nxt->twin()->next();
+      while (!is_boundary(comp, nxt)) nxt = nxt->twin()->next();
       cur = nxt;
     } while (cur != h);
-    rings.push_back(std::move(ring));
-    labels.push_back(std::move(lab));
+    traced.rings.push_back(std::move(ring));
+    traced.labels.push_back(std::move(lab));
   }
+  return traced;
+}
+
+}  // namespace
+
+FreeComponent free_component(const std::vector<Solid>& solids, const Ring2& window, const Point2& seed) {
+  const int W = static_cast<int>(solids.size());  // solid index of the window
+  const std::vector<Traits::Curve_2> curves = arrangement_curves(solids, window);
+  Arr arr;
+  CGAL::insert(arr, curves.begin(), curves.end());
+  const FaceMembership membership = face_membership(arr, W);
+
+  FreeComponent out;
+  CGAL::Arr_walk_along_line_point_location<Arr> pl(arr);
+  auto located = pl.locate(K::Point_2(seed.x(), seed.y()));
+  const Arr::Face_const_handle* fh = boost::get<Arr::Face_const_handle>(&located);
+  if (!fh) {
+    out.seed_on_edge = true;
+    return out;
+  }
+  const int seed_face = (*fh)->data();
+  if (!membership.free_face[seed_face]) {
+    for (int s : membership.inside[seed_face])
+      if (s != W) {
+        out.seed_solid = s;
+        break;
+      }
+    if (out.seed_solid < 0) out.leaked = true;  // outside the window: caller validated, cannot happen
+    return out;
+  }
+
+  const std::vector<char> comp = seed_component(membership, seed_face);
+  TracedRings traced = trace_component_boundary(arr, comp, solids, seed, out);
   if (out.leaked) return out;
-  out.polygons = assemble_polygons(std::move(rings), std::move(labels));
+  out.polygons = assemble_polygons(std::move(traced.rings), std::move(traced.labels));
   return out;
 }
 
