@@ -1,14 +1,13 @@
-#include <vtrecon/cavity/estimate_midline.hpp>
-
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <vtrecon/cavity/estimate_midline.hpp>
 #include <vtrecon/error.hpp>
+#include <vtrecon/geom/plane.hpp>
 
 #include "grid/vector_text.hpp"
-#include <vtrecon/geom/plane.hpp>
 
 namespace vtrecon {
 
@@ -233,20 +232,13 @@ std::vector<Eigen::Vector3d> track(Fan& fan, const Landmarks& lm, const MidlineE
   return {};
 }
 
-}  // namespace
-
-MidlineEstimate estimate_midline(const EmbreeScene& scene, const Landmarks& lm, const MidlineEstimateOptions& opt) {
-  return estimate_midline(scene, lm, opt, SectionCentre{});
-}
-
-MidlineEstimate estimate_midline(const EmbreeScene& scene, const Landmarks& lm, const MidlineEstimateOptions& opt,
-                                 const SectionCentre& section_centre) {
-  const auto t0 = std::chrono::steady_clock::now();
+void validate_midline_input(const EmbreeScene& scene, const Landmarks& lm, const MidlineEstimateOptions& opt) {
   if (!(opt.spacing > 0.0) || !std::isfinite(opt.spacing)) throw InputError("estimate_midline: spacing must be > 0 mm");
   if (opt.rays < 8) throw InputError("estimate_midline: rays must be >= 8, got " + std::to_string(opt.rays));
   if (!(opt.max_radius > 0.0)) throw InputError("estimate_midline: max_radius must be > 0 mm");
   if (!(opt.tolerance > 0.0)) throw InputError("estimate_midline: tolerance must be > 0 mm");
-  if (!(opt.relaxation > 0.0 && opt.relaxation <= 1.0)) throw InputError("estimate_midline: relaxation must be in (0, 1]");
+  if (!(opt.relaxation > 0.0 && opt.relaxation <= 1.0))
+    throw InputError("estimate_midline: relaxation must be in (0, 1]");
   if (!(opt.max_move > 0.0)) throw InputError("estimate_midline: max_move must be > 0 mm");
   if (opt.max_iterations < 1) throw InputError("estimate_midline: max_iterations must be >= 1");
   if (!finite(lm.glottis) || !finite(lm.lips))
@@ -258,13 +250,17 @@ MidlineEstimate estimate_midline(const EmbreeScene& scene, const Landmarks& lm, 
   if (box.isEmpty() || scene.num_triangles() == 0) throw InputError("estimate_midline: the scene has no triangles");
   const Eigen::Vector3d margin = Eigen::Vector3d::Constant(opt.bounds_margin);
   const Eigen::AlignedBox3d grown(box.min() - margin, box.max() + margin);
-  for (const auto& [name, p] : {std::pair<const char*, Eigen::Vector3d>{"landmarks.glottis", lm.glottis},
-                                {"landmarks.lips", lm.lips}})
+  for (const auto& [name, p] :
+       {std::pair<const char*, Eigen::Vector3d>{"landmarks.glottis", lm.glottis}, {"landmarks.lips", lm.lips}})
     if (!grown.contains(p))
       throw InputError(std::string("estimate_midline: ") + name + " " + str(p) + " lies outside the scene's bounds " +
                        str(box.min()) + " .. " + str(box.max()) + " (mm, margin " + std::to_string(opt.bounds_margin) +
                        ")");
+}
 
+// The given midline's finite points from the glottis to the lips (both added when missing), or the straight chord
+// when fewer than 2 are given.
+std::vector<Eigen::Vector3d> starting_polyline(const Landmarks& lm) {
   std::vector<Eigen::Vector3d> poly;
   for (const Eigen::Vector3d& p : lm.midline)
     if (finite(p)) poly.push_back(p);
@@ -274,90 +270,158 @@ MidlineEstimate estimate_midline(const EmbreeScene& scene, const Landmarks& lm, 
   } else {
     poly = {lm.glottis, lm.lips};
   }
+  return poly;
+}
 
-  MidlineEstimate out;
+// With opt.symmetric and a mirror-symmetric scene: the symmetry plane's normal, the polyline projected into the
+// plane and the plane recorded in out; otherwise none, and out.message says why when it was asked for.
+std::optional<Eigen::Vector3d> symmetry_normal(const EmbreeScene& scene, const Landmarks& lm,
+                                               const MidlineEstimateOptions& opt, std::vector<Eigen::Vector3d>& poly,
+                                               MidlineEstimate& out) {
   std::optional<Eigen::Vector3d> sym;
-  if (opt.symmetric) {
-    const SymmetryPlane sp = estimate_symmetry_plane(scene, lm);
-    if (sp.mean_error <= opt.symmetric_max_error) {
-      out.symmetry = sp;
-      sym = sp.normal;
-      for (Eigen::Vector3d& p : poly) p -= (p - lm.glottis).dot(*sym) * *sym;
-    } else {
-      out.message += "the scene is not mirror-symmetric (mean mirror distance " + std::to_string(sp.mean_error) +
-                     " mm > symmetric_max_error_mm): the midline is not kept in a mid-sagittal plane. ";
-    }
+  if (!opt.symmetric) return sym;
+  const SymmetryPlane sp = estimate_symmetry_plane(scene, lm);
+  if (sp.mean_error <= opt.symmetric_max_error) {
+    out.symmetry = sp;
+    sym = sp.normal;
+    for (Eigen::Vector3d& p : poly) p -= (p - lm.glottis).dot(*sym) * *sym;
+  } else {
+    out.message += "the scene is not mirror-symmetric (mean mirror distance " + std::to_string(sp.mean_error) +
+                   " mm > symmetric_max_error_mm): the midline is not kept in a mid-sagittal plane. ";
   }
+  return sym;
+}
+
+// The planes normal to the polyline at its interior points (central differences), their u axes carried along.
+std::vector<Plane> interior_normal_planes(const std::vector<Eigen::Vector3d>& pts) {
+  const int N = static_cast<int>(pts.size());
+  std::vector<Plane> planes;
+  Eigen::Vector3d u = (pts[1] - pts[0]).unitOrthogonal();
+  for (int i = 1; i + 1 < N; ++i) {
+    planes.push_back(Plane::from_normal(pts[i], pts[i + 1] - pts[i - 1], u));
+    u = planes.back().u;
+  }
+  return planes;
+}
+
+// Per interior point, the move to its section's centre (zero at the ends and where no centre was found), with how
+// many planes saw a centre, how many fans were not enclosed, and the largest move.
+struct CentreMoves {
+  std::vector<Eigen::Vector3d> disp;
+  int unenclosed = 0, seeing = 0;
+  double residual = 0.0;
+};
+
+CentreMoves centre_moves(const Fan& fan, const std::vector<Plane>& planes, const SectionCentre& section_centre,
+                         const std::optional<Eigen::Vector3d>& sym, MidlineEstimate& out) {
+  const int N = static_cast<int>(planes.size()) + 2;
+  CentreMoves mv;
+  mv.disp.assign(N, Eigen::Vector3d::Zero());
+  for (int i = 1; i + 1 < N; ++i) {
+    Eigen::Vector2d c;
+    bool enclosed = true;
+    const Plane& pl = planes[i - 1];
+    std::optional<Eigen::Vector2d> sc;
+    if (section_centre) sc = section_centre(pl, Eigen::Vector2d::Zero());
+    if (sc) {
+      ++mv.seeing;
+      mv.disp[i] = sc->x() * pl.u + sc->y() * pl.v;
+      out.used_sections = true;
+    } else if (fan.centre(static_cast<size_t>(i - 1), c, enclosed)) {
+      ++mv.seeing;
+      mv.disp[i] = c.x() * pl.u + c.y() * pl.v;
+    }
+    if (!enclosed) ++mv.unenclosed;
+    if (sym) mv.disp[i] -= mv.disp[i].dot(*sym) * *sym;
+    mv.residual = std::max(mv.residual, mv.disp[i].norm());
+  }
+  return mv;
+}
+
+// `passes` rounds of (1/4, 1/2, 1/4) smoothing, the ends held at zero.
+void smooth_moves(std::vector<Eigen::Vector3d>& disp, int passes) {
+  const int N = static_cast<int>(disp.size());
+  for (int pass = 0; pass < passes; ++pass) {
+    std::vector<Eigen::Vector3d> sm = disp;
+    for (int i = 1; i + 1 < N; ++i) sm[i] = 0.25 * disp[i - 1] + 0.5 * disp[i] + 0.25 * disp[i + 1];
+    sm.front().setZero();
+    sm.back().setZero();
+    disp.swap(sm);
+  }
+}
+
+// The relaxation of iteration `it`: damped geometrically after damping_after iterations.
+double relaxation_at(const MidlineEstimateOptions& opt, int it) {
+  return opt.damping_after > 0 && it > opt.damping_after
+             ? opt.relaxation * std::pow(opt.damping, it - opt.damping_after)
+             : opt.relaxation;
+}
+
+// Moves the interior points by relax * disp, each move capped at max_move. Returns the largest move.
+double move_points(std::vector<Eigen::Vector3d>& pts, const std::vector<Eigen::Vector3d>& disp, double relax,
+                   double max_move) {
+  const int N = static_cast<int>(pts.size());
+  double change = 0.0;
+  for (int i = 1; i + 1 < N; ++i) {
+    Eigen::Vector3d d = relax * disp[i];
+    // Large jumps (a section centre far off, e.g. a plane through the bend that sees the whole oral cavity) are
+    // taken in steps: moving a point by more than about a spacing at once lets neighbours overtake each other.
+    if (d.norm() > max_move) d *= max_move / d.norm();
+    pts[i] += d;
+    change = std::max(change, d.norm());
+  }
+  return change;
+}
+
+// Iteration `it`: resample the polyline, move every interior point towards its section's centre. Returns whether
+// the largest move was below the tolerance.
+bool centring_iteration(Fan& fan, const Landmarks& lm, const MidlineEstimateOptions& opt,
+                        const SectionCentre& section_centre, const std::optional<Eigen::Vector3d>& sym, int it,
+                        std::vector<Eigen::Vector3d>& poly, MidlineEstimate& out) {
+  std::vector<Eigen::Vector3d> pts = resample(poly, opt.spacing);
+  const std::vector<Plane> planes = interior_normal_planes(pts);
+  fan.cast(planes);
+  CentreMoves mv = centre_moves(fan, planes, section_centre, sym, out);
+  out.residual = mv.residual;
+  if (mv.seeing == 0 && it == 1)
+    throw RunError("estimate_midline: no plane along the line from landmarks.glottis " + str(lm.glottis) +
+                   " to landmarks.lips " + str(lm.lips) + " sees any articulator within max_radius " +
+                   std::to_string(opt.max_radius) + " mm");
+  smooth_moves(mv.disp, opt.smoothing_passes);
+  const double change = move_points(pts, mv.disp, relaxation_at(opt, it), opt.max_move);
+  poly = pts;
+  out.iterations = it;
+  out.change.push_back(change);
+  out.unenclosed_points = mv.unenclosed;
+  return change < opt.tolerance;
+}
+
+}  // namespace
+
+MidlineEstimate estimate_midline(const EmbreeScene& scene, const Landmarks& lm, const MidlineEstimateOptions& opt) {
+  return estimate_midline(scene, lm, opt, SectionCentre{});
+}
+
+MidlineEstimate estimate_midline(const EmbreeScene& scene, const Landmarks& lm, const MidlineEstimateOptions& opt,
+                                 const SectionCentre& section_centre) {
+  const auto t0 = std::chrono::steady_clock::now();
+  validate_midline_input(scene, lm, opt);
+  std::vector<Eigen::Vector3d> poly = starting_polyline(lm);
+  MidlineEstimate out;
+  const std::optional<Eigen::Vector3d> sym = symmetry_normal(scene, lm, opt, poly, out);
   Fan fan(scene, opt);
   if (poly.size() == 2) {
     std::vector<Eigen::Vector3d> guess = track(fan, lm, opt, out.tracking_steps, section_centre, sym);
-    if (guess.size() >= 3) poly = std::move(guess);
-    else out.message = "the march from the glottis did not reach the lips; started from the straight line. ";
+    if (guess.size() >= 3)
+      poly = std::move(guess);
+    else
+      out.message = "the march from the glottis did not reach the lips; started from the straight line. ";
   }
-  for (int it = 1; it <= opt.max_iterations; ++it) {
-    std::vector<Eigen::Vector3d> pts = resample(poly, opt.spacing);
-    const int N = static_cast<int>(pts.size());
-    std::vector<Plane> planes;
-    Eigen::Vector3d u = (pts[1] - pts[0]).unitOrthogonal();
-    for (int i = 1; i + 1 < N; ++i) {
-      planes.push_back(Plane::from_normal(pts[i], pts[i + 1] - pts[i - 1], u));
-      u = planes.back().u;
-    }
-    fan.cast(planes);
-    std::vector<Eigen::Vector3d> disp(N, Eigen::Vector3d::Zero());
-    int unenclosed = 0, seeing = 0;
-    double residual = 0.0;
-    for (int i = 1; i + 1 < N; ++i) {
-      Eigen::Vector2d c;
-      bool enclosed = true;
-      const Plane& pl = planes[i - 1];
-      std::optional<Eigen::Vector2d> sc;
-      if (section_centre) sc = section_centre(pl, Eigen::Vector2d::Zero());
-      if (sc) {
-        ++seeing;
-        disp[i] = sc->x() * pl.u + sc->y() * pl.v;
-        out.used_sections = true;
-      } else if (fan.centre(static_cast<size_t>(i - 1), c, enclosed)) {
-        ++seeing;
-        disp[i] = c.x() * pl.u + c.y() * pl.v;
-      }
-      if (!enclosed) ++unenclosed;
-      if (sym) disp[i] -= disp[i].dot(*sym) * *sym;
-      residual = std::max(residual, disp[i].norm());
-    }
-    out.residual = residual;
-    if (seeing == 0 && it == 1)
-      throw RunError("estimate_midline: no plane along the line from landmarks.glottis " + str(lm.glottis) +
-                     " to landmarks.lips " + str(lm.lips) + " sees any articulator within max_radius " +
-                     std::to_string(opt.max_radius) + " mm");
-    for (int pass = 0; pass < opt.smoothing_passes; ++pass) {
-      std::vector<Eigen::Vector3d> sm = disp;
-      for (int i = 1; i + 1 < N; ++i) sm[i] = 0.25 * disp[i - 1] + 0.5 * disp[i] + 0.25 * disp[i + 1];
-      sm.front().setZero();
-      sm.back().setZero();
-      disp.swap(sm);
-    }
-    double change = 0.0;
-    const double relax = opt.damping_after > 0 && it > opt.damping_after
-                             ? opt.relaxation * std::pow(opt.damping, it - opt.damping_after)
-                             : opt.relaxation;
-    for (int i = 1; i + 1 < N; ++i) {
-      Eigen::Vector3d d = relax * disp[i];
-      // Large jumps (a section centre far off, e.g. a plane through the bend that sees the whole oral cavity) are
-      // taken in steps: moving a point by more than about a spacing at once lets neighbours overtake each other.
-      if (d.norm() > opt.max_move) d *= opt.max_move / d.norm();
-      pts[i] += d;
-      change = std::max(change, d.norm());
-    }
-    poly = pts;
-    out.iterations = it;
-    out.change.push_back(change);
-    out.unenclosed_points = unenclosed;
-    if (change < opt.tolerance) {
+  for (int it = 1; it <= opt.max_iterations; ++it)
+    if (centring_iteration(fan, lm, opt, section_centre, sym, it, poly, out)) {
       out.converged = true;
       break;
     }
-  }
   out.midline = resample(poly, opt.spacing);
   out.rays_cast = fan.rays_cast;
   if (!out.converged) {
