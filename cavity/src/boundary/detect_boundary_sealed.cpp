@@ -1,13 +1,11 @@
-#include <vtrecon/cavity/detect_boundary_sealed.hpp>
-
 #include <algorithm>
 #include <chrono>
-#include <functional>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
-
+#include <vtrecon/cavity/detect_boundary_sealed.hpp>
 #include <vtrecon/error.hpp>
 
 #include "boundary/boundary_common.hpp"
@@ -68,7 +66,8 @@ std::vector<Chord> view_chords(const EmbreeScene& scene, const PlaneSlice& slice
   std::vector<Chord> out;
   try {
     const Section los = detect_boundary_los(scene, slice.plane, seed, lo);
-    for (const GapBridge& g : los.diagnostics.bridges) out.push_back({g.a, g.b, g.articulator_a, g.articulator_b, "view"});
+    for (const GapBridge& g : los.diagnostics.bridges)
+      out.push_back({g.a, g.b, g.articulator_a, g.articulator_b, "view"});
   } catch (const RunError&) {
     // The seed sees no boundary from here (inside tissue by LoS's test): no view chords, bottlenecks only.
   }
@@ -126,117 +125,154 @@ std::optional<Chord> bottleneck_chord(const SegmentGrid& walls, const Section& l
   return std::nullopt;
 }
 
-}  // namespace
-
-Section detect_boundary_sealed(const PlaneSlice& slice, const Point2& seed, const EmbreeScene& scene,
-                               const GcOptions& gc, const SealOptions& o, const std::vector<SealHint>& hints,
-                               bool impose_hints) {
-  const auto t0 = std::chrono::steady_clock::now();
+void validate_seal_options(const SealOptions& o) {
   if (!(o.max_bridge > 0) || !std::isfinite(o.max_bridge) || o.max_seals < 0 || !(o.hint_snap >= 0) ||
       !(o.neck_tolerance >= 0) || !(o.neck_preference >= 1))
-    throw InputError("seal: max_bridge_mm must be a positive number, max_seals >= 0, hint_snap_mm >= 0, "
-                     "neck_tolerance >= 0 and neck_preference >= 1");
-  std::optional<Section> unsealed;
-  if (!impose_hints || !o.enabled || hints.empty()) {
-    unsealed = detect_boundary_gc(slice, seed, gc, scene);
-    if (!o.enabled || !unsealed->diagnostics.leaked) return *unsealed;
+    throw InputError(
+        "seal: max_bridge_mm must be a positive number, max_seals >= 0, hint_snap_mm >= 0, "
+        "neck_tolerance >= 0 and neck_preference >= 1");
+}
+
+// The seals placed so far, and the slice they are added to as virtual walls. Virtual walls carry an articulator
+// index past every real one (label); their edges become kBridgeEdge at the end.
+class SealedSlice {
+ public:
+  SealedSlice(const PlaneSlice& slice, const EmbreeScene& scene, const Point2& seed, double seed_keep,
+              const SealCurveOptions& curve)
+      : work_(slice), slice_(slice), seed_(seed), seed_keep_(seed_keep), curve_(curve) {
+    label_ = scene.num_geometries();
+    for (const SlicePolyline& c : slice.chains) label_ = std::max(label_, c.articulator + 1);
   }
 
-  // Virtual walls carry an articulator index past every real one; their edges become kBridgeEdge at the end.
-  int seal_label = scene.num_geometries();
-  for (const SlicePolyline& c : slice.chains) seal_label = std::max(seal_label, c.articulator + 1);
-  PlaneSlice work = slice;
-  std::vector<Chord> seals;
-  std::vector<double> sagitta;
-  std::vector<Chord> view;
-  bool view_done = false;
-  const SegmentGrid real_walls(detail::slice_segments(slice));
-  const std::vector<Chord> neighbour = hint_chords(real_walls, slice.plane, hints, o.hint_snap);
-  // A chord passing closer than 2 * r_min to the seed would cut the seed's own disk: never a seal.
-  const double seed_keep = 2.0 * gc.r_min;
-  auto near_seed = [&](const Chord& c) {
-    return (detail::closest_on_segment(c.a, c.b, seed) - seed).norm() < seed_keep;
-  };
-  auto add_seal = [&](const Chord& c) {
-    SealCurve curve = curve_seal(slice, c.a, c.b, seed, seed_keep, o.curve);
-    seals.push_back(c);
-    sagitta.push_back(curve.sagitta);
+  // A chord passing closer than seed_keep (2 * r_min) to the seed would cut the seed's own disk: never a seal.
+  bool near_seed(const Chord& c) const {
+    return (detail::closest_on_segment(c.a, c.b, seed_) - seed_).norm() < seed_keep_;
+  }
+  // Adds chord c as a seal, its wall curved to the walls it joins.
+  void add(const Chord& c) {
+    SealCurve curve = curve_seal(slice_, c.a, c.b, seed_, seed_keep_, curve_);
+    seals_.push_back(c);
+    sagitta_.push_back(curve.sagitta);
     SlicePolyline wall;
     wall.points = std::move(curve.points);
     wall.closed = false;
-    wall.articulator = seal_label;
-    work.chains.push_back(std::move(wall));
-  };
-  if (impose_hints)
-    for (const Chord& c : neighbour)
-      if ((c.b - c.a).norm() <= o.max_bridge && !near_seed(c)) add_seal(c);
-  Section sec = unsealed && seals.empty() ? std::move(*unsealed) : detect_boundary_gc(work, seed, gc, scene);
+    wall.articulator = label_;
+    work_.chains.push_back(std::move(wall));
+  }
+  // Whether chord c was placed already (same ends).
+  bool placed(const Chord& c) const {
+    return std::any_of(seals_.begin(), seals_.end(),
+                       [&](const Chord& s) { return (s.a - c.a).norm() < 1e-9 && (s.b - c.b).norm() < 1e-9; });
+  }
+
+  const PlaneSlice& work() const { return work_; }
+  const std::vector<Chord>& seals() const { return seals_; }
+  const std::vector<double>& sagitta() const { return sagitta_; }
+  int label() const { return label_; }
+
+ private:
+  PlaneSlice work_;
+  const PlaneSlice& slice_;
+  const Point2 seed_;
+  const double seed_keep_;
+  const SealCurveOptions& curve_;
+  int label_ = 0;
+  std::vector<Chord> seals_;
+  std::vector<double> sagitta_;
+};
+
+// The first candidate chord (neighbours' first, then view chords) the escape route crosses, walking out from the
+// seed.
+std::optional<Chord> first_crossed_chord(const std::vector<Point2>& route, const std::vector<Chord>& neighbour,
+                                         const std::vector<Chord>& view, const SealedSlice& sealed,
+                                         const SealOptions& o) {
+  std::optional<Chord> pick;
+  double first = std::numeric_limits<double>::infinity();
+  for (const std::vector<Chord>* set : {&neighbour, &view})
+    for (const Chord& c : *set) {
+      if ((c.b - c.a).norm() > o.max_bridge || sealed.near_seed(c)) continue;
+      const auto t = first_crossing(route, c.a, c.b);
+      if (t && *t < first) {
+        first = *t;
+        pick = c;
+      }
+    }
+  return pick;
+}
+
+double chord_width(const Chord& c) { return (c.b - c.a).norm(); }
+
+// The next seal for the leaking section sec: the first candidate chord the escape route crosses, or the route's
+// bottleneck where it is narrower enough (by neck_preference) than a view chord and no farther from the seed, or
+// the bottleneck alone when no candidate is crossed. None, with the reason in `why` (and a too-wide bottleneck's
+// width and place in sec), when nothing narrower than max_bridge closes the route.
+std::optional<Chord> next_seal(Section& sec, const SealedSlice& sealed, const std::vector<Chord>& neighbour,
+                               const std::vector<Chord>& view, const Point2& seed, const SealOptions& o,
+                               std::string& why) {
+  std::optional<Chord> pick = first_crossed_chord(sec.diagnostics.leak_path, neighbour, view, sealed, o);
+  const SegmentGrid walls(detail::slice_segments(sealed.work()));
+  const auto neck = bottleneck_chord(walls, sec, o.max_bridge, o.neck_tolerance,
+                                     [&](const Chord& c) { return !sealed.near_seed(c); });
+  // A neighbour's seal is the virtual wall carried along the tract and stays. The neck replaces a view chord only
+  // where it lies no farther from the seed (by their midpoints): a seal is never moved out beyond the opening the
+  // seed sees, to a narrower place in the air beyond it (between the tongue's side and the teeth, into the
+  // vestibule), which would take that air into the tract.
+  auto reach = [&](const Chord& c) { return (0.5 * (c.a + c.b) - seed).norm(); };
+  if (pick && neck && std::string(pick->source) == "view" &&
+      o.neck_preference * chord_width(*neck) <= chord_width(*pick) && chord_width(*neck) <= o.max_bridge &&
+      reach(*neck) <= reach(*pick))
+    pick = neck;
+  if (!pick) {
+    pick = neck;
+    if (pick && (pick->b - pick->a).norm() > o.max_bridge) {
+      why = "the narrowest passage of the escape route is " + std::to_string((pick->b - pick->a).norm()) +
+            " mm wide at " + detail::point_text(0.5 * (pick->a + pick->b)) +
+            ", more than max_bridge_mm = " + std::to_string(o.max_bridge);
+      sec.diagnostics.leak_width = (pick->b - pick->a).norm();
+      sec.diagnostics.leak_point = 0.5 * (pick->a + pick->b);
+      pick.reset();
+    }
+  }
+  if (!pick && why.empty())
+    why = "no passage narrower than max_bridge_mm = " + std::to_string(o.max_bridge) + " mm closes the escape route";
+  return pick;
+}
+
+// Seals the leaking section sec one passage at a time, re-running GC after each, until it no longer leaks, the seal
+// budget is spent or no seal closes the route. Returns why it stopped while still leaking (empty: the budget).
+std::string seal_leaks(Section& sec, SealedSlice& sealed, const std::vector<Chord>& neighbour, const PlaneSlice& slice,
+                       const Point2& seed, const EmbreeScene& scene, const GcOptions& gc, const SealOptions& o) {
   std::string why;
+  std::vector<Chord> view;
+  bool view_done = false;
   for (int it = 0; it < o.max_seals && sec.diagnostics.leaked; ++it) {
     if (!view_done) {
       view = view_chords(scene, slice, seed, gc.window, o);
       view_done = true;
     }
-    const std::vector<Point2>& route = sec.diagnostics.leak_path;
-    // The first candidate chord the escape route crosses, walking out from the seed.
-    std::optional<Chord> pick;
-    double first = std::numeric_limits<double>::infinity();
-    for (const std::vector<Chord>* set : {&neighbour, static_cast<const std::vector<Chord>*>(&view)})
-      for (const Chord& c : *set) {
-        if ((c.b - c.a).norm() > o.max_bridge || near_seed(c)) continue;
-        const auto t = first_crossing(route, c.a, c.b);
-        if (t && *t < first) {
-          first = *t;
-          pick = c;
-        }
-      }
-    const SegmentGrid walls(detail::slice_segments(work));
-    const auto neck =
-        bottleneck_chord(walls, sec, o.max_bridge, o.neck_tolerance, [&](const Chord& c) { return !near_seed(c); });
-    // A neighbour's seal is the virtual wall carried along the tract and stays. The neck replaces a view chord only
-    // where it lies no farther from the seed (by their midpoints): a seal is never moved out beyond the opening the
-    // seed sees, to a narrower place in the air beyond it (between the tongue's side and the teeth, into the
-    // vestibule), which would take that air into the tract.
-    auto reach = [&](const Chord& c) { return (0.5 * (c.a + c.b) - seed).norm(); };
-    auto width = [](const Chord& c) { return (c.b - c.a).norm(); };
-    if (pick && neck && std::string(pick->source) == "view" && o.neck_preference * width(*neck) <= width(*pick) &&
-        width(*neck) <= o.max_bridge && reach(*neck) <= reach(*pick))
-      pick = neck;
-    if (!pick) {
-      pick = neck;
-      if (pick && (pick->b - pick->a).norm() > o.max_bridge) {
-        why = "the narrowest passage of the escape route is " + std::to_string((pick->b - pick->a).norm()) +
-              " mm wide at " + detail::point_text(0.5 * (pick->a + pick->b)) + ", more than max_bridge_mm = " +
-              std::to_string(o.max_bridge);
-        sec.diagnostics.leak_width = (pick->b - pick->a).norm();
-        sec.diagnostics.leak_point = 0.5 * (pick->a + pick->b);
-        pick.reset();
-      }
-    }
-    if (!pick) {
-      if (why.empty())
-        why = "no passage narrower than max_bridge_mm = " + std::to_string(o.max_bridge) +
-              " mm closes the escape route";
-      break;
-    }
+    const std::optional<Chord> pick = next_seal(sec, sealed, neighbour, view, seed, o, why);
+    if (!pick) break;
     // The same chord again means the route slipped past its ends: it cannot close this leak.
-    const bool repeat = std::any_of(seals.begin(), seals.end(), [&](const Chord& c) {
-      return (c.a - pick->a).norm() < 1e-9 && (c.b - pick->b).norm() < 1e-9;
-    });
-    if (repeat) {
+    if (sealed.placed(*pick)) {
       why = "the region escapes past the ends of the seal at " + detail::point_text(0.5 * (pick->a + pick->b));
       break;
     }
-    add_seal(*pick);
-    sec = detect_boundary_gc(work, seed, gc, scene);
+    sealed.add(*pick);
+    sec = detect_boundary_gc(sealed.work(), seed, gc, scene);
   }
+  return why;
+}
 
+// The seals' edges as bridges, the seals listed in the diagnostics, and the message saying what sealing did.
+void report_seals(Section& sec, const SealedSlice& sealed, const std::string& why) {
+  const int seal_label = sealed.label();
+  const std::vector<Chord>& seals = sealed.seals();
   detail::relabel_as_bridge(sec.polygons, seal_label);
   sec.diagnostics.bridges = detail::bridges_from_labels(sec.polygons);
   for (size_t k = 0; k < seals.size(); ++k) {
     const Chord& c = seals[k];
     GapBridge g;
-    g.sagitta = sagitta[k];
+    g.sagitta = sealed.sagitta()[k];
     g.a = c.a;
     g.b = c.b;
     g.articulator_a = c.articulator_a == seal_label ? -1 : c.articulator_a;
@@ -252,9 +288,34 @@ Section detect_boundary_sealed(const PlaneSlice& slice, const Point2& seed, cons
                               "leaking: " + (why.empty() ? "seal budget max_seals exhausted" : why) + " (" +
                               sec.diagnostics.message + ")";
   } else if (!seals.empty()) {
-    sec.diagnostics.message += std::string(sec.diagnostics.message.empty() ? "" : "; ") +
-                               std::to_string(seals.size()) + " seal(s) close passages wider than 2*r_min";
+    sec.diagnostics.message += std::string(sec.diagnostics.message.empty() ? "" : "; ") + std::to_string(seals.size()) +
+                               " seal(s) close passages wider than 2*r_min";
   }
+}
+
+}  // namespace
+
+Section detect_boundary_sealed(const PlaneSlice& slice, const Point2& seed, const EmbreeScene& scene,
+                               const GcOptions& gc, const SealOptions& o, const std::vector<SealHint>& hints,
+                               bool impose_hints) {
+  const auto t0 = std::chrono::steady_clock::now();
+  validate_seal_options(o);
+  std::optional<Section> unsealed;
+  if (!impose_hints || !o.enabled || hints.empty()) {
+    unsealed = detect_boundary_gc(slice, seed, gc, scene);
+    if (!o.enabled || !unsealed->diagnostics.leaked) return *unsealed;
+  }
+
+  SealedSlice sealed(slice, scene, seed, 2.0 * gc.r_min, o.curve);
+  const SegmentGrid real_walls(detail::slice_segments(slice));
+  const std::vector<Chord> neighbour = hint_chords(real_walls, slice.plane, hints, o.hint_snap);
+  if (impose_hints)
+    for (const Chord& c : neighbour)
+      if ((c.b - c.a).norm() <= o.max_bridge && !sealed.near_seed(c)) sealed.add(c);
+  Section sec =
+      unsealed && sealed.seals().empty() ? std::move(*unsealed) : detect_boundary_gc(sealed.work(), seed, gc, scene);
+  const std::string why = seal_leaks(sec, sealed, neighbour, slice, seed, scene, gc, o);
+  report_seals(sec, sealed, why);
   sec.diagnostics.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sec;
 }
