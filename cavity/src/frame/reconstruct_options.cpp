@@ -75,8 +75,8 @@ class Fields {
     return it == j_.end() ? nullptr : &*it;
   }
   [[noreturn]] void fail(const std::string& key, const std::string& expected, const nlohmann::json& found) const {
-    throw InputError(where_ + ": " + path_ + (key.empty() ? "" : "/" + key) + ": expected " + expected +
-                     ", found " + found.dump());
+    throw InputError(where_ + ": " + path_ + (key.empty() ? "" : "/" + key) + ": expected " + expected + ", found " +
+                     found.dump());
   }
   std::string known() const {
     std::string s;
@@ -88,40 +88,20 @@ class Fields {
   std::set<std::string> seen_;
 };
 
-}  // namespace
-
-std::string boundary_method_name(BoundaryMethod m) {
-  switch (m) {
-    case BoundaryMethod::gb: return "GB";
-    case BoundaryMethod::cf: return "CF";
-    case BoundaryMethod::los: return "LoS";
-    case BoundaryMethod::gc: return "GC";
+// Reads the nested object `key` of f, when present, with read(its fields, o); its unknown fields are rejected when
+// read returns.
+void read_object(Fields& f, const char* key, void (*read)(Fields&, ReconstructOptions&), ReconstructOptions& o) {
+  if (const auto* x = f.object(key)) {
+    Fields g(*x, f.where(), f.path(key));
+    read(g, o);
   }
-  return "?";
-}
-std::string loft_method_name(LoftMethod m) {
-  switch (m) {
-    case LoftMethod::none: return "none";
-    case LoftMethod::tube: return "tube";
-    case LoftMethod::branching: return "branching";
-  }
-  return "?";
-}
-std::string grid_kind_name(GridKind g) {
-  switch (g) {
-    case GridKind::midline: return "midline";
-    case GridKind::semi_polar: return "semi_polar";
-    case GridKind::auto_midline: return "auto_midline";
-  }
-  return "?";
 }
 
-ReconstructOptions reconstruct_options_from_json(const nlohmann::json& j, const std::string& where) {
-  ReconstructOptions o;
-  Fields f(j, where, "/reconstruction");
-  f.choice<GridKind>("grid", o.grid,
-                     {{"midline", GridKind::midline}, {"semi_polar", GridKind::semi_polar},
-                      {"auto_midline", GridKind::auto_midline}});
+// The slicing grid and the per-plane checks.
+void read_grid_fields(Fields& f, ReconstructOptions& o) {
+  f.choice<GridKind>(
+      "grid", o.grid,
+      {{"midline", GridKind::midline}, {"semi_polar", GridKind::semi_polar}, {"auto_midline", GridKind::auto_midline}});
   f.number("spacing_mm", o.spacing, true);
   f.integer("planes", o.planes, 0);
   f.number("end_inset_mm", o.end_inset);
@@ -134,113 +114,172 @@ ReconstructOptions reconstruct_options_from_json(const nlohmann::json& j, const 
   f.boolean("outline_seals", o.outline_seals);
   f.number("area_jump_ratio", o.area_jump_ratio);
   f.number("area_jump_window_factor", o.area_jump_window_factor, true);
+}
+
+// The boundary method and its seeds, the loft and the ground truth.
+void read_method_fields(Fields& f, ReconstructOptions& o) {
   f.choice<BoundaryMethod>("method", o.method,
-                           {{"GC", BoundaryMethod::gc}, {"LoS", BoundaryMethod::los}, {"CF", BoundaryMethod::cf},
+                           {{"GC", BoundaryMethod::gc},
+                            {"LoS", BoundaryMethod::los},
+                            {"CF", BoundaryMethod::cf},
                             {"GB", BoundaryMethod::gb}});
   f.number("window_radius_mm", o.window_radius, true);
   f.number("seed_search_radius_mm", o.seed_search_radius);
   f.number("seed_min_clearance_mm", o.seed_min_clearance);
   f.number("min_polygon_gap_mm", o.min_polygon_gap);
   if (o.min_polygon_gap < 0)
-    throw InputError(where + ": /reconstruction/min_polygon_gap_mm: expected a number >= 0, found " +
+    throw InputError(f.where() + ": /reconstruction/min_polygon_gap_mm: expected a number >= 0, found " +
                      std::to_string(o.min_polygon_gap));
   f.choice<LoftMethod>("loft", o.loft,
                        {{"tube", LoftMethod::tube}, {"branching", LoftMethod::branching}, {"none", LoftMethod::none}});
   if (const auto* x = f.object("ground_truth")) {
-    if (!x->is_string()) throw InputError(where + ": /reconstruction/ground_truth: expected a file name, found " + x->dump());
+    if (!x->is_string())
+      throw InputError(f.where() + ": /reconstruction/ground_truth: expected a file name, found " + x->dump());
     o.ground_truth = x->get<std::string>();
   }
-  if (const auto* x = f.object("gc")) {
-    Fields g(*x, where, f.path("gc"));
-    g.number("r_min_mm", o.gc.r_min, true);
-    g.integer("samples_per_disk", o.gc.samples_per_disk, 4);
-    g.integer("max_disks", o.gc.max_disks, 1);
-    g.integer("max_grid_cells", o.gc.max_grid_cells, 1);
-    g.number("grid_step_mm", o.gc.grid_step);
-    g.number("snap_factor", o.gc.snap_factor, true);
-    g.boolean("find_enclosed", o.gc.find_enclosed);
-    g.number("enclosed_max_distance_mm", o.gc.enclosed_max_distance, true);
-    g.boolean("clearance_3d", o.gc.clearance_3d);
-    g.boolean("open_chain_sides", o.gc.open_chain_sides);
-    g.boolean("enclosed_clearance_3d", o.gc.enclosed_clearance_3d);
-    g.number("pocket_neck_ratio", o.gc.pocket_neck_ratio);
+}
+
+void read_gc(Fields& g, ReconstructOptions& o) {
+  g.number("r_min_mm", o.gc.r_min, true);
+  g.integer("samples_per_disk", o.gc.samples_per_disk, 4);
+  g.integer("max_disks", o.gc.max_disks, 1);
+  g.integer("max_grid_cells", o.gc.max_grid_cells, 1);
+  g.number("grid_step_mm", o.gc.grid_step);
+  g.number("snap_factor", o.gc.snap_factor, true);
+  g.boolean("find_enclosed", o.gc.find_enclosed);
+  g.number("enclosed_max_distance_mm", o.gc.enclosed_max_distance, true);
+  g.boolean("clearance_3d", o.gc.clearance_3d);
+  g.boolean("open_chain_sides", o.gc.open_chain_sides);
+  g.boolean("enclosed_clearance_3d", o.gc.enclosed_clearance_3d);
+  g.number("pocket_neck_ratio", o.gc.pocket_neck_ratio);
+}
+
+void read_seal(Fields& g, ReconstructOptions& o) {
+  g.boolean("enabled", o.seal.enabled);
+  g.number("max_bridge_mm", o.seal.max_bridge, true);
+  g.integer("max_seals", o.seal.max_seals, 0);
+  g.integer("view_rays", o.seal.view.rays, 8);
+  g.number("view_jump_abs_mm", o.seal.view.jump_abs, true);
+  g.number("view_jump_rel", o.seal.view.jump_rel, true);
+  g.number("hint_snap_mm", o.seal.hint_snap);
+  g.number("neck_tolerance", o.seal.neck_tolerance);
+  g.number("neck_preference", o.seal.neck_preference, true);
+  g.boolean("curve", o.seal.curve.enabled);
+  g.number("curve_window", o.seal.curve.window, true);
+  g.number("curve_max_angle_deg", o.seal.curve.max_angle_deg, true);
+  g.number("curve_spacing_mm", o.seal.curve.spacing, true);
+  g.number("curve_support", o.seal.curve.support);
+}
+
+void read_los(Fields& g, ReconstructOptions& o) {
+  g.integer("rays", o.los.rays, 8);
+  g.number("max_distance_mm", o.los.max_distance, true);
+  g.number("jump_abs_mm", o.los.jump_abs, true);
+  g.number("jump_rel", o.los.jump_rel, true);
+  g.number("max_bridge_angle_deg", o.los.max_bridge_angle_deg, true);
+}
+
+void read_cf(Fields& g, ReconstructOptions& o) {
+  g.number("max_gap_mm", o.cf.max_gap, true);
+  g.number("bridge_half_width_mm", o.cf.bridge_half_width, true);
+  g.number("sheet_half_thickness_mm", o.cf.sheet_half_thickness, true);
+  g.boolean("fill", o.cf.fill);
+  g.integer("window_segments", o.cf.window_segments, 8);
+}
+
+void read_gb(Fields& g, ReconstructOptions& o) { g.integer("window_segments", o.gb.window_segments, 8); }
+
+void read_tube(Fields& g, ReconstructOptions& o) { g.integer("samples", o.tube.samples, 8); }
+
+void read_branching(Fields& g, ReconstructOptions& o) {
+  g.number("min_overlap_fraction", o.branching.min_overlap_fraction, true);
+  g.number("simplify_tolerance_mm", o.branching.simplify_tolerance);
+  g.boolean("keep_detached", o.branching.keep_detached);
+  g.number("max_detached_fraction", o.branching.max_detached_fraction);
+}
+
+void read_refine(Fields& g, ReconstructOptions& o) {
+  g.number("event_resolution_mm", o.refine.event_resolution, true);
+  g.integer("max_inserted_planes", o.refine.max_inserted_planes, 0);
+  g.number("max_wall_slope", o.refine.max_wall_slope);
+}
+
+void read_semi_polar(Fields& g, ReconstructOptions& o) {
+  g.number("bend_radius_mm", o.semi_polar.bend_radius, true);
+  g.vec3("pharynx_direction", o.semi_polar.pharynx_direction);
+  g.vec3("oral_direction", o.semi_polar.oral_direction);
+  g.number("direction_length_mm", o.semi_polar.direction_length, true);
+  g.vec3("lateral_hint", o.semi_polar.lateral_hint);
+}
+
+void read_midline_estimate(Fields& g, ReconstructOptions& o) {
+  g.integer("rays", o.midline_estimate.rays, 8);
+  g.number("max_radius_mm", o.midline_estimate.max_radius, true);
+  g.integer("max_iterations", o.midline_estimate.max_iterations, 1);
+  g.number("tolerance_mm", o.midline_estimate.tolerance, true);
+  g.boolean("from_sections", o.midline_from_sections);
+  g.number("spacing_mm", o.midline_spacing, true);
+  g.integer("damping_after", o.midline_estimate.damping_after, 0);
+  g.number("damping", o.midline_estimate.damping, true);
+  g.boolean("symmetric", o.midline_estimate.symmetric);
+  g.number("symmetric_max_error_mm", o.midline_estimate.symmetric_max_error, true);
+}
+
+}  // namespace
+
+std::string boundary_method_name(BoundaryMethod m) {
+  switch (m) {
+    case BoundaryMethod::gb:
+      return "GB";
+    case BoundaryMethod::cf:
+      return "CF";
+    case BoundaryMethod::los:
+      return "LoS";
+    case BoundaryMethod::gc:
+      return "GC";
   }
-  if (const auto* x = f.object("seal")) {
-    Fields g(*x, where, f.path("seal"));
-    g.boolean("enabled", o.seal.enabled);
-    g.number("max_bridge_mm", o.seal.max_bridge, true);
-    g.integer("max_seals", o.seal.max_seals, 0);
-    g.integer("view_rays", o.seal.view.rays, 8);
-    g.number("view_jump_abs_mm", o.seal.view.jump_abs, true);
-    g.number("view_jump_rel", o.seal.view.jump_rel, true);
-    g.number("hint_snap_mm", o.seal.hint_snap);
-    g.number("neck_tolerance", o.seal.neck_tolerance);
-    g.number("neck_preference", o.seal.neck_preference, true);
-    g.boolean("curve", o.seal.curve.enabled);
-    g.number("curve_window", o.seal.curve.window, true);
-    g.number("curve_max_angle_deg", o.seal.curve.max_angle_deg, true);
-    g.number("curve_spacing_mm", o.seal.curve.spacing, true);
-    g.number("curve_support", o.seal.curve.support);
+  return "?";
+}
+std::string loft_method_name(LoftMethod m) {
+  switch (m) {
+    case LoftMethod::none:
+      return "none";
+    case LoftMethod::tube:
+      return "tube";
+    case LoftMethod::branching:
+      return "branching";
   }
-  if (const auto* x = f.object("los")) {
-    Fields g(*x, where, f.path("los"));
-    g.integer("rays", o.los.rays, 8);
-    g.number("max_distance_mm", o.los.max_distance, true);
-    g.number("jump_abs_mm", o.los.jump_abs, true);
-    g.number("jump_rel", o.los.jump_rel, true);
-    g.number("max_bridge_angle_deg", o.los.max_bridge_angle_deg, true);
+  return "?";
+}
+std::string grid_kind_name(GridKind g) {
+  switch (g) {
+    case GridKind::midline:
+      return "midline";
+    case GridKind::semi_polar:
+      return "semi_polar";
+    case GridKind::auto_midline:
+      return "auto_midline";
   }
-  if (const auto* x = f.object("cf")) {
-    Fields g(*x, where, f.path("cf"));
-    g.number("max_gap_mm", o.cf.max_gap, true);
-    g.number("bridge_half_width_mm", o.cf.bridge_half_width, true);
-    g.number("sheet_half_thickness_mm", o.cf.sheet_half_thickness, true);
-    g.boolean("fill", o.cf.fill);
-    g.integer("window_segments", o.cf.window_segments, 8);
-  }
-  if (const auto* x = f.object("gb")) {
-    Fields g(*x, where, f.path("gb"));
-    g.integer("window_segments", o.gb.window_segments, 8);
-  }
-  if (const auto* x = f.object("tube")) {
-    Fields g(*x, where, f.path("tube"));
-    g.integer("samples", o.tube.samples, 8);
-  }
-  if (const auto* x = f.object("branching")) {
-    Fields g(*x, where, f.path("branching"));
-    g.number("min_overlap_fraction", o.branching.min_overlap_fraction, true);
-    g.number("simplify_tolerance_mm", o.branching.simplify_tolerance);
-    g.boolean("keep_detached", o.branching.keep_detached);
-    g.number("max_detached_fraction", o.branching.max_detached_fraction);
-  }
+  return "?";
+}
+
+// Fields are read in a fixed order (the first bad field is the one reported) and unknown ones rejected.
+ReconstructOptions reconstruct_options_from_json(const nlohmann::json& j, const std::string& where) {
+  ReconstructOptions o;
+  Fields f(j, where, "/reconstruction");
+  read_grid_fields(f, o);
+  read_method_fields(f, o);
+  read_object(f, "gc", read_gc, o);
+  read_object(f, "seal", read_seal, o);
+  read_object(f, "los", read_los, o);
+  read_object(f, "cf", read_cf, o);
+  read_object(f, "gb", read_gb, o);
+  read_object(f, "tube", read_tube, o);
+  read_object(f, "branching", read_branching, o);
   f.boolean("refine_events", o.refine_events);
-  if (const auto* x = f.object("refine")) {
-    Fields g(*x, where, f.path("refine"));
-    g.number("event_resolution_mm", o.refine.event_resolution, true);
-    g.integer("max_inserted_planes", o.refine.max_inserted_planes, 0);
-    g.number("max_wall_slope", o.refine.max_wall_slope);
-  }
-  if (const auto* x = f.object("semi_polar")) {
-    Fields g(*x, where, f.path("semi_polar"));
-    g.number("bend_radius_mm", o.semi_polar.bend_radius, true);
-    g.vec3("pharynx_direction", o.semi_polar.pharynx_direction);
-    g.vec3("oral_direction", o.semi_polar.oral_direction);
-    g.number("direction_length_mm", o.semi_polar.direction_length, true);
-    g.vec3("lateral_hint", o.semi_polar.lateral_hint);
-  }
-  if (const auto* x = f.object("midline_estimate")) {
-    Fields g(*x, where, f.path("midline_estimate"));
-    g.integer("rays", o.midline_estimate.rays, 8);
-    g.number("max_radius_mm", o.midline_estimate.max_radius, true);
-    g.integer("max_iterations", o.midline_estimate.max_iterations, 1);
-    g.number("tolerance_mm", o.midline_estimate.tolerance, true);
-    g.boolean("from_sections", o.midline_from_sections);
-    g.number("spacing_mm", o.midline_spacing, true);
-    g.integer("damping_after", o.midline_estimate.damping_after, 0);
-    g.number("damping", o.midline_estimate.damping, true);
-    g.boolean("symmetric", o.midline_estimate.symmetric);
-    g.number("symmetric_max_error_mm", o.midline_estimate.symmetric_max_error, true);
-  }
+  read_object(f, "refine", read_refine, o);
+  read_object(f, "semi_polar", read_semi_polar, o);
+  read_object(f, "midline_estimate", read_midline_estimate, o);
   return o;
 }
 
