@@ -88,11 +88,12 @@ struct Fan {
     }
   }
 
-  // Centre of fan i of the last cast(), plane coordinates relative to its view point.
-  bool centre(size_t i, Eigen::Vector2d& c, bool& enclosed) const {
+  // Hit distance per ray of fan i of the last cast(), -1 when escaped (or a back face or beyond max_radius); n
+  // counts the hits.
+  std::vector<double> hit_distances(size_t i, int& n) const {
     const int K = opt.rays;
-    std::vector<double> t(K, -1.0);  // hit distance per ray, -1 when escaped
-    int n = 0;
+    std::vector<double> t(K, -1.0);
+    n = 0;
     for (int k = 0; k < K; ++k) {
       const RayHit& h = hits[i * K + k];
       const bool front = !opt.skip_back_faces || h.normal.dot(rays[i * K + k].direction) <= 0;
@@ -101,20 +102,62 @@ struct Fan {
         ++n;
       }
     }
+    return t;
+  }
+
+  // Twice the signed area (a2) and the area moment m of the star polygon with vertex t[k] on ray k; its centroid is
+  // m / (3 a2).
+  void star_moments(const std::vector<double>& t, double& a2, Eigen::Vector2d& m) const {
+    const int K = opt.rays;
+    a2 = 0.0;
+    m = Eigen::Vector2d::Zero();
+    for (int k = 0; k < K; ++k) {
+      const int k1 = (k + 1) % K;
+      const Eigen::Vector2d p0(t[k] * ct[k], t[k] * st[k]), p1(t[k1] * ct[k1], t[k1] * st[k1]);
+      const double cr = p0.x() * p1.y() - p1.x() * p0.y();
+      a2 += cr;
+      m += cr * (p0 + p1);
+    }
+  }
+
+  // The escaped runs of t (-1) closed by the chord between the hits on either side, or false when a run spans a
+  // half turn or more, or a ray of it misses its chord.
+  bool bridge_escaped_runs(const std::vector<double>& t, std::vector<double>& tb) const {
+    const int K = opt.rays;
+    tb = t;
+    for (int k = 0; k < K; ++k) {
+      if (tb[k] >= 0 || t[(k + K - 1) % K] < 0) continue;  // start of an escaped run only
+      int b = k, len = 0;
+      while (t[b] < 0) {
+        b = (b + 1) % K;
+        ++len;
+      }
+      if (2 * len >= K) return false;
+      const int a = (k + K - 1) % K;
+      const Eigen::Vector2d A(t[a] * ct[a], t[a] * st[a]), B(t[b] * ct[b], t[b] * st[b]), e = B - A;
+      for (int m = 0, r = k; m < len; ++m, r = (r + 1) % K) {
+        const Eigen::Vector2d d(ct[r], st[r]);
+        const double den = d.x() * e.y() - d.y() * e.x();
+        const double sr = std::abs(den) > 1e-15 ? (A.x() * e.y() - A.y() * e.x()) / den : -1.0;
+        if (!(sr > 0)) return false;
+        tb[r] = sr;
+      }
+    }
+    return true;
+  }
+
+  // Centre of fan i of the last cast(), plane coordinates relative to its view point.
+  bool centre(size_t i, Eigen::Vector2d& c, bool& enclosed) const {
+    const int K = opt.rays;
+    int n = 0;
+    const std::vector<double> t = hit_distances(i, n);
     enclosed = n == K;
     c.setZero();
+    double a2 = 0.0;
+    Eigen::Vector2d m;
     if (enclosed) {
       // Closed fan: area centroid of the star polygon of the hits.
-      double a2 = 0.0;
-      Eigen::Vector2d m = Eigen::Vector2d::Zero();
-      for (int k = 0; k < K; ++k) {
-        const Eigen::Vector2d p0(t[k] * ct[k], t[k] * st[k]);
-        const int k1 = (k + 1) % K;
-        const Eigen::Vector2d p1(t[k1] * ct[k1], t[k1] * st[k1]);
-        const double cr = p0.x() * p1.y() - p1.x() * p0.y();
-        a2 += cr;
-        m += cr * (p0 + p1);
-      }
+      star_moments(t, a2, m);
       if (std::abs(a2) > 1e-12) {
         c = m / (3.0 * a2);
         return true;
@@ -124,47 +167,12 @@ struct Fan {
     // escaped rays by the chord between the hits on either side, as leak sealing does, and take the area centroid
     // of that star polygon, so the centre is that of the sealed section and does not slide towards the walls seen.
     // Only when the escaped rays span at most half the fan and each run less than a half turn.
-    if (n >= K / 2 && n >= 3 && opt.bridge_open_fans) {
-      std::vector<double> tb = t;
-      bool ok = true;
-      for (int k = 0; k < K && ok; ++k) {
-        if (tb[k] >= 0 || t[(k + K - 1) % K] < 0) continue;  // start of an escaped run only
-        int b = k, len = 0;
-        while (t[b] < 0) {
-          b = (b + 1) % K;
-          ++len;
-        }
-        if (2 * len >= K) {
-          ok = false;
-          break;
-        }
-        const int a = (k + K - 1) % K;
-        const Eigen::Vector2d A(t[a] * ct[a], t[a] * st[a]), B(t[b] * ct[b], t[b] * st[b]), e = B - A;
-        for (int m = 0, r = k; m < len; ++m, r = (r + 1) % K) {
-          const Eigen::Vector2d d(ct[r], st[r]);
-          const double den = d.x() * e.y() - d.y() * e.x();
-          const double sr = std::abs(den) > 1e-15 ? (A.x() * e.y() - A.y() * e.x()) / den : -1.0;
-          if (!(sr > 0)) {
-            ok = false;
-            break;
-          }
-          tb[r] = sr;
-        }
-      }
-      if (ok) {
-        double a2 = 0.0;
-        Eigen::Vector2d m = Eigen::Vector2d::Zero();
-        for (int k = 0; k < K; ++k) {
-          const int k1 = (k + 1) % K;
-          const Eigen::Vector2d p0(tb[k] * ct[k], tb[k] * st[k]), p1(tb[k1] * ct[k1], tb[k1] * st[k1]);
-          const double cr = p0.x() * p1.y() - p1.x() * p0.y();
-          a2 += cr;
-          m += cr * (p0 + p1);
-        }
-        if (a2 > 1e-12) {
-          c = m / (3.0 * a2);
-          return true;
-        }
+    std::vector<double> tb;
+    if (n >= K / 2 && n >= 3 && opt.bridge_open_fans && bridge_escaped_runs(t, tb)) {
+      star_moments(tb, a2, m);
+      if (a2 > 1e-12) {
+        c = m / (3.0 * a2);
+        return true;
       }
     }
     // Open fan (the view point is outside the lumen, or the section opens): the mean of the hits pulls the point
