@@ -1,8 +1,10 @@
+#include <vtrecon/cavity/detect_boundary_cf.hpp>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
-#include <vtrecon/cavity/detect_boundary_cf.hpp>
+
 #include <vtrecon/error.hpp>
 
 #include "boundary/boundary_common.hpp"

@@ -1,9 +1,11 @@
+#include <vtrecon/cavity/detect_boundary_los.hpp>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
 #include <string>
-#include <vtrecon/cavity/detect_boundary_los.hpp>
+
 #include <vtrecon/error.hpp>
 
 #include "boundary/boundary_common.hpp"

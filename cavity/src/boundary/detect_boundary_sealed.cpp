@@ -1,11 +1,13 @@
+#include <vtrecon/cavity/detect_boundary_sealed.hpp>
+
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <functional>
+#include <cmath>
 #include <limits>
 #include <optional>
 #include <string>
-#include <vtrecon/cavity/detect_boundary_sealed.hpp>
+
 #include <vtrecon/error.hpp>
 
 #include "boundary/boundary_common.hpp"

@@ -75,8 +75,8 @@ class Fields {
     return it == j_.end() ? nullptr : &*it;
   }
   [[noreturn]] void fail(const std::string& key, const std::string& expected, const nlohmann::json& found) const {
-    throw InputError(where_ + ": " + path_ + (key.empty() ? "" : "/" + key) + ": expected " + expected + ", found " +
-                     found.dump());
+    throw InputError(where_ + ": " + path_ + (key.empty() ? "" : "/" + key) + ": expected " + expected +
+                     ", found " + found.dump());
   }
   std::string known() const {
     std::string s;

@@ -1,5 +1,7 @@
-#include <tbb/info.h>
+#include <vtrecon/cavity/reconstruct_sequence.hpp>
+
 #include <tbb/parallel_pipeline.h>
+#include <tbb/info.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -9,7 +11,6 @@
 #include <exception>
 #include <memory>
 #include <optional>
-#include <vtrecon/cavity/reconstruct_sequence.hpp>
 #include <vtrecon/error.hpp>
 
 namespace vtrecon {

@@ -1,13 +1,14 @@
+#include <vtrecon/cavity/estimate_midline.hpp>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
-#include <vtrecon/cavity/estimate_midline.hpp>
 #include <vtrecon/error.hpp>
-#include <vtrecon/geom/plane.hpp>
 
 #include "grid/vector_text.hpp"
+#include <vtrecon/geom/plane.hpp>
 
 namespace vtrecon {
 

@@ -1,11 +1,13 @@
+#include <vtrecon/cavity/loft_tube.hpp>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <optional>
+
 #include <vtrecon/cavity/certify_surface.hpp>
-#include <vtrecon/cavity/loft_tube.hpp>
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/labels.hpp>
 
@@ -357,9 +359,10 @@ TubeLoftResult loft_tube(std::span<const Section> sections, const TubeLoftOption
 }
 
 nlohmann::json to_json(const TubeLoftDiagnostics& d) {
-  return {{"sections", d.sections},           {"samples", d.samples},       {"dropped_polygons", d.dropped_polygons},
-          {"dropped_holes", d.dropped_holes}, {"fixed_caps", d.fixed_caps}, {"max_twist_deg", d.max_twist_deg},
-          {"warnings", d.warnings},           {"seconds", d.seconds}};
+  return {{"sections", d.sections},          {"samples", d.samples},
+          {"dropped_polygons", d.dropped_polygons}, {"dropped_holes", d.dropped_holes},
+          {"fixed_caps", d.fixed_caps},      {"max_twist_deg", d.max_twist_deg},
+          {"warnings", d.warnings},          {"seconds", d.seconds}};
 }
 
 }  // namespace vtrecon
