@@ -1,11 +1,13 @@
 """Sweep speed-up: 8 phantom frames serially vs on a LocalCluster of N worker processes (default 2).
 
     PYTHONPATH=build/python /usr/bin/python3 bench/bench_sweep.py [--workers 2] [--frames 8] [--resolution 1.0]
+                                                                   [--options '{"spacing_mm": 0.5}']
 
 Prints the serial and cluster wall times, the speed-up, and whether the results are identical. A benchmark, not a
 test: speed-ups depend on the machine and its load (docs/python.md quotes a measured figure and its conditions).
 """
 import argparse
+import json
 import os
 import tempfile
 import time
@@ -23,7 +25,10 @@ def main():
     p.add_argument("--resolution", type=float, default=1.0)
     p.add_argument("--repeat", type=int, default=3,
                    help="best of this many runs of each (default 3: the first cluster run pays the workers' start-up)")
+    p.add_argument("--options", default="{}",
+                   help='reconstruction options as JSON, e.g. \'{"spacing_mm": 0.5}\' for heavier frames')
     a = p.parse_args()
+    options = json.loads(a.options)
     with tempfile.TemporaryDirectory() as d:
         frames = []
         for k in range(a.frames):
@@ -32,7 +37,7 @@ def main():
         serial, t_serial = None, float("inf")
         for _ in range(a.repeat):
             t0 = time.perf_counter()
-            serial = vtrecon.sweep(frames, {}, return_surface=True)
+            serial = vtrecon.sweep(frames, options, return_surface=True)
             t_serial = min(t_serial, time.perf_counter() - t0)
         with LocalCluster(n_workers=a.workers, threads_per_worker=1, processes=True, dashboard_address=None) as c, \
                 Client(c) as client:
@@ -40,7 +45,7 @@ def main():
             t_cluster = float("inf")
             for _ in range(a.repeat):
                 t0 = time.perf_counter()
-                res = vtrecon.sweep(frames, {}, client=client)
+                res = vtrecon.sweep(frames, options, client=client)
                 t_cluster = min(t_cluster, time.perf_counter() - t0)
         same = all(np.array_equal(x["surface"]["vertices"], y["surface"]["vertices"]) and
                    np.array_equal(x["area_function"]["area_mm2"], y["area_function"]["area_mm2"])
