@@ -8,6 +8,7 @@ add_library(vtrecon_acoustics
   src/wall_pressure.cpp
   src/plot_spectrum.cpp
   src/analyse_tract.cpp
+  src/write_frame_acoustics.cpp
   src/acoustic_mesh.cpp
   src/helmholtz_assembly.cpp
   src/helmholtz_solver.cpp

@@ -38,11 +38,13 @@ add_library(vtrecon_cavity
   src/frame/section_json.cpp
   src/frame/sections_file_json.cpp
   src/frame/stretch_report.cpp
+  src/frame/write_frame_files.cpp
   # compare/: comparison with ground truth
   src/compare/compare_near_walls.cpp
   src/compare/compare_sections.cpp
   src/compare/compare_stretch_volume.cpp
   src/compare/compare_surfaces.cpp
+  src/compare/compare_frame_with_truth.cpp
   src/compare/load_ground_truth.cpp
 )
 target_include_directories(vtrecon_cavity PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -16,6 +16,7 @@ add_library(vtrecon_mesh
   src/tet_quality.cpp
   src/write_tet_mesh.cpp
   src/write_tet_mesh_files.cpp
+  src/mesh_volume_files.cpp
   src/read_tet_mesh.cpp
   src/sequence_io.cpp
   src/map_boundary_nodes.cpp

@@ -10,6 +10,7 @@ add_library(vtrecon_viewer_offscreen
   src/render_sequence.cpp
   src/write_standard_pictures.cpp
   src/frame_section_plots.cpp
+  src/write_frame_pictures.cpp
   src/plot_time_series.cpp
   src/render_surface_field.cpp
 )
