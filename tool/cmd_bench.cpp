@@ -14,11 +14,11 @@
 #include <optional>
 #include <string>
 #include <vector>
-
-#include "commands.hpp"
 #include <vtrecon/cavity/reconstruct_frame.hpp>
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/scene_io.hpp>
+
+#include "commands.hpp"
 
 namespace vtrecon::tool {
 namespace {
@@ -64,127 +64,186 @@ std::vector<Ray> in_plane_rays(const FrameResult& r, int rays_per_plane, double 
   return rays;
 }
 
-int run(const Options& opt) {
-  if (opt.runs < 1) throw InputError("--runs: expected a positive number of runs, got " + std::to_string(opt.runs));
-  // Load floor: median over the runs too (the first load also pays for a cold file cache).
+// Load floor: the median over the runs of load_scene (the first load also pays for a cold file cache).
+Scene load_scene_timed(const Options& opt, double& load_s) {
   Scene scene;
   std::vector<double> loads;
-  Clock::time_point t0;
   for (int i = 0; i < opt.runs; ++i) {
-    t0 = Clock::now();
+    const Clock::time_point t0 = Clock::now();
     scene = load_scene(opt.scene);
     loads.push_back(seconds_since(t0));
   }
-  const double load_s = median(loads);
+  load_s = median(loads);
+  return scene;
+}
 
+// Per-run stage times; the last run's result.
+struct StageRuns {
+  std::vector<double> bvh, grid, slicing, boundary, refine, loft, certify, total;
+  FrameResult last;
+};
+
+// The BVH is rebuilt every run: its build is a stage of a frame (sequences refit instead, not measured here). The
+// last run's BVH is left in `scene_bvh` for the ray floor.
+StageRuns time_stages(const Scene& scene, const ReconstructOptions& ro, int runs,
+                      std::optional<EmbreeScene>& scene_bvh) {
+  StageRuns s;
+  for (int i = 0; i < runs; ++i) {
+    scene_bvh.reset();  // freeing the previous BVH is not part of the build
+    const Clock::time_point t0 = Clock::now();
+    scene_bvh.emplace(build_scene_bvh(scene));
+    const double bvh_s = seconds_since(t0);
+    s.last = reconstruct_frame(scene, *scene_bvh, ro);
+    s.bvh.push_back(bvh_s);
+    s.grid.push_back(s.last.times.grid);
+    s.slicing.push_back(s.last.times.slicing);
+    s.boundary.push_back(s.last.times.boundary);
+    s.refine.push_back(s.last.times.refine);
+    s.loft.push_back(s.last.times.loft);
+    s.certify.push_back(s.last.times.certify);
+    s.total.push_back(s.last.times.total + bvh_s);
+  }
+  return s;
+}
+
+struct RayFloor {
+  std::size_t rays = 0;
+  long hits = 0;
+  double seconds = 0, rays_per_s = 0;
+};
+
+// Physical reference: the same number of in-plane rays LoS casts, as one stream query on the same BVH.
+RayFloor time_ray_floor(const FrameResult& last, const ReconstructOptions& ro, const EmbreeScene& scene_bvh, int runs) {
+  const std::vector<Ray> rays = in_plane_rays(last, ro.los.rays, ro.los.max_distance);
+  std::vector<RayHit> hits(rays.size());
+  std::vector<double> ray_times;
+  RayFloor f;
+  f.rays = rays.size();
+  for (int i = 0; i < runs; ++i) {
+    const Clock::time_point t0 = Clock::now();
+    scene_bvh.intersect(rays, hits);
+    ray_times.push_back(seconds_since(t0));
+  }
+  for (const RayHit& h : hits) f.hits += h.hit() ? 1 : 0;
+  f.seconds = median(ray_times);
+  f.rays_per_s = f.seconds > 0 ? static_cast<double>(rays.size()) / f.seconds : 0;
+  return f;
+}
+
+// Median stage times and their ratios to the two floors.
+struct StageMedians {
+  nlohmann::json stages, over_load = nlohmann::json::object(), over_rays = nlohmann::json::object();
+};
+
+StageMedians stage_medians(const StageRuns& s, double load_s, double ray_s) {
+  const double total_med = median(s.total);
+  const double after_bvh = median([&] {
+    std::vector<double> v;
+    for (size_t i = 0; i < s.total.size(); ++i) v.push_back(s.total[i] - s.bvh[i]);
+    return v;
+  }());
+  StageMedians m;
+  m.stages = {{"bvh", median(s.bvh)},           {"grid", median(s.grid)},     {"slicing", median(s.slicing)},
+              {"boundary", median(s.boundary)}, {"refine", median(s.refine)}, {"loft", median(s.loft)},
+              {"certify", median(s.certify)},   {"total", total_med},         {"total_after_bvh", after_bvh}};
+  for (auto it = m.stages.begin(); it != m.stages.end(); ++it) {
+    const double v = it.value().get<double>();
+    m.over_load[it.key()] = load_s > 0 ? v / load_s : 0;
+    m.over_rays[it.key()] = ray_s > 0 ? v / ray_s : 0;
+  }
+  return m;
+}
+
+// Everything one bench run found.
+struct Bench {
+  const Options& opt;
+  const Scene& scene;
+  const ReconstructOptions& ro;
+  int triangles = 0;
+  const FrameResult& last;
+  double load_s = 0;
+  RayFloor rays;
+  StageMedians medians;
+  bool certified() const { return last.certification && last.certification->certified(); }
+};
+
+nlohmann::json bench_json(const Bench& b) {
+  return {
+      {"scene", b.opt.scene},
+      {"method", boundary_method_name(b.ro.method)},
+      {"loft", loft_method_name(b.ro.loft)},
+      {"runs", b.opt.runs},
+      {"articulators", b.scene.articulators.size()},
+      {"triangles", b.triangles},
+      {"planes", b.last.sections.size()},
+      {"leaked_planes", b.last.leaked_planes.size()},
+      {"surface_faces", b.last.surface.F.rows()},
+      {"certified", b.certified()},
+      {"loft_error", b.last.loft_error},
+      {"median_stage_times_s", b.medians.stages},
+      {"load_floor_s", b.load_s},
+      {"ray_floor",
+       {{"rays", b.rays.rays},
+        {"rays_per_plane", b.ro.los.rays},
+        {"hits", b.rays.hits},
+        {"time_s", b.rays.seconds},
+        {"rays_per_s", b.rays.rays_per_s}}},
+      {"stage_over_load_floor", b.medians.over_load},
+      {"stage_over_ray_floor", b.medians.over_rays},
+      {"peak_rss_mib", peak_rss_mib()},
+  };
+}
+
+void print_bench(const Bench& b) {
+  const FrameResult& last = b.last;
+  std::cout << std::fixed;
+  std::cout << b.opt.scene << ": " << b.scene.articulators.size() << " articulators, " << b.triangles << " triangles, "
+            << last.sections.size() << " planes (" << last.leaked_planes.size() << " leaked), method "
+            << boundary_method_name(b.ro.method) << ", loft " << loft_method_name(b.ro.loft) << ", median of "
+            << b.opt.runs << " runs\n";
+  std::cout << "  surface: " << last.surface.F.rows() << " faces, "
+            << (b.certified()                   ? std::string("certified")
+                : !last.loft_error.empty()      ? "none: " + last.loft_error
+                : b.ro.loft == LoftMethod::none ? std::string("none (--loft none)")
+                                                : std::string("NOT certified"))
+            << '\n';
+  std::cout << "  stage            time [ms]   x load floor   x ray floor\n";
+  for (const char* k :
+       {"bvh", "grid", "slicing", "boundary", "refine", "loft", "certify", "total", "total_after_bvh"}) {
+    const double v = b.medians.stages[k].get<double>();
+    std::cout << "  " << std::left << std::setw(16) << k << std::right << std::setw(10) << std::setprecision(2)
+              << 1e3 * v << std::setw(15) << std::setprecision(3) << b.medians.over_load[k].get<double>()
+              << std::setw(14) << b.medians.over_rays[k].get<double>() << '\n';
+  }
+  std::cout << std::setprecision(2) << "  load floor: " << 1e3 * b.load_s << " ms (load_scene, " << b.triangles
+            << " triangles)\n";
+  std::cout << "  ray floor: " << b.rays.rays << " in-plane rays (" << last.sections.size() << " planes x "
+            << b.ro.los.rays << ") in " << 1e3 * b.rays.seconds << " ms = " << std::setprecision(2)
+            << b.rays.rays_per_s / 1e6 << " Mrays/s (" << b.rays.hits << " hits)\n";
+  std::cout << "  peak memory: " << std::setprecision(1) << peak_rss_mib() << " MiB (ru_maxrss)\n";
+}
+
+int run(const Options& opt) {
+  if (opt.runs < 1) throw InputError("--runs: expected a positive number of runs, got " + std::to_string(opt.runs));
+  double load_s = 0;
+  const Scene scene = load_scene_timed(opt, load_s);
   ReconstructOptions ro = reconstruct_options_from_json(scene.reconstruction, opt.scene);
   if (!opt.method.empty()) set_reconstruct_option(ro, "method", opt.method);
   if (!opt.loft.empty()) set_reconstruct_option(ro, "loft", opt.loft);
 
   int triangles = 0;
   for (const Articulator& a : scene.articulators) triangles += static_cast<int>(a.mesh.F.rows());
-  spdlog::info("{}: {} articulators, {} triangles, method {}, loft {}, {} runs", opt.scene,
-               scene.articulators.size(), triangles, boundary_method_name(ro.method), loft_method_name(ro.loft),
-               opt.runs);
+  spdlog::info("{}: {} articulators, {} triangles, method {}, loft {}, {} runs", opt.scene, scene.articulators.size(),
+               triangles, boundary_method_name(ro.method), loft_method_name(ro.loft), opt.runs);
 
-  // The BVH is rebuilt every run: its build is a stage of a frame (sequences refit instead, not measured here).
-  std::vector<double> bvh, grid, slicing, boundary, refine, loft, certify, total;
-  FrameResult last;
   std::optional<EmbreeScene> scene_bvh;
-  for (int i = 0; i < opt.runs; ++i) {
-    scene_bvh.reset();  // freeing the previous BVH is not part of the build
-    t0 = Clock::now();
-    scene_bvh.emplace(build_scene_bvh(scene));
-    const double bvh_s = seconds_since(t0);
-    last = reconstruct_frame(scene, *scene_bvh, ro);
-    bvh.push_back(bvh_s);
-    grid.push_back(last.times.grid);
-    slicing.push_back(last.times.slicing);
-    boundary.push_back(last.times.boundary);
-    refine.push_back(last.times.refine);
-    loft.push_back(last.times.loft);
-    certify.push_back(last.times.certify);
-    total.push_back(last.times.total + bvh_s);
-  }
-
-  // Physical reference: the same number of in-plane rays LoS casts, as one stream query on the same BVH.
-  const std::vector<Ray> rays = in_plane_rays(last, ro.los.rays, ro.los.max_distance);
-  std::vector<RayHit> hits(rays.size());
-  std::vector<double> ray_times;
-  long hit_count = 0;
-  for (int i = 0; i < opt.runs; ++i) {
-    t0 = Clock::now();
-    scene_bvh->intersect(rays, hits);
-    ray_times.push_back(seconds_since(t0));
-  }
-  for (const RayHit& h : hits) hit_count += h.hit() ? 1 : 0;
-  const double ray_s = median(ray_times);
-  const double rays_per_s = ray_s > 0 ? static_cast<double>(rays.size()) / ray_s : 0;
-
-  const bool certified = last.certification && last.certification->certified();
-  const double total_med = median(total);
-  const double after_bvh = median([&] {
-    std::vector<double> v;
-    for (size_t i = 0; i < total.size(); ++i) v.push_back(total[i] - bvh[i]);
-    return v;
-  }());
-  nlohmann::json stages = {{"bvh", median(bvh)},           {"grid", median(grid)},     {"slicing", median(slicing)},
-                           {"boundary", median(boundary)}, {"refine", median(refine)}, {"loft", median(loft)},
-                           {"certify", median(certify)},   {"total", total_med},       {"total_after_bvh", after_bvh}};
-  nlohmann::json ratios_load = nlohmann::json::object(), ratios_rays = nlohmann::json::object();
-  for (auto it = stages.begin(); it != stages.end(); ++it) {
-    const double v = it.value().get<double>();
-    ratios_load[it.key()] = load_s > 0 ? v / load_s : 0;
-    ratios_rays[it.key()] = ray_s > 0 ? v / ray_s : 0;
-  }
-  nlohmann::json report = {
-      {"scene", opt.scene},
-      {"method", boundary_method_name(ro.method)},
-      {"loft", loft_method_name(ro.loft)},
-      {"runs", opt.runs},
-      {"articulators", scene.articulators.size()},
-      {"triangles", triangles},
-      {"planes", last.sections.size()},
-      {"leaked_planes", last.leaked_planes.size()},
-      {"surface_faces", last.surface.F.rows()},
-      {"certified", certified},
-      {"loft_error", last.loft_error},
-      {"median_stage_times_s", stages},
-      {"load_floor_s", load_s},
-      {"ray_floor", {{"rays", rays.size()}, {"rays_per_plane", ro.los.rays}, {"hits", hit_count},
-                     {"time_s", ray_s}, {"rays_per_s", rays_per_s}}},
-      {"stage_over_load_floor", ratios_load},
-      {"stage_over_ray_floor", ratios_rays},
-      {"peak_rss_mib", peak_rss_mib()},
-  };
-  if (opt.json) {
-    std::cout << report.dump(1) << '\n';
-    return 0;
-  }
-  std::cout << std::fixed;
-  std::cout << opt.scene << ": " << scene.articulators.size() << " articulators, " << triangles << " triangles, "
-            << last.sections.size() << " planes (" << last.leaked_planes.size() << " leaked), method "
-            << boundary_method_name(ro.method) << ", loft " << loft_method_name(ro.loft) << ", median of "
-            << opt.runs << " runs\n";
-  std::cout << "  surface: " << last.surface.F.rows() << " faces, "
-            << (certified                   ? std::string("certified")
-                : !last.loft_error.empty()  ? "none: " + last.loft_error
-                : ro.loft == LoftMethod::none ? std::string("none (--loft none)")
-                                              : std::string("NOT certified"))
-            << '\n';
-  std::cout << "  stage            time [ms]   x load floor   x ray floor\n";
-  for (const char* k : {"bvh", "grid", "slicing", "boundary", "refine", "loft", "certify", "total", "total_after_bvh"}) {
-    const double v = stages[k].get<double>();
-    std::cout << "  " << std::left << std::setw(16) << k << std::right << std::setw(10) << std::setprecision(2)
-              << 1e3 * v << std::setw(15) << std::setprecision(3) << ratios_load[k].get<double>() << std::setw(14)
-              << ratios_rays[k].get<double>() << '\n';
-  }
-  std::cout << std::setprecision(2) << "  load floor: " << 1e3 * load_s << " ms (load_scene, " << triangles
-            << " triangles)\n";
-  std::cout << "  ray floor: " << rays.size() << " in-plane rays (" << last.sections.size() << " planes x "
-            << ro.los.rays << ") in " << 1e3 * ray_s << " ms = " << std::setprecision(2) << rays_per_s / 1e6
-            << " Mrays/s (" << hit_count << " hits)\n";
-  std::cout << "  peak memory: " << std::setprecision(1) << peak_rss_mib() << " MiB (ru_maxrss)\n";
+  const StageRuns runs = time_stages(scene, ro, opt.runs, scene_bvh);
+  const RayFloor rays = time_ray_floor(runs.last, ro, *scene_bvh, opt.runs);
+  const Bench b{opt, scene, ro, triangles, runs.last, load_s, rays, stage_medians(runs, load_s, rays.seconds)};
+  if (opt.json)
+    std::cout << bench_json(b).dump(1) << '\n';
+  else
+    print_bench(b);
   return 0;
 }
 
