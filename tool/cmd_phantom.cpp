@@ -7,12 +7,12 @@
 #include <filesystem>
 #include <iostream>
 #include <sstream>
-
-#include "commands.hpp"
-#include "progress.hpp"
 #include <vtrecon/biomech/make_phantom.hpp>
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/sequence_io.hpp>
+
+#include "commands.hpp"
+#include "progress.hpp"
 
 namespace vtrecon::tool {
 
@@ -60,12 +60,18 @@ std::vector<double> parse_numbers(const std::string& text, const char* option) {
 PhantomDefects defects_from(const PhantomArgs& a) {
   PhantomDefects d;
   for (const auto& name : split_list(a.defects)) {
-    if (name == "wall_patch") d.wall_patch = true;
-    else if (name == "gap") d.gap = true;
-    else if (name == "seam") d.seam = true;
-    else if (name == "vestibule") d.vestibule = true;
-    else if (name == "open_sheet") d.open_sheet = a.open_sheet;
-    else if (name == "nonmanifold") d.nonmanifold = a.nonmanifold;
+    if (name == "wall_patch")
+      d.wall_patch = true;
+    else if (name == "gap")
+      d.gap = true;
+    else if (name == "seam")
+      d.seam = true;
+    else if (name == "vestibule")
+      d.vestibule = true;
+    else if (name == "open_sheet")
+      d.open_sheet = a.open_sheet;
+    else if (name == "nonmanifold")
+      d.nonmanifold = a.nonmanifold;
     else
       throw InputError("phantom: --defect: unknown defect \"" + name +
                        "\"; expected wall_patch, gap, seam, vestibule, open_sheet or nonmanifold");
@@ -106,16 +112,46 @@ Eigen::Vector3d parse_triple(const std::string& text, const char* option) {
       throw InputError(std::string(option) + ": expected three comma-separated numbers, found \"" + text + "\"");
     }
   }
-  if (v.size() != 3) throw InputError(std::string(option) + ": expected three comma-separated numbers, found \"" + text + "\"");
+  if (v.size() != 3)
+    throw InputError(std::string(option) + ": expected three comma-separated numbers, found \"" + text + "\"");
   return {v[0], v[1], v[2]};
 }
 
-int run_phantom(const PhantomArgs& a) {
-  if (a.list_seams) {
-    for (const auto& [name, kind] : phantom_seam_names()) std::cout << name << "  (default: " << kind << ")\n";
-    return 0;
+// --seam NAME=gap:MM or NAME=overlap:MM.
+SeamSetting parse_seam(const std::string& s) {
+  const auto eq = s.find('='), colon = s.find(':');
+  if (eq == std::string::npos || colon == std::string::npos || colon < eq)
+    throw InputError("phantom: --seam expects NAME=gap:MM or NAME=overlap:MM, found \"" + s + "\"");
+  SeamSetting st;
+  st.seam = s.substr(0, eq);
+  st.kind = s.substr(eq + 1, colon - eq - 1);
+  try {
+    size_t used = 0;
+    const std::string num = s.substr(colon + 1);
+    st.value_mm = std::stod(num, &used);
+    if (used != num.size()) throw std::invalid_argument(num);
+  } catch (const std::exception&) {
+    throw InputError("phantom: --seam " + s + ": the value is not a number");
   }
-  if (a.out.empty()) throw InputError("phantom: --out DIR is required");
+  return st;
+}
+
+// --rotate (degrees, applied x, then y, then z) and --translate (mm).
+Eigen::Matrix4d placement_from(const PhantomArgs& a) {
+  Eigen::Matrix4d M = Eigen::Matrix4d::Identity();
+  if (!a.rotate.empty()) {
+    const Eigen::Vector3d r = parse_triple(a.rotate, "--rotate") * (3.14159265358979323846 / 180.0);
+    M.topLeftCorner<3, 3>() =
+        (Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
+  }
+  if (!a.translate.empty()) M.topRightCorner<3, 1>() = parse_triple(a.translate, "--translate");
+  return M;
+}
+
+// Everything but the shape (area function or sequence end shapes).
+PhantomOptions phantom_options(const PhantomArgs& a) {
   PhantomOptions o;
   o.gap_mm = a.gap;
   o.overlap_mm = a.overlap;
@@ -125,76 +161,61 @@ int run_phantom(const PhantomArgs& a) {
   o.noise_mm = a.noise;
   o.seed = a.seed;
   o.defects = defects_from(a);
-  if (a.branches == "all") o.branches = phantom_branch_names();
+  if (a.branches == "all")
+    o.branches = phantom_branch_names();
   else if (a.branches != "none" && !a.branches.empty()) {
     std::stringstream ss(a.branches);
     std::string b;
     while (std::getline(ss, b, ',')) o.branches.push_back(b);
   }
-  for (const auto& s : a.seams) {
-    const auto eq = s.find('='), colon = s.find(':');
-    if (eq == std::string::npos || colon == std::string::npos || colon < eq)
-      throw InputError("phantom: --seam expects NAME=gap:MM or NAME=overlap:MM, found \"" + s + "\"");
-    SeamSetting st;
-    st.seam = s.substr(0, eq);
-    st.kind = s.substr(eq + 1, colon - eq - 1);
-    try {
-      size_t used = 0;
-      const std::string num = s.substr(colon + 1);
-      st.value_mm = std::stod(num, &used);
-      if (used != num.size()) throw std::invalid_argument(num);
-    } catch (const std::exception&) {
-      throw InputError("phantom: --seam " + s + ": the value is not a number");
-    }
-    o.seams.push_back(st);
-  }
-  Units units = Units::mm;
-  if (a.units == "cm") units = Units::cm;
-  else if (a.units == "m") units = Units::m;
-  Eigen::Matrix4d M = Eigen::Matrix4d::Identity();
-  if (!a.rotate.empty()) {
-    const Eigen::Vector3d r = parse_triple(a.rotate, "--rotate") * (3.14159265358979323846 / 180.0);
-    M.topLeftCorner<3, 3>() = (Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) *
-                               Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
-                               Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX())).toRotationMatrix();
-  }
-  if (!a.translate.empty()) M.topRightCorner<3, 1>() = parse_triple(a.translate, "--translate");
-  o.placement = M;
+  for (const auto& s : a.seams) o.seams.push_back(parse_seam(s));
+  o.placement = placement_from(a);
+  return o;
+}
 
-  const bool sequence = !a.from.empty() || !a.to.empty() || a.frames > 0;
-  if (sequence) {
-    if (a.from.empty() || a.to.empty() || a.frames < 2)
-      throw InputError("phantom: a sequence needs --from SHAPE --to SHAPE --frames N (N >= 2)");
-    if (!a.vowel.empty() || !a.areafunction.empty())
-      throw InputError("phantom: --vowel/--areafunction cannot be combined with --from/--to");
-    const AreaFunction from = shape_from(a.from, "--from"), to = shape_from(a.to, "--to");
-    if (!o.branches.empty())
-      spdlog::warn("phantom: side branches are cut with booleans, so articulator connectivity varies across frames");
-    if (!(a.frame_interval > 0) || !(a.plane_spacing > 0))
-      throw InputError("phantom: --frame-interval and --plane-spacing must be > 0");
-    ProgressBar bar("phantom sequence");
-    const auto t0 = std::chrono::steady_clock::now();
-    SequenceDescription seq;  // sequence.json beside the frames, for `vtrecon sequence`
-    seq.name = "phantom " + a.from + " -> " + a.to;
-    make_phantom_sequence(o, from, to, a.frames, [&](int k, const PhantomResult& r) {
-      char name[32];
-      std::snprintf(name, sizeof name, "frame_%03d", k);
-      write_phantom(r, o, std::filesystem::path(a.out) / name, units);
-      seq.frames.push_back({k * a.frame_interval, std::filesystem::path(a.out) / name / "scene.json", {}, {}});
-      // Tube loft with one plane count for all frames (from frame 0's length): identical surface connectivity.
-      if (k == 0)
-        seq.reconstruction = {{"loft", "tube"},
-                              {"planes", static_cast<int>(std::lround(r.midline.length() / a.plane_spacing)) + 1}};
-      bar.update(static_cast<double>(k + 1) / a.frames);
-      spdlog::debug("frame {}: cavity volume {:.1f} mm^3", k, r.cavity_volume_mesh_mm3);
-    });
-    bar.finish();
-    save_sequence(seq, std::filesystem::path(a.out) / "sequence.json");
-    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::cout << "wrote " << a.frames << " frames (" << a.from << " -> " << a.to << ") to " << a.out << " in " << sec
-              << " s\n";
-    return 0;
-  }
+Units units_from(const std::string& units) {
+  if (units == "cm") return Units::cm;
+  if (units == "m") return Units::m;
+  return Units::mm;
+}
+
+// --from SHAPE --to SHAPE --frames N: OUT/frame_NNN/ and OUT/sequence.json.
+int write_phantom_sequence(const PhantomArgs& a, const PhantomOptions& o, Units units) {
+  if (a.from.empty() || a.to.empty() || a.frames < 2)
+    throw InputError("phantom: a sequence needs --from SHAPE --to SHAPE --frames N (N >= 2)");
+  if (!a.vowel.empty() || !a.areafunction.empty())
+    throw InputError("phantom: --vowel/--areafunction cannot be combined with --from/--to");
+  const AreaFunction from = shape_from(a.from, "--from"), to = shape_from(a.to, "--to");
+  if (!o.branches.empty())
+    spdlog::warn("phantom: side branches are cut with booleans, so articulator connectivity varies across frames");
+  if (!(a.frame_interval > 0) || !(a.plane_spacing > 0))
+    throw InputError("phantom: --frame-interval and --plane-spacing must be > 0");
+  ProgressBar bar("phantom sequence");
+  const auto t0 = std::chrono::steady_clock::now();
+  SequenceDescription seq;  // sequence.json beside the frames, for `vtrecon sequence`
+  seq.name = "phantom " + a.from + " -> " + a.to;
+  make_phantom_sequence(o, from, to, a.frames, [&](int k, const PhantomResult& r) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%03d", k);
+    write_phantom(r, o, std::filesystem::path(a.out) / name, units);
+    seq.frames.push_back({k * a.frame_interval, std::filesystem::path(a.out) / name / "scene.json", {}, {}});
+    // Tube loft with one plane count for all frames (from frame 0's length): identical surface connectivity.
+    if (k == 0)
+      seq.reconstruction = {{"loft", "tube"},
+                            {"planes", static_cast<int>(std::lround(r.midline.length() / a.plane_spacing)) + 1}};
+    bar.update(static_cast<double>(k + 1) / a.frames);
+    spdlog::debug("frame {}: cavity volume {:.1f} mm^3", k, r.cavity_volume_mesh_mm3);
+  });
+  bar.finish();
+  save_sequence(seq, std::filesystem::path(a.out) / "sequence.json");
+  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::cout << "wrote " << a.frames << " frames (" << a.from << " -> " << a.to << ") to " << a.out << " in " << sec
+            << " s\n";
+  return 0;
+}
+
+// One phantom of --vowel or --areafunction (default the bundled /a/).
+int write_single_phantom(const PhantomArgs& a, PhantomOptions& o, Units units) {
   if (!a.vowel.empty() && !a.areafunction.empty())
     throw InputError("phantom: give either --vowel or --areafunction, not both");
   o.area_function = !a.areafunction.empty() ? load_area_function_csv(a.areafunction)
@@ -215,6 +236,18 @@ int run_phantom(const PhantomArgs& a) {
   return 0;
 }
 
+int run_phantom(const PhantomArgs& a) {
+  if (a.list_seams) {
+    for (const auto& [name, kind] : phantom_seam_names()) std::cout << name << "  (default: " << kind << ")\n";
+    return 0;
+  }
+  if (a.out.empty()) throw InputError("phantom: --out DIR is required");
+  PhantomOptions o = phantom_options(a);
+  const Units units = units_from(a.units);
+  const bool sequence = !a.from.empty() || !a.to.empty() || a.frames > 0;
+  return sequence ? write_phantom_sequence(a, o, units) : write_single_phantom(a, o, units);
+}
+
 }  // namespace
 
 void register_phantom(CLI::App& app, Action& action) {
@@ -225,12 +258,14 @@ void register_phantom(CLI::App& app, Action& action) {
   c->add_option("--areafunction", a->areafunction, "Area-function CSV (x_cm_from_glottis,area_cm2)");
   c->add_option("--from", a->from, "Sequence: first shape (preset name or CSV)");
   c->add_option("--to", a->to, "Sequence: last shape (preset name or CSV)");
-  c->add_option("--frames", a->frames, "Sequence: number of frames (>= 2), written to OUT/frame_NNN/ with OUT/sequence.json");
+  c->add_option("--frames", a->frames,
+                "Sequence: number of frames (>= 2), written to OUT/frame_NNN/ with OUT/sequence.json");
   c->add_option("--frame-interval", a->frame_interval, "Sequence: seconds between frames")->capture_default_str();
   c->add_option("--plane-spacing", a->plane_spacing,
                 "Sequence: mm between slicing planes of frame 0, fixing the plane count of every frame")
       ->capture_default_str();
-  c->add_option("--branches", a->branches, "Side branches: none, all, or a list of piriform,vallecula,sublingual,interdental");
+  c->add_option("--branches", a->branches,
+                "Side branches: none, all, or a list of piriform,vallecula,sublingual,interdental");
   c->add_option("--gap", a->gap, "Slit width (mm) at every seam of kind gap");
   c->add_option("--overlap", a->overlap, "Penetration depth (mm) at every seam of kind overlap");
   c->add_option("--seam", a->seams, "Per-seam defect NAME=gap:MM or NAME=overlap:MM (repeatable; see --list-seams)");
@@ -246,8 +281,10 @@ void register_phantom(CLI::App& app, Action& action) {
   c->add_option("--defect", a->defects,
                 "Defects of real models, comma-separated: wall_patch, gap, seam, vestibule, open_sheet, nonmanifold "
                 "(the ground-truth cavity stays the designed one)");
-  c->add_option("--wall-patch-length", a->patch_length, "wall_patch: length along the midline, mm")->capture_default_str();
-  c->add_option("--wall-patch-width", a->patch_width, "wall_patch: width, arc length on the wall, mm")->capture_default_str();
+  c->add_option("--wall-patch-length", a->patch_length, "wall_patch: length along the midline, mm")
+      ->capture_default_str();
+  c->add_option("--wall-patch-width", a->patch_width, "wall_patch: width, arc length on the wall, mm")
+      ->capture_default_str();
   c->add_option("--wall-patch-s", a->patch_s, "wall_patch: centre along the midline, mm (0 = middle of the pharynx)");
   c->add_option("--wall-patch-angle", a->patch_angle, "wall_patch: centre angle in the section, deg (0 = left lateral)")
       ->capture_default_str();
