@@ -1,8 +1,8 @@
 #include <vtrecon/viewer_offscreen/render_meshes.hpp>
 
 #define GL_GLEXT_PROTOTYPES 1
-#include <GL/osmesa.h>
 #include <GL/gl.h>
+#include <GL/osmesa.h>
 
 #include <algorithm>
 #include <array>
@@ -10,7 +10,6 @@
 #include <cmath>
 #include <cstdint>
 #include <numeric>
-
 #include <vtrecon/error.hpp>
 
 namespace vtrecon {
@@ -124,69 +123,43 @@ std::array<Eigen::Vector3d, 4> plane_corners(const PlaneDraw& p) {
   return {o - u - v, o + u - v, o + u + v, o - u + v};
 }
 
-}  // namespace
-
-Eigen::AlignedBox3d RenderInput::bounds() const {
-  Eigen::AlignedBox3d b;
-  for (const MeshDraw& d : meshes)
-    if (d.mesh)
-      for (int i = 0; i < d.mesh->num_vertices(); ++i) b.extend(d.mesh->V.row(i).transpose());
-  for (const PlaneDraw& p : planes)
-    for (const auto& c : plane_corners(p)) b.extend(c);
-  for (const LineDraw& l : lines)
-    for (const auto& c : l.points) b.extend(c);
-  return b;
-}
-
-struct OffscreenRenderer::Impl {
-  OSMesaContext ctx = nullptr;
-  std::vector<std::uint8_t> buffer;
-  std::string renderer;
-};
-
-OffscreenRenderer::OffscreenRenderer() : impl_(std::make_unique<Impl>()) {
-  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 0,
-                         OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_COMPAT_PROFILE, 0};
-  impl_->ctx = OSMesaCreateContextAttribs(attribs, nullptr);
-  if (!impl_->ctx) throw RunError("render: OSMesa could not create an off-screen OpenGL context");
-}
-
-OffscreenRenderer::~OffscreenRenderer() {
-  if (impl_ && impl_->ctx) OSMesaDestroyContext(impl_->ctx);
-}
-
-RenderResult OffscreenRenderer::render(const RenderInput& input, const Camera& camera, const RenderOptions& opt) {
-  const auto t0 = std::chrono::steady_clock::now();
-  check_image_size(opt.width, opt.height, "render");
-  check_camera(camera, "render");
+void validate_input(const RenderInput& input) {
   for (std::size_t i = 0; i < input.meshes.size(); ++i) validate_mesh(input.meshes[i], i);
   for (std::size_t i = 0; i < input.planes.size(); ++i) {
     const PlaneDraw& p = input.planes[i];
     if (!p.plane.origin.allFinite() || !p.plane.u.allFinite() || !p.plane.v.allFinite() ||
         !(p.half_u > 0 && p.half_v > 0 && std::isfinite(p.half_u) && std::isfinite(p.half_v)))
-      throw InputError("render: plane " + std::to_string(i) +
-                       " needs a finite origin and frame and half sizes > 0");
+      throw InputError("render: plane " + std::to_string(i) + " needs a finite origin and frame and half sizes > 0");
   }
   for (std::size_t i = 0; i < input.lines.size(); ++i)
     for (const auto& p : input.lines[i].points)
       if (!p.allFinite()) throw InputError("render: line " + std::to_string(i) + " has a non-finite point");
+}
 
+// The supersampling factor: as asked (1..8), lowered until the frame fits OSMesa's side limit and the memory budget.
+int supersample_factor(const RenderOptions& opt) {
   int k = std::clamp(opt.supersample, 1, 8);
   while (k > 1 && (opt.width * k > kOsmesaMaxSide || opt.height * k > kOsmesaMaxSide ||
                    8.0 * opt.width * opt.height * k * k > kMaxFrameBytes))
     --k;
-  const int W = opt.width * k, H = opt.height * k;
-  impl_->buffer.assign(static_cast<std::size_t>(W) * H * 4, 0);
-  if (!OSMesaMakeCurrent(impl_->ctx, impl_->buffer.data(), GL_UNSIGNED_BYTE, W, H))
+  return k;
+}
+
+// A W x H RGBA frame buffer of `ctx` (cleared), rows bottom-up; `renderer` is set to GL_RENDERER on first use.
+void bind_frame_buffer(OSMesaContext ctx, std::vector<std::uint8_t>& buffer, int W, int H, std::string& renderer) {
+  buffer.assign(static_cast<std::size_t>(W) * H * 4, 0);
+  if (!OSMesaMakeCurrent(ctx, buffer.data(), GL_UNSIGNED_BYTE, W, H))
     throw RunError("render: OSMesa could not bind a " + std::to_string(W) + "x" + std::to_string(H) + " frame buffer");
-  if (impl_->renderer.empty()) {
+  if (renderer.empty()) {
     const GLubyte* r = glGetString(GL_RENDERER);
-    impl_->renderer = r ? reinterpret_cast<const char*>(r) : "unknown";
+    renderer = r ? reinterpret_cast<const char*>(r) : "unknown";
   }
   OSMesaPixelStore(OSMESA_Y_UP, 1);
+}
 
-  const View view = make_view(camera);
-  // Clip distances from the drawn geometry, so depth precision is spent where the geometry is.
+// Clip distances from the drawn geometry, so depth precision is spent where the geometry is (unless the camera
+// gives valid ones).
+std::pair<double, double> clip_range(const RenderInput& input, const Camera& camera, const View& view) {
   double znear = camera.near_mm, zfar = camera.far_mm;
   if (!(znear > 0 && zfar > znear)) {
     const Eigen::AlignedBox3d b = input.bounds();
@@ -212,7 +185,12 @@ RenderResult OffscreenRenderer::render(const RenderInput& input, const Camera& c
     }
     if (!(zfar > znear)) zfar = znear + 1.0;
   }
+  return {znear, zfar};
+}
 
+// Viewport, background, and the projection (orthographic or perspective) with an identity model-view: vertices
+// are transformed to eye coordinates on the CPU, in double precision.
+void set_projection(const Camera& camera, const RenderOptions& opt, int W, int H, double znear, double zfar) {
   glViewport(0, 0, W, H);
   glClearColor(static_cast<float>(opt.background.r), static_cast<float>(opt.background.g),
                static_cast<float>(opt.background.b), 1.0f);
@@ -229,8 +207,12 @@ RenderResult OffscreenRenderer::render(const RenderInput& input, const Camera& c
     glFrustum(-right, right, -top, top, znear, zfar);
   }
   glMatrixMode(GL_MODELVIEW);
-  glLoadIdentity();  // vertices are transformed to eye coordinates on the CPU, in double precision
+  glLoadIdentity();
+}
 
+// Depth test, two-sided diffuse + ambient lighting from the camera's light direction (lighting::), colour from the
+// vertex arrays.
+void set_lighting_state() {
   glDisable(GL_DITHER);  // dithering would add a position-dependent pattern to flat colours
   glDisable(GL_MULTISAMPLE);
   glEnable(GL_DEPTH_TEST);
@@ -257,10 +239,11 @@ RenderResult OffscreenRenderer::render(const RenderInput& input, const Camera& c
   glEnableClientState(GL_VERTEX_ARRAY);
   glEnableClientState(GL_NORMAL_ARRAY);
   glEnableClientState(GL_COLOR_ARRAY);
+}
 
-  RenderResult res;
-  res.supersample_used = k;
-  // Opaque meshes, pushed back in depth so lines on them (section outlines) win the depth test.
+// Opaque meshes, pushed back in depth so lines on them (section outlines) win the depth test. Returns the
+// triangles of the see-through meshes, drawn last; counts every mesh's triangles in `triangles`.
+std::vector<Vertex> draw_opaque_meshes(const RenderInput& input, const View& view, long& triangles) {
   glEnable(GL_POLYGON_OFFSET_FILL);
   glPolygonOffset(1.0f, 1.0f);
   glDisable(GL_BLEND);
@@ -269,37 +252,45 @@ RenderResult OffscreenRenderer::render(const RenderInput& input, const Camera& c
   for (const MeshDraw& d : input.meshes) {
     std::vector<Vertex>& dst = d.opacity < 1.0 ? transparent : verts;
     append_mesh(d, view, dst, static_cast<float>(d.opacity));
-    res.triangles += d.mesh->num_faces();
+    triangles += d.mesh->num_faces();
   }
   draw_vertices(verts, GL_TRIANGLES);
+  return transparent;
+}
 
-  // Lines: unlit, constant width at output scale.
+// One polyline, unlit, `width_px` wide at output scale (k: the supersampling factor).
+void draw_line(const std::vector<Eigen::Vector3d>& pts, bool closed, Rgb c, double width_px, const View& view, int k,
+               const GLfloat wrange[2]) {
+  if (pts.size() < 2) return;
+  std::vector<Vertex> lv;
+  lv.reserve(pts.size());
+  for (const auto& p : pts) {
+    const Eigen::Vector3d e = view.to_eye(p);
+    lv.push_back({{float(e.x()), float(e.y()), float(e.z())}, {0, 0, 1}, {float(c.r), float(c.g), float(c.b), 1}});
+  }
+  glLineWidth(std::clamp(static_cast<float>(width_px * k), wrange[0], wrange[1]));
+  draw_vertices(lv, closed ? GL_LINE_LOOP : GL_LINE_STRIP);
+}
+
+// Lines and plane outlines: unlit, constant width at output scale.
+void draw_lines(const RenderInput& input, const View& view, int k) {
   glDisable(GL_LIGHTING);
   glDisable(GL_POLYGON_OFFSET_FILL);
   GLfloat wrange[2] = {1, 1};
   glGetFloatv(GL_ALIASED_LINE_WIDTH_RANGE, wrange);
-  auto draw_line = [&](const std::vector<Eigen::Vector3d>& pts, bool closed, Rgb c, double width_px) {
-    if (pts.size() < 2) return;
-    std::vector<Vertex> lv;
-    lv.reserve(pts.size());
-    for (const auto& p : pts) {
-      const Eigen::Vector3d e = view.to_eye(p);
-      lv.push_back({{float(e.x()), float(e.y()), float(e.z())}, {0, 0, 1}, {float(c.r), float(c.g), float(c.b), 1}});
-    }
-    glLineWidth(std::clamp(static_cast<float>(width_px * k), wrange[0], wrange[1]));
-    draw_vertices(lv, closed ? GL_LINE_LOOP : GL_LINE_STRIP);
-  };
-  for (const LineDraw& l : input.lines) draw_line(l.points, l.closed, l.color, l.width_px);
+  for (const LineDraw& l : input.lines) draw_line(l.points, l.closed, l.color, l.width_px, view, k, wrange);
   for (const PlaneDraw& p : input.planes)
     if (p.outline) {
       const auto c = plane_corners(p);
-      draw_line({c.begin(), c.end()}, true, p.color, 1.0);
+      draw_line({c.begin(), c.end()}, true, p.color, 1.0, view, k, wrange);
     }
+}
 
-  // Transparent triangles (meshes and planes), far to near, blended, not writing depth.
+// Each plane as two see-through triangles, the normal from the winding, so GL's two-sided lighting agrees with it
+// whatever the plane's handedness.
+void append_planes(const RenderInput& input, const View& view, std::vector<Vertex>& transparent, long& triangles) {
   for (const PlaneDraw& p : input.planes) {
     const auto c = plane_corners(p);
-    // The normal from the winding, so GL's two-sided lighting agrees with it whatever the plane's handedness.
     std::array<Eigen::Vector3d, 4> ce;
     for (int i = 0; i < 4; ++i) ce[i] = view.to_eye(c[i]);
     const Eigen::Vector3d n = (ce[1] - ce[0]).cross(ce[2] - ce[0]).normalized();
@@ -310,53 +301,128 @@ RenderResult OffscreenRenderer::render(const RenderInput& input, const Camera& c
                              {float(n.x()), float(n.y()), float(n.z())},
                              {float(p.color.r), float(p.color.g), float(p.color.b), float(p.opacity)}});
     }
-    res.triangles += 2;
+    triangles += 2;
   }
-  if (!transparent.empty()) {
-    const std::size_t nt = transparent.size() / 3;
-    std::vector<std::pair<float, std::uint32_t>> order(nt);
-    for (std::size_t t = 0; t < nt; ++t)
-      order[t] = {transparent[3 * t].p[2] + transparent[3 * t + 1].p[2] + transparent[3 * t + 2].p[2],
-                  static_cast<std::uint32_t>(t)};
-    std::sort(order.begin(), order.end());  // ascending eye z: farthest first; ties broken by index
-    std::vector<Vertex> sorted;
-    sorted.reserve(transparent.size());
-    for (const auto& o : order)
-      for (int j = 0; j < 3; ++j) sorted.push_back(transparent[3 * o.second + j]);
-    glEnable(GL_LIGHTING);
-    glEnable(GL_BLEND);
-    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-    glDepthMask(GL_FALSE);
-    draw_vertices(sorted, GL_TRIANGLES);
-    glDepthMask(GL_TRUE);
-    glDisable(GL_BLEND);
-  }
+}
+
+// Transparent triangles (meshes and planes), far to near, blended, not writing depth.
+void draw_transparent(const std::vector<Vertex>& transparent) {
+  if (transparent.empty()) return;
+  const std::size_t nt = transparent.size() / 3;
+  std::vector<std::pair<float, std::uint32_t>> order(nt);
+  for (std::size_t t = 0; t < nt; ++t)
+    order[t] = {transparent[3 * t].p[2] + transparent[3 * t + 1].p[2] + transparent[3 * t + 2].p[2],
+                static_cast<std::uint32_t>(t)};
+  std::sort(order.begin(), order.end());  // ascending eye z: farthest first; ties broken by index
+  std::vector<Vertex> sorted;
+  sorted.reserve(transparent.size());
+  for (const auto& o : order)
+    for (int j = 0; j < 3; ++j) sorted.push_back(transparent[3 * o.second + j]);
+  glEnable(GL_LIGHTING);
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  glDepthMask(GL_FALSE);
+  draw_vertices(sorted, GL_TRIANGLES);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_BLEND);
+}
+
+// Waits for the drawing, checks GL's error flag and releases the vertex arrays.
+void finish_drawing() {
   glFinish();
   const GLenum err = glGetError();
   glDisableClientState(GL_VERTEX_ARRAY);
   glDisableClientState(GL_NORMAL_ARRAY);
   glDisableClientState(GL_COLOR_ARRAY);
   if (err != GL_NO_ERROR) throw RunError("render: OpenGL error " + std::to_string(err) + " while drawing");
+}
 
-  // Box filter k x k down to the output size, bottom-up rows to top-down, with rounding in integers.
-  res.image.width = opt.width;
-  res.image.height = opt.height;
-  res.image.rgb.resize(static_cast<std::size_t>(opt.width) * opt.height * 3);
+// Box filter k x k of the W-wide RGBA frame down to the output size, bottom-up rows to top-down, with rounding in
+// integers.
+void downsample(const std::uint8_t* buf, int W, int k, const RenderOptions& opt, Image& image) {
+  image.width = opt.width;
+  image.height = opt.height;
+  image.rgb.resize(static_cast<std::size_t>(opt.width) * opt.height * 3);
   const std::uint32_t kk = static_cast<std::uint32_t>(k * k);
-  const std::uint8_t* buf = impl_->buffer.data();
   for (int y = 0; y < opt.height; ++y) {
     const int src_y0 = (opt.height - 1 - y) * k;
-    std::uint8_t* dst = res.image.rgb.data() + static_cast<std::size_t>(y) * opt.width * 3;
+    std::uint8_t* dst = image.rgb.data() + static_cast<std::size_t>(y) * opt.width * 3;
     for (int x = 0; x < opt.width; ++x) {
       std::uint32_t s[3] = {0, 0, 0};
       for (int dy = 0; dy < k; ++dy) {
-        const std::uint8_t* row = buf + (static_cast<std::size_t>(src_y0 + dy) * W + static_cast<std::size_t>(x) * k) * 4;
+        const std::uint8_t* row =
+            buf + (static_cast<std::size_t>(src_y0 + dy) * W + static_cast<std::size_t>(x) * k) * 4;
         for (int dx = 0; dx < k; ++dx)
           for (int c = 0; c < 3; ++c) s[c] += row[4 * dx + c];
       }
       for (int c = 0; c < 3; ++c) dst[3 * x + c] = static_cast<std::uint8_t>((s[c] + kk / 2) / kk);
     }
   }
+}
+
+}  // namespace
+
+Eigen::AlignedBox3d RenderInput::bounds() const {
+  Eigen::AlignedBox3d b;
+  for (const MeshDraw& d : meshes)
+    if (d.mesh)
+      for (int i = 0; i < d.mesh->num_vertices(); ++i) b.extend(d.mesh->V.row(i).transpose());
+  for (const PlaneDraw& p : planes)
+    for (const auto& c : plane_corners(p)) b.extend(c);
+  for (const LineDraw& l : lines)
+    for (const auto& c : l.points) b.extend(c);
+  return b;
+}
+
+struct OffscreenRenderer::Impl {
+  OSMesaContext ctx = nullptr;
+  std::vector<std::uint8_t> buffer;
+  std::string renderer;
+};
+
+OffscreenRenderer::OffscreenRenderer() : impl_(std::make_unique<Impl>()) {
+  const int attribs[] = {OSMESA_FORMAT,
+                         OSMESA_RGBA,
+                         OSMESA_DEPTH_BITS,
+                         24,
+                         OSMESA_STENCIL_BITS,
+                         0,
+                         OSMESA_ACCUM_BITS,
+                         0,
+                         OSMESA_PROFILE,
+                         OSMESA_COMPAT_PROFILE,
+                         0};
+  impl_->ctx = OSMesaCreateContextAttribs(attribs, nullptr);
+  if (!impl_->ctx) throw RunError("render: OSMesa could not create an off-screen OpenGL context");
+}
+
+OffscreenRenderer::~OffscreenRenderer() {
+  if (impl_ && impl_->ctx) OSMesaDestroyContext(impl_->ctx);
+}
+
+RenderResult OffscreenRenderer::render(const RenderInput& input, const Camera& camera, const RenderOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  check_image_size(opt.width, opt.height, "render");
+  check_camera(camera, "render");
+  validate_input(input);
+  const int k = supersample_factor(opt);
+  const int W = opt.width * k, H = opt.height * k;
+  bind_frame_buffer(impl_->ctx, impl_->buffer, W, H, impl_->renderer);
+
+  const View view = make_view(camera);
+  const auto [znear, zfar] = clip_range(input, camera, view);
+  set_projection(camera, opt, W, H, znear, zfar);
+  set_lighting_state();
+
+  RenderResult res;
+  res.supersample_used = k;
+  std::vector<Vertex> transparent = draw_opaque_meshes(input, view, res.triangles);
+  draw_lines(input, view, k);
+  append_planes(input, view, transparent, res.triangles);
+  draw_transparent(transparent);
+  finish_drawing();
+
+  downsample(impl_->buffer.data(), W, k, opt, res.image);
   res.renderer = impl_->renderer;
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
