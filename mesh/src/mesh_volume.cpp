@@ -1,36 +1,35 @@
 // The only translation unit that instantiates CGAL Mesh_3 (its compile costs minutes and gigabytes).
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Mesh_complex_3_in_triangulation_3.h>
-#include <CGAL/Mesh_criteria_3.h>
-#include <CGAL/Mesh_triangulation_3.h>
-#include <CGAL/Polyhedral_mesh_domain_with_features_3.h>
-#include <CGAL/Labeled_mesh_domain_3.h>
-#include <CGAL/Mesh_domain_with_polyline_features_3.h>
-#include <CGAL/Side_of_triangle_mesh.h>
-#include <CGAL/Polygon_mesh_processing/bbox.h>
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
-#include <CGAL/Random.h>
-#include <CGAL/exceptions.h>
-#include <CGAL/Surface_mesh.h>
-#include <CGAL/make_mesh_3.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Labeled_mesh_domain_3.h>
 #include <CGAL/Mesh_3/sliver_criteria.h>
+#include <CGAL/Mesh_complex_3_in_triangulation_3.h>
+#include <CGAL/Mesh_criteria_3.h>
+#include <CGAL/Mesh_domain_with_polyline_features_3.h>
+#include <CGAL/Mesh_triangulation_3.h>
+#include <CGAL/Polygon_mesh_processing/bbox.h>
+#include <CGAL/Polyhedral_mesh_domain_with_features_3.h>
+#include <CGAL/Random.h>
+#include <CGAL/Side_of_triangle_mesh.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/exceptions.h>
+#include <CGAL/make_mesh_3.h>
 #include <CGAL/property_map.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <map>
 #include <set>
 #include <sstream>
 #include <unordered_map>
 #include <utility>
-#include <array>
-#include <cstddef>
-
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/check.hpp>
 #include <vtrecon/mesh/labels.hpp>
@@ -56,13 +55,20 @@ using FeatureCurve = std::pair<Polyline, std::vector<int>>;  // polyline and its
 
 std::string code_name(CGAL::Mesh_optimization_return_code c) {
   switch (c) {
-    case CGAL::BOUND_REACHED: return "bound_reached";
-    case CGAL::TIME_LIMIT_REACHED: return "time_limit_reached";
-    case CGAL::CANT_IMPROVE_ANYMORE: return "cant_improve_anymore";
-    case CGAL::CONVERGENCE_REACHED: return "convergence_reached";
-    case CGAL::MAX_ITERATION_NUMBER_REACHED: return "max_iteration_number_reached";
-    case CGAL::ALL_VERTICES_FROZEN: return "all_vertices_frozen";
-    default: return "unknown";
+    case CGAL::BOUND_REACHED:
+      return "bound_reached";
+    case CGAL::TIME_LIMIT_REACHED:
+      return "time_limit_reached";
+    case CGAL::CANT_IMPROVE_ANYMORE:
+      return "cant_improve_anymore";
+    case CGAL::CONVERGENCE_REACHED:
+      return "convergence_reached";
+    case CGAL::MAX_ITERATION_NUMBER_REACHED:
+      return "max_iteration_number_reached";
+    case CGAL::ALL_VERTICES_FROZEN:
+      return "all_vertices_frozen";
+    default:
+      return "unknown";
   }
 }
 
@@ -81,8 +87,8 @@ void validate(const VolumeMeshOptions& o) {
   require(pos(o.facet_distance_mm), "facet_distance_mm", "> 0", o.facet_distance_mm);
   require(pos(o.edge_size_mm), "edge_size_mm", "> 0", o.edge_size_mm);
   // Below 2 Mesh_3's Delaunay refinement is not guaranteed to terminate.
-  require(std::isfinite(o.cell_radius_edge_ratio) && o.cell_radius_edge_ratio >= 2, "cell_radius_edge_ratio",
-          ">= 2", o.cell_radius_edge_ratio);
+  require(std::isfinite(o.cell_radius_edge_ratio) && o.cell_radius_edge_ratio >= 2, "cell_radius_edge_ratio", ">= 2",
+          o.cell_radius_edge_ratio);
   require(pos(o.cell_size_mm), "cell_size_mm", "> 0", o.cell_size_mm);
   require(std::isfinite(o.label_border_angle_deg) && o.label_border_angle_deg >= 0 && o.label_border_angle_deg < 180,
           "label_border_angle_deg", "in [0, 180)", o.label_border_angle_deg);
@@ -92,13 +98,13 @@ void validate(const VolumeMeshOptions& o) {
           o.odt_max_iterations);
   require(o.lloyd_max_iterations >= 1 && o.lloyd_max_iterations <= 1000, "lloyd_max_iterations", "in [1, 1000]",
           o.lloyd_max_iterations);
-  require(std::isfinite(o.sliver_bound_deg) && o.sliver_bound_deg > 0 && o.sliver_bound_deg < 60,
-          "sliver_bound_deg", "in (0, 60)", o.sliver_bound_deg);
+  require(std::isfinite(o.sliver_bound_deg) && o.sliver_bound_deg > 0 && o.sliver_bound_deg < 60, "sliver_bound_deg",
+          "in (0, 60)", o.sliver_bound_deg);
   require(std::isfinite(o.perturb_bound_deg) && o.perturb_bound_deg > 0 && o.perturb_bound_deg < 60,
           "perturb_bound_deg", "in (0, 60)", o.perturb_bound_deg);
-  require(std::isfinite(o.perturb_max_radius_edge) &&
-              (o.perturb_max_radius_edge == 0 || o.perturb_max_radius_edge >= 1),
-          "perturb_max_radius_edge", "0 (off) or >= 1", o.perturb_max_radius_edge);
+  require(
+      std::isfinite(o.perturb_max_radius_edge) && (o.perturb_max_radius_edge == 0 || o.perturb_max_radius_edge >= 1),
+      "perturb_max_radius_edge", "0 (off) or >= 1", o.perturb_max_radius_edge);
   require(std::isfinite(o.boundary_relative_error) && o.boundary_relative_error >= 1e-10 &&
               o.boundary_relative_error <= 1e-3,
           "boundary_relative_error", "in [1e-10, 1e-3]", o.boundary_relative_error);
@@ -133,8 +139,8 @@ struct EdgeFaces {
 
 // Feature curves: chains of input edges between faces of different labels (plus sharp edges on request), split
 // where the chain branches or the pair of incident patches changes, so polylines meet only at their endpoints.
-std::vector<FeatureCurve> feature_curves(const TriMesh& s, const std::vector<int>& patch,
-                                         const VolumeMeshOptions& o, int& feature_edges) {
+std::vector<FeatureCurve> feature_curves(const TriMesh& s, const std::vector<int>& patch, const VolumeMeshOptions& o,
+                                         int& feature_edges) {
   const double label_border_angle_deg = o.label_border_angle_deg, feature_angle_deg = o.feature_angle_deg;
   auto rim = [&](int f) {
     return !s.has_labels() || s.labels[f] == surface_label::inlet || s.labels[f] == surface_label::outlet;
@@ -219,24 +225,25 @@ void refine_and_optimise(const D& domain, const VolumeMeshOptions& options, std:
 template <class C3t3, class PatchIndex>
 void extract(const C3t3& c3t3, PatchIndex patch_index, const LabelOfFacet& label_of, const std::string& name,
              TetMesh& out);
-}  // namespace
 
-VolumeMeshResult mesh_volume(const TriMesh& surface, const VolumeMeshOptions& options,
-                             const std::function<void(double)>& progress) {
-  validate(options);
-  auto report = [&](double f) {
-    if (progress) progress(f);
-  };
-  const std::string name = surface.name.empty() ? std::string("<unnamed>") : surface.name;
+void validate_surface(const TriMesh& surface, const std::string& name) {
   if (surface.num_faces() < 4 || surface.num_vertices() < 4)
     throw InputError("mesh_volume: surface '" + name + "' has " + std::to_string(surface.num_faces()) +
                      " faces, expected a closed surface (at least 4 faces)");
   if (surface.labels.size() != 0 && surface.labels.size() != surface.F.rows())
     throw InputError("mesh_volume: surface '" + name + "' has " + std::to_string(surface.labels.size()) +
                      " labels for " + std::to_string(surface.num_faces()) + " faces, expected one per face");
-  VolumeMeshResult result;
-  auto& diag = result.diagnostics;
-  double volume = 0, area = 0;
+}
+
+struct SurfaceMeasures {
+  double volume = 0, area = 0;  // mm^3, mm^2
+};
+
+// With options.check_input the surface must pass check_mesh (its report goes to diag.input_check); else volume and
+// area are summed directly.
+SurfaceMeasures measure_input(const TriMesh& surface, const VolumeMeshOptions& options, const std::string& name,
+                              VolumeMeshDiagnostics& diag) {
+  SurfaceMeasures m;
   if (options.check_input) {
     const MeshCheck check = check_mesh(surface);
     diag.input_check = to_json(check);
@@ -246,33 +253,37 @@ VolumeMeshResult mesh_volume(const TriMesh& surface, const VolumeMeshOptions& op
       throw InputError("mesh_volume: surface '" + name + "' is not certified (" + why +
                        "), refusing to mesh it; check report: " + diag.input_check.dump());
     }
-    volume = check.volume;
-    area = check.area;
+    m.volume = check.volume;
+    m.area = check.area;
   } else {
     for (int f = 0; f < surface.num_faces(); ++f) {
       Eigen::Vector3d a = surface.V.row(surface.F(f, 0)), b = surface.V.row(surface.F(f, 1)),
                       c = surface.V.row(surface.F(f, 2));
-      volume += a.dot(b.cross(c)) / 6.0;
-      area += 0.5 * (b - a).cross(c - a).norm();
+      m.volume += a.dot(b.cross(c)) / 6.0;
+      m.area += 0.5 * (b - a).cross(c - a).norm();
     }
   }
-  // The element-count check refuses absurd sizes whatever the vertex budget; an explicit max_vertices replaces
-  // only the automatic budget.
-  const std::size_t automatic_max_vertices = check_budget(surface, options, volume, area);
-  const std::size_t max_vertices = options.max_vertices > 0 ? options.max_vertices : automatic_max_vertices;
+  return m;
+}
 
-  // Mesh_3 surface patches are numbered 1..K (0 means "no patch" inside CGAL), one per distinct label.
+// Mesh_3 surface patches are numbered 1..K (0 means "no patch" inside CGAL), one per distinct label (diag.labels,
+// ascending).
+std::vector<int> face_patches(const TriMesh& surface, VolumeMeshDiagnostics& diag) {
   std::vector<int> face_patch(surface.num_faces(), 1);
   if (surface.has_labels()) {
     std::set<int> distinct(surface.labels.data(), surface.labels.data() + surface.labels.size());
     diag.labels.assign(distinct.begin(), distinct.end());
     for (int f = 0; f < surface.num_faces(); ++f)
-      face_patch[f] = 1 + static_cast<int>(std::lower_bound(diag.labels.begin(), diag.labels.end(),
-                                                            surface.labels[f]) - diag.labels.begin());
+      face_patch[f] = 1 + static_cast<int>(std::lower_bound(diag.labels.begin(), diag.labels.end(), surface.labels[f]) -
+                                           diag.labels.begin());
   } else {
     diag.labels = {surface_label::unknown};
   }
+  return face_patch;
+}
 
+// The surface as a CGAL halfedge mesh with each face's patch in "f:patch_id".
+SurfaceMesh to_surface_mesh(const TriMesh& surface, const std::vector<int>& face_patch, const std::string& name) {
   SurfaceMesh sm;
   std::vector<SurfaceMesh::Vertex_index> vh(surface.num_vertices());
   for (int v = 0; v < surface.num_vertices(); ++v)
@@ -285,89 +296,146 @@ VolumeMeshResult mesh_volume(const TriMesh& surface, const VolumeMeshOptions& op
                        " cannot be added to a 2-manifold halfedge mesh, expected a closed 2-manifold surface");
     put(pid, fh, face_patch[f]);
   }
+  return sm;
+}
+
+// The curves to protect (feature_curves), refused past options.max_feature_edges input edges.
+std::vector<FeatureCurve> protected_curves(const TriMesh& surface, const std::vector<int>& face_patch,
+                                           const VolumeMeshOptions& options, const std::string& name,
+                                           VolumeMeshDiagnostics& diag) {
   auto curves = feature_curves(surface, face_patch, options, diag.feature_edges);
   if (diag.feature_edges > options.max_feature_edges)
-    throw RunError("mesh_volume: surface '" + name + "': protection stopped before it began: " +
-                   std::to_string(diag.feature_edges) + " input edges on feature curves, more than max_feature_edges = " +
-                   std::to_string(options.max_feature_edges) +
-                   "; raise label_border_angle_deg / feature_angle_deg or remesh the surface");
+    throw RunError(
+        "mesh_volume: surface '" + name +
+        "': protection stopped before it began: " + std::to_string(diag.feature_edges) +
+        " input edges on feature curves, more than max_feature_edges = " + std::to_string(options.max_feature_edges) +
+        "; raise label_border_angle_deg / feature_angle_deg or remesh the surface");
   diag.feature_curves = static_cast<int>(curves.size());
+  return curves;
+}
+
+const char* const kCgalHint =
+    "); try a larger edge_size_mm / facet_size_mm or a larger label_border_angle_deg, or remesh the surface";
+
+// What mesh_volume meshes and with what: shared by both domains.
+struct MeshJob {
+  const TriMesh& surface;
+  const SurfaceMesh& sm;
+  const std::vector<FeatureCurve>& curves;
+  const VolumeMeshOptions& options;
+  std::size_t max_vertices;
+  const std::string& name;
+  const std::function<void(double)>& report;
+};
+
+// Polyhedral domain: Mesh_3 intersects segments with the input triangles; facets carry their patch's label.
+void mesh_polyhedral(const MeshJob& job, CGAL::Random& domain_rng, VolumeMeshDiagnostics& diag, TetMesh& out) {
+  PolyDomain domain(job.sm, &domain_rng);
+  if (!job.curves.empty())
+    domain.add_features_and_incidences(job.curves.begin(), job.curves.end(),
+                                       CGAL::First_of_pair_property_map<FeatureCurve>(),
+                                       CGAL::Second_of_pair_property_map<FeatureCurve>());
+  C3t3Of<PolyDomain> c3t3;
+  try {
+    refine_and_optimise(domain, job.options, job.max_vertices, job.name, diag, job.report, c3t3);
+  } catch (const CGAL::Failure_exception& e) {
+    throw RunError("mesh_volume: CGAL Mesh_3 (polyhedral domain) failed on surface '" + job.name + "' (" + e.message() +
+                   kCgalHint + ", or use the implicit domain");
+  }
+  const LabelOfFacet label_of = [&](int patch, const Eigen::Vector3d&) {
+    return patch >= 1 && patch <= static_cast<int>(diag.labels.size()) ? diag.labels[patch - 1]
+                                                                       : surface_label::unknown;
+  };
+  extract(
+      c3t3, [](int patch) { return patch; }, label_of, job.name, out);
+}
+
+// The domain is the inside of the surface, asked point by point (ray parity on an AABB tree); Mesh_3 finds the
+// boundary by bisection between inside and outside points. Unlike the polyhedral domain it never intersects
+// segments with input triangles, so slivers, near-duplicate vertices and knife-edge folds of a lofted surface
+// cannot stall or break it: what it cannot resolve at the requested accuracy it leaves out.
+void mesh_implicit(const MeshJob& job, CGAL::Random& domain_rng, VolumeMeshDiagnostics& diag, TetMesh& out) {
+  const SurfaceMesh& sm = job.sm;
+  const TriMesh& surface = job.surface;
+  const VolumeMeshOptions& options = job.options;
+  const CGAL::Bbox_3 box = CGAL::Polygon_mesh_processing::bbox(sm);
+  // Rays along the surface's thinnest extent (left-right for a vocal tract) cross it the fewest times.
+  int thin = 0;
+  for (int k = 1; k < 3; ++k)
+    if (box.max(k) - box.min(k) < box.max(thin) - box.min(thin)) thin = k;
+  std::vector<std::array<Point, 3>> triangles;
+  triangles.reserve(static_cast<size_t>(surface.num_faces()));
+  for (auto f : sm.faces()) {
+    auto h = sm.halfedge(f);
+    triangles.push_back({sm.point(sm.source(h)), sm.point(sm.target(h)), sm.point(sm.target(sm.next(h)))});
+  }
+  const CGAL::Side_of_triangle_mesh<SurfaceMesh, K> cgal_inside(sm);
+  const detail::PointInSurface<K> inside(
+      triangles, thin, [&cgal_inside](const Point& q) { return cgal_inside(q) != CGAL::ON_UNBOUNDED_SIDE; });
+  const std::function<double(const Point&)> level = [&inside](const Point& q) { return inside(q) ? -1.0 : 1.0; };
+  const Point centre((box.xmin() + box.xmax()) / 2, (box.ymin() + box.ymax()) / 2, (box.zmin() + box.zmax()) / 2);
+  const double diagonal = std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
+                                    CGAL::square(box.zmax() - box.zmin()));
+  const double radius = 0.5 * diagonal + std::max(options.facet_size_mm, 1e-3 * diagonal);
+  // The bisection stops at relative_error * (bounding sphere diameter): 1e-7 of ~200 mm is 0.02 um, far below
+  // facet_distance_mm, so boundary vertices lie on the input surface.
+  ImplicitDomain domain = ImplicitDomain::create_implicit_mesh_domain(
+      level, K::Sphere_3(centre, radius * radius),
+      CGAL::parameters::relative_error_bound = options.boundary_relative_error, CGAL::parameters::p_rng = &domain_rng);
+  std::vector<Polyline> polylines;
+  for (const FeatureCurve& c : job.curves) polylines.push_back(c.first);
+  if (!polylines.empty()) domain.add_features(polylines.begin(), polylines.end());
+  C3t3Of<ImplicitDomain> c3t3;
+  try {
+    refine_and_optimise(domain, options, job.max_vertices, job.name, diag, job.report, c3t3);
+  } catch (const CGAL::Failure_exception& e) {
+    throw RunError("mesh_volume: CGAL Mesh_3 (implicit domain) failed on surface '" + job.name + "' (" + e.message() +
+                   kCgalHint);
+  }
+  // Boundary facets take the label of the nearest input face to their centroid.
+  using Primitive = CGAL::AABB_face_graph_triangle_primitive<SurfaceMesh>;
+  CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>> tree(faces(sm).first, faces(sm).second, sm);
+  tree.accelerate_distance_queries();
+  const LabelOfFacet label_of = [&](int, const Eigen::Vector3d& c) {
+    if (!surface.has_labels()) return surface_label::unknown;
+    const auto hit = tree.closest_point_and_primitive(Point(c.x(), c.y(), c.z()));
+    return static_cast<int>(surface.labels[static_cast<Eigen::Index>(hit.second.idx())]);
+  };
+  extract(
+      c3t3, [](const auto&) { return 0; }, label_of, job.name, out);
+}
+
+}  // namespace
+
+VolumeMeshResult mesh_volume(const TriMesh& surface, const VolumeMeshOptions& options,
+                             const std::function<void(double)>& progress) {
+  validate(options);
+  const std::function<void(double)> report = [&](double f) {
+    if (progress) progress(f);
+  };
+  const std::string name = surface.name.empty() ? std::string("<unnamed>") : surface.name;
+  validate_surface(surface, name);
+  VolumeMeshResult result;
+  auto& diag = result.diagnostics;
+  const SurfaceMeasures measures = measure_input(surface, options, name, diag);
+  // The element-count check refuses absurd sizes whatever the vertex budget; an explicit max_vertices replaces
+  // only the automatic budget.
+  const std::size_t automatic_max_vertices = check_budget(surface, options, measures.volume, measures.area);
+  const std::size_t max_vertices = options.max_vertices > 0 ? options.max_vertices : automatic_max_vertices;
+
+  const std::vector<int> face_patch = face_patches(surface, diag);
+  const SurfaceMesh sm = to_surface_mesh(surface, face_patch, name);
+  const std::vector<FeatureCurve> curves = protected_curves(surface, face_patch, options, name, diag);
   report(0.05);
 
-  const std::string cgal_hint =
-      "); try a larger edge_size_mm / facet_size_mm or a larger label_border_angle_deg, or remesh the surface";
   // Every random choice (initial points, perturbation directions) is drawn from generators seeded here.
   CGAL::get_default_random() = CGAL::Random(options.seed);
   CGAL::Random domain_rng(options.seed);
-  if (options.domain == VolumeDomain::polyhedral) {
-    PolyDomain domain(sm, &domain_rng);
-    if (!curves.empty())
-      domain.add_features_and_incidences(curves.begin(), curves.end(),
-                                         CGAL::First_of_pair_property_map<FeatureCurve>(),
-                                         CGAL::Second_of_pair_property_map<FeatureCurve>());
-    C3t3Of<PolyDomain> c3t3;
-    try {
-      refine_and_optimise(domain, options, max_vertices, name, diag, report, c3t3);
-    } catch (const CGAL::Failure_exception& e) {
-      throw RunError("mesh_volume: CGAL Mesh_3 (polyhedral domain) failed on surface '" + name + "' (" +
-                     e.message() + cgal_hint + ", or use the implicit domain");
-    }
-    const LabelOfFacet label_of = [&](int patch, const Eigen::Vector3d&) {
-      return patch >= 1 && patch <= static_cast<int>(diag.labels.size()) ? diag.labels[patch - 1]
-                                                                          : surface_label::unknown;
-    };
-    extract(c3t3, [](int patch) { return patch; }, label_of, name, result.mesh);
-  } else {
-    // The domain is the inside of the surface, asked point by point (ray parity on an AABB tree); Mesh_3 finds
-    // the boundary by bisection between inside and outside points. Unlike the polyhedral domain it never
-    // intersects segments with input triangles, so slivers, near-duplicate vertices and knife-edge folds of a
-    // lofted surface cannot stall or break it: what it cannot resolve at the requested accuracy it leaves out.
-    const CGAL::Bbox_3 box = CGAL::Polygon_mesh_processing::bbox(sm);
-    // Rays along the surface's thinnest extent (left-right for a vocal tract) cross it the fewest times.
-    int thin = 0;
-    for (int k = 1; k < 3; ++k)
-      if (box.max(k) - box.min(k) < box.max(thin) - box.min(thin)) thin = k;
-    std::vector<std::array<Point, 3>> triangles;
-    triangles.reserve(static_cast<size_t>(surface.num_faces()));
-    for (auto f : sm.faces()) {
-      auto h = sm.halfedge(f);
-      triangles.push_back({sm.point(sm.source(h)), sm.point(sm.target(h)), sm.point(sm.target(sm.next(h)))});
-    }
-    const CGAL::Side_of_triangle_mesh<SurfaceMesh, K> cgal_inside(sm);
-    const detail::PointInSurface<K> inside(triangles, thin, [&cgal_inside](const Point& q) {
-      return cgal_inside(q) != CGAL::ON_UNBOUNDED_SIDE;
-    });
-    const std::function<double(const Point&)> level = [&inside](const Point& q) { return inside(q) ? -1.0 : 1.0; };
-    const Point centre((box.xmin() + box.xmax()) / 2, (box.ymin() + box.ymax()) / 2, (box.zmin() + box.zmax()) / 2);
-    const double diagonal = std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
-                                      CGAL::square(box.zmax() - box.zmin()));
-    const double radius = 0.5 * diagonal + std::max(options.facet_size_mm, 1e-3 * diagonal);
-    // The bisection stops at relative_error * (bounding sphere diameter): 1e-7 of ~200 mm is 0.02 um, far below
-    // facet_distance_mm, so boundary vertices lie on the input surface.
-    ImplicitDomain domain = ImplicitDomain::create_implicit_mesh_domain(
-        level, K::Sphere_3(centre, radius * radius), CGAL::parameters::relative_error_bound = options.boundary_relative_error,
-        CGAL::parameters::p_rng = &domain_rng);
-    std::vector<Polyline> polylines;
-    for (const FeatureCurve& c : curves) polylines.push_back(c.first);
-    if (!polylines.empty()) domain.add_features(polylines.begin(), polylines.end());
-    C3t3Of<ImplicitDomain> c3t3;
-    try {
-      refine_and_optimise(domain, options, max_vertices, name, diag, report, c3t3);
-    } catch (const CGAL::Failure_exception& e) {
-      throw RunError("mesh_volume: CGAL Mesh_3 (implicit domain) failed on surface '" + name + "' (" +
-                     e.message() + cgal_hint);
-    }
-    // Boundary facets take the label of the nearest input face to their centroid.
-    using Primitive = CGAL::AABB_face_graph_triangle_primitive<SurfaceMesh>;
-    CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>> tree(faces(sm).first, faces(sm).second, sm);
-    tree.accelerate_distance_queries();
-    const LabelOfFacet label_of = [&](int, const Eigen::Vector3d& c) {
-      if (!surface.has_labels()) return surface_label::unknown;
-      const auto hit = tree.closest_point_and_primitive(Point(c.x(), c.y(), c.z()));
-      return static_cast<int>(surface.labels[static_cast<Eigen::Index>(hit.second.idx())]);
-    };
-    extract(c3t3, [](const auto&) { return 0; }, label_of, name, result.mesh);
-  }
+  const MeshJob job{surface, sm, curves, options, max_vertices, name, report};
+  if (options.domain == VolumeDomain::polyhedral)
+    mesh_polyhedral(job, domain_rng, diag, result.mesh);
+  else
+    mesh_implicit(job, domain_rng, diag, result.mesh);
   result.mesh.name = surface.name;
   report(1.0);
   return result;
@@ -389,8 +457,8 @@ std::string describe_runaway(const C3t3& c3t3) {
     ++cells[{static_cast<int>(std::floor(q.x() / 2)), static_cast<int>(std::floor(q.y() / 2)),
              static_cast<int>(std::floor(q.z() / 2))}];
   }
-  auto densest = std::max_element(cells.begin(), cells.end(),
-                                  [](const auto& a, const auto& b) { return a.second < b.second; });
+  auto densest =
+      std::max_element(cells.begin(), cells.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
   std::ostringstream m;
   m << by_dimension[0] << " corner, " << by_dimension[1] << " feature-curve, " << by_dimension[2] << " surface and "
     << by_dimension[3] << " volume vertices";
@@ -401,11 +469,11 @@ std::string describe_runaway(const C3t3& c3t3) {
 }
 
 // Perturbation's criterion: CGAL's smallest dihedral angle, or, where a tetrahedron's radius-edge ratio exceeds
-// max_radius_edge, at most the sliver bound scaled by max_radius_edge / ratio. Perturbation moves a vertex only when the worst value
-// around it improves, so with the plain angle it happily trades a sliver for a needle or cap (the reconstructed
-// phantom: radius-edge 6.28 after perturbation, 2.92 before); with the guard such elements count as bad too and are
-// improved instead of made. before_move/valid_move are CGAL's, restated because CGAL's copy the criterion by its
-// own type (slicing off this override).
+// max_radius_edge, at most the sliver bound scaled by max_radius_edge / ratio. Perturbation moves a vertex only when
+// the worst value around it improves, so with the plain angle it happily trades a sliver for a needle or cap (the
+// reconstructed phantom: radius-edge 6.28 after perturbation, 2.92 before); with the guard such elements count as bad
+// too and are improved instead of made. before_move/valid_move are CGAL's, restated because CGAL's copy the criterion
+// by its own type (slicing off this override).
 template <class Tr>
 class DihedralWithRadiusEdgeGuard : public CGAL::Mesh_3::Min_dihedral_angle_criterion<Tr> {
   using Base = CGAL::Mesh_3::Min_dihedral_angle_criterion<Tr>;
@@ -426,8 +494,7 @@ class DihedralWithRadiusEdgeGuard : public CGAL::Mesh_3::Min_dihedral_angle_crit
         e2 = std::min(e2, CGAL::to_double(gt.compute_squared_distance_3_object()(t[i], t[j])));
     const double ratio = e2 > 0 ? std::sqrt(r2 / e2) : std::numeric_limits<double>::infinity();
     // Above the bound the value falls below the sliver bound, in proportion, so perturbation works on it.
-    return ratio <= max_radius_edge_ ? dihedral
-                                     : std::min(dihedral, this->sliver_bound_ * max_radius_edge_ / ratio);
+    return ratio <= max_radius_edge_ ? dihedral : std::min(dihedral, this->sliver_bound_ * max_radius_edge_ / ratio);
   }
   void before_move(const Cell_vector& cells) const override { before_ = worst(cells); }
   bool valid_move(const Cell_vector& cells, const bool soft = false) const override {
@@ -458,8 +525,7 @@ void refine_and_optimise(const D& domain, const VolumeMeshOptions& options, std:
   auto t0 = clock::now();
   CGAL::Mesh_error_code error = CGAL::CGAL_MESH_3_NO_ERROR;
   c3t3 = CGAL::make_mesh_3<C3t3Of<D>>(
-      domain, criteria, p::features(domain), p::no_perturb(), p::no_exude(), p::no_odt(), p::no_lloyd(),
-      p::manifold(),
+      domain, criteria, p::features(domain), p::no_perturb(), p::no_exude(), p::no_odt(), p::no_lloyd(), p::manifold(),
       p::mesh_3_options(p::maximal_number_of_vertices = max_vertices, p::pointer_to_error_code = &error));
   if (error != CGAL::CGAL_MESH_3_NO_ERROR)
     throw RunError("mesh_volume: Mesh_3 refinement of surface '" + name + "' did not converge: it reached " +
@@ -476,8 +542,8 @@ void refine_and_optimise(const D& domain, const VolumeMeshOptions& options, std:
     diag.odt_result = code_name(CGAL::odt_optimize_mesh_3(c3t3, domain, p::time_limit = 0,
                                                           p::max_iteration_number = options.odt_max_iterations));
   if (options.lloyd)
-    diag.lloyd_result = code_name(CGAL::lloyd_optimize_mesh_3(
-        c3t3, domain, p::time_limit = 0, p::max_iteration_number = options.lloyd_max_iterations));
+    diag.lloyd_result = code_name(CGAL::lloyd_optimize_mesh_3(c3t3, domain, p::time_limit = 0,
+                                                              p::max_iteration_number = options.lloyd_max_iterations));
   report(0.75);
   if (options.exude && options.exude_before_perturb)
     diag.exude_result =
@@ -486,12 +552,12 @@ void refine_and_optimise(const D& domain, const VolumeMeshOptions& options, std:
     if (options.perturb_max_radius_edge > 0) {
       const DihedralWithRadiusEdgeGuard<TrOf<D>> criterion(options.perturb_bound_deg, c3t3.triangulation(),
                                                            options.perturb_max_radius_edge);
-      diag.perturb_result = code_name(CGAL::perturb_mesh_3(c3t3, domain, p::time_limit = 0,
-                                                           p::sliver_bound = options.perturb_bound_deg,
-                                                           p::sliver_criterion = criterion));
+      diag.perturb_result =
+          code_name(CGAL::perturb_mesh_3(c3t3, domain, p::time_limit = 0, p::sliver_bound = options.perturb_bound_deg,
+                                         p::sliver_criterion = criterion));
     } else {
-      diag.perturb_result = code_name(
-          CGAL::perturb_mesh_3(c3t3, domain, p::time_limit = 0, p::sliver_bound = options.perturb_bound_deg));
+      diag.perturb_result =
+          code_name(CGAL::perturb_mesh_3(c3t3, domain, p::time_limit = 0, p::sliver_bound = options.perturb_bound_deg));
     }
   }
   report(0.9);
