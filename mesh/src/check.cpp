@@ -1,12 +1,10 @@
-#include <vtrecon/mesh/check.hpp>
-
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <sstream>
-
 #include <vtrecon/error.hpp>
+#include <vtrecon/mesh/check.hpp>
 #include <vtrecon/mesh/self_intersections.hpp>
 #include <vtrecon/mesh/signed_volume.hpp>
 
@@ -42,41 +40,17 @@ struct HalfEdge {
   bool forward;  // traversed lo -> hi by its face
 };
 
-}  // namespace
-
-bool MeshCheck::certified() const { return problems().empty(); }
-
-std::vector<std::string> MeshCheck::problems() const {
-  std::vector<std::string> p;
-  if (faces == 0) p.push_back("empty (no faces)");
-  if (boundary_edges > 0)
-    p.push_back("open (" + std::to_string(boundary_edges) + " boundary edges in " + std::to_string(boundary_loops) +
-                " loops)");
-  if (non_manifold_edges > 0) p.push_back(std::to_string(non_manifold_edges) + " non-manifold edges");
-  if (non_manifold_vertices > 0) p.push_back(std::to_string(non_manifold_vertices) + " non-manifold vertices");
-  if (inconsistent_edges > 0) p.push_back("inconsistent orientation (" + std::to_string(inconsistent_edges) + " edges)");
-  if (closed && oriented && !outward) p.push_back("inward orientation (negative volume)");
-  if (self_intersections < 0) p.push_back("self-intersections not checked");
-  if (self_intersections > 0) p.push_back(std::to_string(self_intersections) + " self-intersecting face pairs");
-  if (degenerate_faces > 0) p.push_back(std::to_string(degenerate_faces) + " degenerate faces");
-  return p;
-}
-
-MeshCheck check_mesh(const TriMesh& mesh, const CheckOptions& options) {
-  MeshCheck r;
-  const int nv = mesh.num_vertices(), nf = mesh.num_faces();
-  r.vertices = nv;
-  r.faces = nf;
+void check_indices(const TriMesh& mesh) {
+  const int nv = mesh.num_vertices();
   for (int i = 0; i < static_cast<int>(mesh.F.size()); ++i)
     if (mesh.F.data()[i] < 0 || mesh.F.data()[i] >= nv)
       throw InputError("mesh \"" + mesh.name + "\": face " + std::to_string(i / 3) + " refers to vertex " +
-                                  std::to_string(mesh.F.data()[i]) + " of " + std::to_string(nv));
-  if (nv > 0) {
-    r.bbox_min = mesh.V.colwise().minCoeff().transpose();
-    r.bbox_max = mesh.V.colwise().maxCoeff().transpose();
-  }
+                       std::to_string(mesh.F.data()[i]) + " of " + std::to_string(nv));
+}
 
-  // Components through shared vertices; unreferenced vertices.
+// Components through shared vertices; unreferenced vertices.
+void count_components(const TriMesh& mesh, MeshCheck& r) {
+  const int nv = mesh.num_vertices(), nf = mesh.num_faces();
   std::vector<char> referenced(static_cast<size_t>(nv), 0);
   UnionFind comp(static_cast<size_t>(nv));
   for (int f = 0; f < nf; ++f) {
@@ -85,11 +59,17 @@ MeshCheck check_mesh(const TriMesh& mesh, const CheckOptions& options) {
     comp.unite(mesh.F(f, 1), mesh.F(f, 2));
   }
   for (int v = 0; v < nv; ++v) {
-    if (!referenced[v]) ++r.unreferenced_vertices;
-    else if (comp.find(v) == v) ++r.components;
+    if (!referenced[v])
+      ++r.unreferenced_vertices;
+    else if (comp.find(v) == v)
+      ++r.components;
   }
+}
 
-  // Edges: sort the half-edges of all faces by undirected key, then classify each group.
+// The half-edges of all faces ordered by (lo, hi, face): bucketed by lo in face order (a counting sort), then each
+// vertex's few half-edges sorted stably by hi. The same order as one comparison sort of all of them, in linear time.
+std::vector<HalfEdge> sorted_half_edges(const TriMesh& mesh) {
+  const int nv = mesh.num_vertices(), nf = mesh.num_faces();
   std::vector<HalfEdge> he;
   he.reserve(static_cast<size_t>(nf) * 3);
   for (int f = 0; f < nf; ++f)
@@ -98,21 +78,22 @@ MeshCheck check_mesh(const TriMesh& mesh, const CheckOptions& options) {
       if (a == b) continue;  // a collapsed corner has no edge; the face is counted as degenerate
       he.push_back({std::min(a, b), std::max(a, b), f, a < b});
     }
-  // Ordered by (lo, hi, face): bucketed by lo in face order (a counting sort), then each vertex's few half-edges
-  // sorted stably by hi. The same order as one comparison sort of all of them, in linear time.
-  {
-    std::vector<int> start(static_cast<size_t>(nv) + 1, 0);
-    for (const HalfEdge& h : he) ++start[static_cast<size_t>(h.lo) + 1];
-    for (int v = 0; v < nv; ++v) start[v + 1] += start[v];
-    std::vector<HalfEdge> sorted(he.size());
-    std::vector<int> fill(start.begin(), start.end() - 1);
-    for (const HalfEdge& h : he) sorted[static_cast<size_t>(fill[h.lo]++)] = h;
-    for (int v = 0; v < nv; ++v)
-      std::stable_sort(sorted.begin() + start[v], sorted.begin() + start[v + 1],
-                       [](const HalfEdge& x, const HalfEdge& y) { return x.hi < y.hi; });
-    he.swap(sorted);
-  }
-  // Corner c = 3 f + k; corners of one vertex joined across shared edges form its fans.
+  std::vector<int> start(static_cast<size_t>(nv) + 1, 0);
+  for (const HalfEdge& h : he) ++start[static_cast<size_t>(h.lo) + 1];
+  for (int v = 0; v < nv; ++v) start[v + 1] += start[v];
+  std::vector<HalfEdge> sorted(he.size());
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (const HalfEdge& h : he) sorted[static_cast<size_t>(fill[h.lo]++)] = h;
+  for (int v = 0; v < nv; ++v)
+    std::stable_sort(sorted.begin() + start[v], sorted.begin() + start[v + 1],
+                     [](const HalfEdge& x, const HalfEdge& y) { return x.hi < y.hi; });
+  return sorted;
+}
+
+// Each group of half-edges on one undirected edge: boundary (and its loops), non-manifold, inconsistent. Corners
+// c = 3 f + k of one vertex joined across shared edges form its fans, returned for count_pinch_vertices.
+UnionFind classify_edges(const TriMesh& mesh, const std::vector<HalfEdge>& he, MeshCheck& r) {
+  const int nv = mesh.num_vertices(), nf = mesh.num_faces();
   UnionFind fans(static_cast<size_t>(nf) * 3);
   auto corner = [&](int f, int v) {
     for (int k = 0; k < 3; ++k)
@@ -144,26 +125,32 @@ MeshCheck check_mesh(const TriMesh& mesh, const CheckOptions& options) {
   }
   for (int v = 0; v < nv; ++v)
     if (on_boundary[v] && loops.find(v) == v) ++r.boundary_loops;
-  {
-    std::vector<int> first_fan(static_cast<size_t>(nv), -1);
-    std::vector<char> counted(static_cast<size_t>(nv), 0);
-    for (int f = 0; f < nf; ++f)
-      for (int k = 0; k < 3; ++k) {
-        const int v = mesh.F(f, k), root = fans.find(3 * f + k);
-        if (k > 0 && mesh.F(f, k - 1) == v) continue;
-        if (first_fan[v] < 0) first_fan[v] = root;
-        else if (first_fan[v] != root && !counted[v]) {
-          counted[v] = 1;
-          ++r.non_manifold_vertices;
-        }
-      }
-  }
-  r.closed = nf > 0 && r.boundary_edges == 0;
-  r.manifold = r.non_manifold_edges == 0 && r.non_manifold_vertices == 0;
-  r.oriented = r.inconsistent_edges == 0;
+  return fans;
+}
 
-  // Geometry: volume about the bounding-box centre (less cancellation far from the origin), area, quality.
-  const Eigen::Vector3d o = 0.5 * (r.bbox_min + r.bbox_max);
+// A vertex whose corners form more than one fan is a pinch point (non-manifold vertex).
+void count_pinch_vertices(const TriMesh& mesh, UnionFind& fans, MeshCheck& r) {
+  const int nv = mesh.num_vertices(), nf = mesh.num_faces();
+  std::vector<int> first_fan(static_cast<size_t>(nv), -1);
+  std::vector<char> counted(static_cast<size_t>(nv), 0);
+  for (int f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int v = mesh.F(f, k), root = fans.find(3 * f + k);
+      if (k > 0 && mesh.F(f, k - 1) == v) continue;
+      if (first_fan[v] < 0)
+        first_fan[v] = root;
+      else if (first_fan[v] != root && !counted[v]) {
+        counted[v] = 1;
+        ++r.non_manifold_vertices;
+      }
+    }
+}
+
+// Area, degenerate faces and face quality (smallest angle, aspect ratio), coordinates taken about `o`. Returns the
+// degenerate faces (the self-intersection test skips them).
+std::vector<char> measure_faces(const TriMesh& mesh, const Eigen::Vector3d& o, const CheckOptions& options,
+                                MeshCheck& r) {
+  const int nf = mesh.num_faces();
   std::vector<double> min_angles, aspects;
   min_angles.reserve(static_cast<size_t>(nf));
   aspects.reserve(static_cast<size_t>(nf));
@@ -176,7 +163,8 @@ MeshCheck check_mesh(const TriMesh& mesh, const CheckOptions& options) {
     const double cross = e[0].cross(-e[2]).norm();  // twice the area
     r.area += 0.5 * cross;
     const double lmax = std::max({l[0], l[1], l[2]});
-    const bool same_index = mesh.F(f, 0) == mesh.F(f, 1) || mesh.F(f, 1) == mesh.F(f, 2) || mesh.F(f, 0) == mesh.F(f, 2);
+    const bool same_index =
+        mesh.F(f, 0) == mesh.F(f, 1) || mesh.F(f, 1) == mesh.F(f, 2) || mesh.F(f, 0) == mesh.F(f, 2);
     if (same_index || lmax == 0 || cross <= options.degenerate_tolerance * lmax * lmax) {
       degenerate[f] = 1;
       ++r.degenerate_faces;
@@ -190,10 +178,55 @@ MeshCheck check_mesh(const TriMesh& mesh, const CheckOptions& options) {
     min_angles.push_back(std::atan2(u.cross(w).norm(), u.dot(w)) * 180.0 / M_PI);
     aspects.push_back(lmax * (l[0] + l[1] + l[2]) / (2.0 * std::sqrt(3.0) * cross));
   }
-  r.volume = signed_volume(mesh, o);
-  r.outward = r.closed && r.oriented && r.volume > 0;
   r.min_angle_deg = stats_of(std::move(min_angles));
   r.aspect_ratio = stats_of(std::move(aspects));
+  return degenerate;
+}
+
+}  // namespace
+
+bool MeshCheck::certified() const { return problems().empty(); }
+
+std::vector<std::string> MeshCheck::problems() const {
+  std::vector<std::string> p;
+  if (faces == 0) p.push_back("empty (no faces)");
+  if (boundary_edges > 0)
+    p.push_back("open (" + std::to_string(boundary_edges) + " boundary edges in " + std::to_string(boundary_loops) +
+                " loops)");
+  if (non_manifold_edges > 0) p.push_back(std::to_string(non_manifold_edges) + " non-manifold edges");
+  if (non_manifold_vertices > 0) p.push_back(std::to_string(non_manifold_vertices) + " non-manifold vertices");
+  if (inconsistent_edges > 0)
+    p.push_back("inconsistent orientation (" + std::to_string(inconsistent_edges) + " edges)");
+  if (closed && oriented && !outward) p.push_back("inward orientation (negative volume)");
+  if (self_intersections < 0) p.push_back("self-intersections not checked");
+  if (self_intersections > 0) p.push_back(std::to_string(self_intersections) + " self-intersecting face pairs");
+  if (degenerate_faces > 0) p.push_back(std::to_string(degenerate_faces) + " degenerate faces");
+  return p;
+}
+
+MeshCheck check_mesh(const TriMesh& mesh, const CheckOptions& options) {
+  MeshCheck r;
+  const int nv = mesh.num_vertices(), nf = mesh.num_faces();
+  r.vertices = nv;
+  r.faces = nf;
+  check_indices(mesh);
+  if (nv > 0) {
+    r.bbox_min = mesh.V.colwise().minCoeff().transpose();
+    r.bbox_max = mesh.V.colwise().maxCoeff().transpose();
+  }
+  count_components(mesh, r);
+  // Edges: sort the half-edges of all faces by undirected key, then classify each group.
+  UnionFind fans = classify_edges(mesh, sorted_half_edges(mesh), r);
+  count_pinch_vertices(mesh, fans, r);
+  r.closed = nf > 0 && r.boundary_edges == 0;
+  r.manifold = r.non_manifold_edges == 0 && r.non_manifold_vertices == 0;
+  r.oriented = r.inconsistent_edges == 0;
+
+  // Geometry: volume about the bounding-box centre (less cancellation far from the origin), area, quality.
+  const Eigen::Vector3d o = 0.5 * (r.bbox_min + r.bbox_max);
+  const std::vector<char> degenerate = measure_faces(mesh, o, options, r);
+  r.volume = signed_volume(mesh, o);
+  r.outward = r.closed && r.oriented && r.volume > 0;
   if (options.self_intersections) {
     const auto pairs = find_self_intersections(mesh, &degenerate);
     r.self_intersections = static_cast<int>(pairs.size());
