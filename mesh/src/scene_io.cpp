@@ -153,7 +153,8 @@ class DuplicateKeys {
   std::vector<Frame> frames_;
 };
 
-Scene parse_scene(const fs::path& json_file, bool load_meshes) {
+// The scene file's JSON; InputError naming the line and column of a syntax error, or a repeated key.
+json read_scene_json(const fs::path& json_file) {
   std::error_code ec;
   if (!fs::exists(json_file, ec)) throw InputError(json_file.string() + ": no such file");
   if (fs::is_directory(json_file, ec)) throw InputError(json_file.string() + ": is a directory, expected a scene file");
@@ -162,9 +163,8 @@ Scene parse_scene(const fs::path& json_file, bool load_meshes) {
   std::stringstream buf;
   buf << in.rdbuf();
   const std::string text = buf.str();
-  json root;
   try {
-    root = json::parse(text, DuplicateKeys(json_file));
+    return json::parse(text, DuplicateKeys(json_file));
   } catch (const json::parse_error& e) {
     // Line and column are what an editor shows; the library's byte offset is not.
     size_t line = 1, col = 1;
@@ -184,86 +184,104 @@ Scene parse_scene(const fs::path& json_file, bool load_meshes) {
     // Numbers beyond double range (1e400) are out_of_range, not parse errors.
     throw InputError(json_file.string() + ": not valid JSON: " + e.what());
   }
+}
 
-  Validator v(json_file);
-  v.require_object(root, "", {"$schema", "version", "name", "description", "articulators", "landmarks",
-                              "reconstruction"});
+// The top-level keys, version, name and description.
+void check_scene_header(const Validator& v, const json& root) {
+  v.require_object(root, "",
+                   {"$schema", "version", "name", "description", "articulators", "landmarks", "reconstruction"});
   if (root.contains("version")) {
     const json& ver = root["version"];
     if (!ver.is_number_integer() || ver.get<long long>() != 1) v.fail("/version", Validator::show(ver), "1");
   }
   if (root.contains("name")) v.string_at(root["name"], "/name");
   if (root.contains("description")) v.string_at(root["description"], "/description");
+}
 
-  Scene scene;
-  scene.source = json_file;
-  const fs::path base = json_file.parent_path();
-
-  if (!root.contains("articulators")) v.fail("/articulators", "nothing", "an array of articulators (required)");
-  const json& arts = root["articulators"];
-  if (!arts.is_array() || arts.empty()) v.fail("/articulators", Validator::show(arts), "a non-empty array");
-  std::map<std::string, std::string> names;  // name -> JSON path of its first use
-  for (size_t i = 0; i < arts.size(); ++i) {
-    const std::string p = "/articulators/" + std::to_string(i);
-    const json& a = arts[i];
-    v.require_object(a, p, {"name", "role", "file", "units", "transform", "weld_tolerance_mm", "description"});
-    for (const char* key : {"name", "role", "file"})
-      if (!a.contains(key)) v.fail(p + "/" + key, "nothing", std::string("a string (\"") + key + "\" is required)");
-    Articulator art;
-    art.name = v.string_at(a["name"], p + "/name");
-    if (art.name.empty() || art.name.find_first_not_of(" \t") == std::string::npos)
-      v.fail(p + "/name", "an empty name", "a non-empty name");
-    if (auto [it, fresh] = names.try_emplace(art.name, p + "/name"); !fresh)
-      v.fail(p + "/name", "\"" + art.name + "\" (already used at " + it->second + ")", "a unique articulator name");
-    const std::string role = v.string_at(a["role"], p + "/role");
-    const auto r = role_from_name(role);
-    if (!r) v.fail(p + "/role", "\"" + role + "\"", std::string("one of ") + kRoleList);
-    art.role = *r;
-    const std::string file = v.string_at(a["file"], p + "/file");
-    if (file.empty()) v.fail(p + "/file", "an empty path", "a mesh file path relative to the scene file");
-    art.file = fs::path(file).is_absolute() ? fs::path(file) : (base / file).lexically_normal();
-    if (a.contains("units")) art.units = v.units_at(a["units"], p + "/units");
-    if (a.contains("transform")) art.transform = v.transform_at(a["transform"], p + "/transform");
-    double weld = 0;
-    if (a.contains("weld_tolerance_mm")) {
-      weld = v.number_at(a["weld_tolerance_mm"], p + "/weld_tolerance_mm");
-      if (weld < 0) v.fail(p + "/weld_tolerance_mm", Validator::show(a["weld_tolerance_mm"]), "a number >= 0");
-    }
-    if (a.contains("description")) v.string_at(a["description"], p + "/description");
-    if (load_meshes) {
-      LoadOptions lo;
-      lo.units = art.units;
-      lo.transform = art.transform;
-      lo.weld_tolerance = weld;
-      try {
-        // FEM models (ArtiSynth tongues, TetGen palates) enter a scene as their outer surface.
-        art.mesh = art.file.extension() == ".node" ? load_fem_surface(art.file, lo) : load_mesh(art.file, lo);
-      } catch (const InputError& e) {
-        throw InputError(json_file.string() + ": " + p + "/file (articulator \"" + art.name + "\"): " + e.what());
-      }
-      art.mesh.name = art.name;
-    }
-    scene.articulators.push_back(std::move(art));
+// Articulator `a` at JSON path `p`, its file relative to `base`; its mesh loaded when load_meshes. `names` maps each
+// name used so far to the path of its first use (names are unique).
+Articulator parse_articulator(const Validator& v, const json& a, const std::string& p, const fs::path& base,
+                              bool load_meshes, std::map<std::string, std::string>& names) {
+  v.require_object(a, p, {"name", "role", "file", "units", "transform", "weld_tolerance_mm", "description"});
+  for (const char* key : {"name", "role", "file"})
+    if (!a.contains(key)) v.fail(p + "/" + key, "nothing", std::string("a string (\"") + key + "\" is required)");
+  Articulator art;
+  art.name = v.string_at(a["name"], p + "/name");
+  if (art.name.empty() || art.name.find_first_not_of(" \t") == std::string::npos)
+    v.fail(p + "/name", "an empty name", "a non-empty name");
+  if (auto [it, fresh] = names.try_emplace(art.name, p + "/name"); !fresh)
+    v.fail(p + "/name", "\"" + art.name + "\" (already used at " + it->second + ")", "a unique articulator name");
+  const std::string role = v.string_at(a["role"], p + "/role");
+  const auto r = role_from_name(role);
+  if (!r) v.fail(p + "/role", "\"" + role + "\"", std::string("one of ") + kRoleList);
+  art.role = *r;
+  const std::string file = v.string_at(a["file"], p + "/file");
+  if (file.empty()) v.fail(p + "/file", "an empty path", "a mesh file path relative to the scene file");
+  art.file = fs::path(file).is_absolute() ? fs::path(file) : (base / file).lexically_normal();
+  if (a.contains("units")) art.units = v.units_at(a["units"], p + "/units");
+  if (a.contains("transform")) art.transform = v.transform_at(a["transform"], p + "/transform");
+  double weld = 0;
+  if (a.contains("weld_tolerance_mm")) {
+    weld = v.number_at(a["weld_tolerance_mm"], p + "/weld_tolerance_mm");
+    if (weld < 0) v.fail(p + "/weld_tolerance_mm", Validator::show(a["weld_tolerance_mm"]), "a number >= 0");
   }
+  if (a.contains("description")) v.string_at(a["description"], p + "/description");
+  if (load_meshes) {
+    LoadOptions lo;
+    lo.units = art.units;
+    lo.transform = art.transform;
+    lo.weld_tolerance = weld;
+    try {
+      // FEM models (ArtiSynth tongues, TetGen palates) enter a scene as their outer surface.
+      art.mesh = art.file.extension() == ".node" ? load_fem_surface(art.file, lo) : load_mesh(art.file, lo);
+    } catch (const InputError& e) {
+      throw InputError(v.file().string() + ": " + p + "/file (articulator \"" + art.name + "\"): " + e.what());
+    }
+    art.mesh.name = art.name;
+  }
+  return art;
+}
 
+// /landmarks: glottis and lips (required, distinct), the optional midline, in /landmarks/units (default mm).
+Landmarks parse_landmarks(const Validator& v, const json& root) {
   if (!root.contains("landmarks")) v.fail("/landmarks", "nothing", "an object with glottis and lips (required)");
   const json& lm = root["landmarks"];
   v.require_object(lm, "/landmarks", {"units", "glottis", "lips", "midline"});
   const double s = lm.contains("units") ? units_to_mm(v.units_at(lm["units"], "/landmarks/units")) : 1.0;
   for (const char* key : {"glottis", "lips"})
     if (!lm.contains(key)) v.fail(std::string("/landmarks/") + key, "nothing", "a point [x, y, z] (required)");
-  scene.landmarks.glottis = v.point_at(lm["glottis"], "/landmarks/glottis", s);
-  scene.landmarks.lips = v.point_at(lm["lips"], "/landmarks/lips", s);
-  if ((scene.landmarks.glottis - scene.landmarks.lips).norm() < 1e-9)
+  Landmarks l;
+  l.glottis = v.point_at(lm["glottis"], "/landmarks/glottis", s);
+  l.lips = v.point_at(lm["lips"], "/landmarks/lips", s);
+  if ((l.glottis - l.lips).norm() < 1e-9)
     v.fail("/landmarks/lips", "the same point as /landmarks/glottis", "distinct glottis and lips points");
   if (lm.contains("midline")) {
     const json& ml = lm["midline"];
-    if (!ml.is_array() || ml.size() == 1) v.fail("/landmarks/midline", Validator::show(ml),
-                                                "an array of at least 2 points [x, y, z] (glottis to lips)");
+    if (!ml.is_array() || ml.size() == 1)
+      v.fail("/landmarks/midline", Validator::show(ml), "an array of at least 2 points [x, y, z] (glottis to lips)");
     for (size_t i = 0; i < ml.size(); ++i)
-      scene.landmarks.midline.push_back(v.point_at(ml[i], "/landmarks/midline/" + std::to_string(i), s));
+      l.midline.push_back(v.point_at(ml[i], "/landmarks/midline/" + std::to_string(i), s));
   }
+  return l;
+}
 
+Scene parse_scene(const fs::path& json_file, bool load_meshes) {
+  const json root = read_scene_json(json_file);
+  const Validator v(json_file);
+  check_scene_header(v, root);
+
+  Scene scene;
+  scene.source = json_file;
+  const fs::path base = json_file.parent_path();
+  if (!root.contains("articulators")) v.fail("/articulators", "nothing", "an array of articulators (required)");
+  const json& arts = root["articulators"];
+  if (!arts.is_array() || arts.empty()) v.fail("/articulators", Validator::show(arts), "a non-empty array");
+  std::map<std::string, std::string> names;  // name -> JSON path of its first use
+  for (size_t i = 0; i < arts.size(); ++i)
+    scene.articulators.push_back(
+        parse_articulator(v, arts[i], "/articulators/" + std::to_string(i), base, load_meshes, names));
+
+  scene.landmarks = parse_landmarks(v, root);
   if (root.contains("reconstruction")) {
     if (!root["reconstruction"].is_object())
       v.fail("/reconstruction", Validator::show(root["reconstruction"]), "an object of parameters");
