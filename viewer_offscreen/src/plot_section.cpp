@@ -98,17 +98,8 @@ void draw_labelled_edges(cairo_t* cr, const Frame2& f, const Ring2& r, const std
   }
 }
 
-// The section itself: cuts, air region, bridges, seed, leak, scale bar and a one-line title.
-void draw_section(cairo_t* cr, const SectionPlot& p, const Frame2& f, double font_px, bool title) {
-  const Section& s = *p.section;
-  const double lw = std::max(1.0, font_px / 8.0);
-  cairo_save(cr);
-  cairo_rectangle(cr, f.x0, f.y0, f.w, f.h);
-  cairo_clip(cr);
-  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
-
-  // Air region: translucent fill (holes left open by the even-odd rule), then its outline.
+// Air region: translucent fill (holes left open by the even-odd rule), then its outline.
+void draw_air_region(cairo_t* cr, const Section& s, const Frame2& f, double lw) {
   cairo_set_fill_rule(cr, CAIRO_FILL_RULE_EVEN_ODD);
   for (const SectionPolygon& sp : s.polygons) {
     cairo_new_path(cr);
@@ -120,7 +111,10 @@ void draw_section(cairo_t* cr, const SectionPlot& p, const Frame2& f, double fon
     cairo_set_line_width(cr, 1.5 * lw);
     cairo_stroke(cr);
   }
-  // Articulator cuts over the region, so where the boundary follows a wall the wall's colour shows.
+}
+
+// Articulator cuts over the region, so where the boundary follows a wall the wall's colour shows.
+void draw_cuts(cairo_t* cr, const SectionPlot& p, const Frame2& f, double lw) {
   for (const LabelledPolyline2& c : p.cuts) {
     if (c.points.size() < 2) continue;
     cairo_new_path(cr);
@@ -136,12 +130,15 @@ void draw_section(cairo_t* cr, const SectionPlot& p, const Frame2& f, double fon
     cairo_set_line_width(cr, 2.0 * lw);
     cairo_stroke(cr);
   }
+}
+
+// Bridge edges of the region's rings, then the bridges from the diagnostics: dashed, thick, with end dots.
+void draw_bridges(cairo_t* cr, const Section& s, const Frame2& f, double lw) {
   for (const SectionPolygon& sp : s.polygons) {
     draw_labelled_edges(cr, f, sp.shape.outer, sp.shape.outer_labels, lw);
     for (std::size_t h = 0; h < sp.shape.holes.size() && h < sp.shape.hole_labels.size(); ++h)
       draw_labelled_edges(cr, f, sp.shape.holes[h], sp.shape.hole_labels[h], lw);
   }
-  // Bridges from the diagnostics: dashed, thick, with end dots.
   const double dash[2] = {4 * lw, 2.5 * lw};
   for (const GapBridge& g : s.diagnostics.bridges) {
     double x0, y0, x1, y1;
@@ -159,7 +156,10 @@ void draw_section(cairo_t* cr, const SectionPlot& p, const Frame2& f, double fon
     cairo_arc(cr, x1, y1, 2 * lw, 0, 2 * M_PI);
     cairo_fill(cr);
   }
-  // Seed: a small black cross.
+}
+
+// Seed: a small black cross; a leaked plane's leak point: a cross labelled "leak".
+void draw_markers(cairo_t* cr, const Section& s, const Frame2& f, double font_px, double lw) {
   {
     double x, y;
     f.map(s.seed, x, y);
@@ -187,20 +187,37 @@ void draw_section(cairo_t* cr, const SectionPlot& p, const Frame2& f, double fon
     cairo_set_font_size(cr, font_px);
     cairo_show_text(cr, "leak");
   }
-  // Scale bar, bottom left.
-  {
-    const double len_mm = nice_length(0.25 * f.w * f.mm_per_px);
-    const double len_px = len_mm / f.mm_per_px;
-    const double x = f.x0 + font_px, y = f.y0 + f.h - font_px;
-    set_rgb(cr, palette::outline);
-    cairo_set_line_width(cr, 1.5 * lw);
-    cairo_move_to(cr, x, y);
-    cairo_line_to(cr, x + len_px, y);
-    cairo_stroke(cr);
-    cairo_set_font_size(cr, 0.8 * font_px);
-    cairo_move_to(cr, x, y - 0.4 * font_px);
-    cairo_show_text(cr, (fmt("%g", len_mm) + " mm").c_str());
-  }
+}
+
+// Scale bar, bottom left.
+void draw_scale_bar(cairo_t* cr, const Frame2& f, double font_px, double lw) {
+  const double len_mm = nice_length(0.25 * f.w * f.mm_per_px);
+  const double len_px = len_mm / f.mm_per_px;
+  const double x = f.x0 + font_px, y = f.y0 + f.h - font_px;
+  set_rgb(cr, palette::outline);
+  cairo_set_line_width(cr, 1.5 * lw);
+  cairo_move_to(cr, x, y);
+  cairo_line_to(cr, x + len_px, y);
+  cairo_stroke(cr);
+  cairo_set_font_size(cr, 0.8 * font_px);
+  cairo_move_to(cr, x, y - 0.4 * font_px);
+  cairo_show_text(cr, (fmt("%g", len_mm) + " mm").c_str());
+}
+
+// The section itself: cuts, air region, bridges, seed, leak, scale bar and a one-line title.
+void draw_section(cairo_t* cr, const SectionPlot& p, const Frame2& f, double font_px, bool title) {
+  const Section& s = *p.section;
+  const double lw = std::max(1.0, font_px / 8.0);
+  cairo_save(cr);
+  cairo_rectangle(cr, f.x0, f.y0, f.w, f.h);
+  cairo_clip(cr);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  draw_air_region(cr, s, f, lw);
+  draw_cuts(cr, p, f, lw);
+  draw_bridges(cr, s, f, lw);
+  draw_markers(cr, s, f, font_px, lw);
+  draw_scale_bar(cr, f, font_px, lw);
   if (title) {
     set_rgb(cr, palette::outline);
     cairo_set_font_size(cr, font_px);
