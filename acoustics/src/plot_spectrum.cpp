@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <memory>
 #include <numbers>
+#include <vector>
 
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/write_file_atomic.hpp>
@@ -32,6 +33,123 @@ const char* quantity_label(FormantQuantity q) {
   return "";
 }
 
+// The plot's axes (frequency in Hz, level in dB) and its place in the image.
+struct SpectrumAxes {
+  double f0 = 0, f1 = 0, ystep = 0, ymin = 0, ymax = 0;
+  double left = 80, right = 20, top = 20, bottom = 60, pw = 0, ph = 0;
+  double X(double f) const { return left + (f - f0) / (f1 - f0) * pw; }
+  double Y(double v) const { return top + (ymax - std::clamp(v, ymin, ymax)) / (ymax - ymin) * ph; }
+};
+
+std::vector<double> response_db(const TransferFunction& tf, FormantQuantity quantity) {
+  std::vector<double> db(tf.frequency.size());
+  for (size_t i = 0; i < db.size(); ++i)
+    db[i] = 20.0 * std::log10(std::max(std::abs(select(tf.response[i], quantity)), 1e-300));
+  return db;
+}
+
+SpectrumAxes spectrum_axes(const TransferFunction& tf, const std::vector<double>& db, const SpectrumPlotOptions& o) {
+  SpectrumAxes a;
+  // Start the axis at 0 Hz when the grid starts near it, so that the axis reads naturally.
+  a.f1 = tf.frequency.back();
+  a.f0 = tf.frequency.front() <= 0.05 * a.f1 ? 0.0 : tf.frequency.front();
+  const double ymax_data = *std::max_element(db.begin(), db.end());
+  a.ystep = nice_step(o.dynamic_range, 6);
+  a.ymax = std::ceil((ymax_data + 1.0) / a.ystep) * a.ystep;
+  a.ymin = a.ymax - std::ceil(o.dynamic_range / a.ystep) * a.ystep;
+  a.top = o.title.empty() ? 20 : 44;
+  a.pw = o.width - a.left - a.right;
+  a.ph = o.height - a.top - a.bottom;
+  return a;
+}
+
+// Text anchored at (x, y): ax, ay are the fractions of its width and height left of and above the anchor.
+void text_at(cairo_t* cr, const char* s, double x, double y, double ax, double ay) {
+  cairo_text_extents_t e;
+  cairo_text_extents(cr, s, &e);
+  cairo_move_to(cr, x - ax * e.width - e.x_bearing, y - ay * e.height - e.y_bearing);
+  cairo_show_text(cr, s);
+}
+
+// Grid and ticks, the plot's box, the axis titles and the title.
+void draw_axes(cairo_t* cr, const SpectrumAxes& a, FormantQuantity quantity, const SpectrumPlotOptions& o) {
+  char buf[64];
+  const double xstep = nice_step(a.f1 - a.f0, 10);
+  cairo_set_line_width(cr, 1.0);
+  for (double f = std::ceil(a.f0 / xstep) * xstep; f <= a.f1 + 1e-9; f += xstep) {
+    cairo_set_source_rgb(cr, 0.9, 0.9, 0.9);
+    cairo_move_to(cr, a.X(f), a.top);
+    cairo_line_to(cr, a.X(f), a.top + a.ph);
+    cairo_stroke(cr);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    std::snprintf(buf, sizeof buf, "%g", f);
+    text_at(cr, buf, a.X(f), a.top + a.ph + 6, 0.5, 0.0);
+  }
+  for (double v = a.ymin; v <= a.ymax + 1e-9; v += a.ystep) {
+    cairo_set_source_rgb(cr, 0.9, 0.9, 0.9);
+    cairo_move_to(cr, a.left, a.Y(v));
+    cairo_line_to(cr, a.left + a.pw, a.Y(v));
+    cairo_stroke(cr);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    std::snprintf(buf, sizeof buf, "%g", v);
+    text_at(cr, buf, a.left - 6, a.Y(v), 1.0, 0.5);
+  }
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_rectangle(cr, a.left, a.top, a.pw, a.ph);
+  cairo_stroke(cr);
+  text_at(cr, "frequency (Hz)", a.left + a.pw / 2, o.height - 22, 0.5, 0.0);
+  cairo_save(cr);
+  cairo_translate(cr, 18, a.top + a.ph / 2);
+  cairo_rotate(cr, -std::numbers::pi / 2);
+  text_at(cr, quantity_label(quantity), 0, 0, 0.5, 0.5);
+  cairo_restore(cr);
+  if (!o.title.empty()) {
+    cairo_set_font_size(cr, 15);
+    text_at(cr, o.title.c_str(), a.left + a.pw / 2, 12, 0.5, 0.0);
+    cairo_set_font_size(cr, 13);
+  }
+}
+
+// Formant markers under the curve: a dashed line and "Fk <Hz>", close formants' labels on the next row down.
+void draw_formant_markers(cairo_t* cr, const SpectrumAxes& a, const std::vector<Formant>& formants) {
+  char buf[64];
+  const double dashes[] = {5.0, 4.0};
+  double label_end[4] = {-1e9, -1e9, -1e9, -1e9};  // right end of the last label on each of four rows
+  for (size_t k = 0; k < formants.size(); ++k) {
+    const double f = formants[k].frequency;
+    if (f < a.f0 || f > a.f1) continue;
+    cairo_set_source_rgb(cr, 0.8, 0.2, 0.1);
+    cairo_set_dash(cr, dashes, 2, 0);
+    cairo_move_to(cr, a.X(f), a.top);
+    cairo_line_to(cr, a.X(f), a.top + a.ph);
+    cairo_stroke(cr);
+    cairo_set_dash(cr, nullptr, 0, 0);
+    std::snprintf(buf, sizeof buf, "F%zu %.0f", k + 1, f);
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, buf, &e);
+    int row = 0;
+    while (row < 3 && a.X(f) + 4 < label_end[row] + 4) ++row;
+    text_at(cr, buf, a.X(f) + 4, a.top + 4 + row * 17, 0.0, 0.0);
+    label_end[row] = a.X(f) + 4 + e.x_advance;
+  }
+}
+
+// The curve, clipped to the plot.
+void draw_curve(cairo_t* cr, const SpectrumAxes& a, const TransferFunction& tf, const std::vector<double>& db) {
+  cairo_set_source_rgb(cr, 0.1, 0.25, 0.7);
+  cairo_set_line_width(cr, 1.8);
+  cairo_rectangle(cr, a.left, a.top, a.pw, a.ph);
+  cairo_clip(cr);
+  for (size_t i = 0; i < db.size(); ++i) {
+    if (i == 0)
+      cairo_move_to(cr, a.X(tf.frequency[i]), a.Y(db[i]));
+    else
+      cairo_line_to(cr, a.X(tf.frequency[i]), a.Y(db[i]));
+  }
+  cairo_stroke(cr);
+  cairo_reset_clip(cr);
+}
+
 }  // namespace
 
 void plot_spectrum_png(const TransferFunction& tf, FormantQuantity quantity, const std::vector<Formant>& formants,
@@ -40,106 +158,20 @@ void plot_spectrum_png(const TransferFunction& tf, FormantQuantity quantity, con
   if (o.width < 200 || o.height < 150 || o.width > 10000 || o.height > 10000)
     throw InputError("spectrum plot: size " + std::to_string(o.width) + "x" + std::to_string(o.height) +
                      "; expected 200..10000 x 150..10000 pixels");
-  std::vector<double> db(tf.frequency.size());
-  for (size_t i = 0; i < db.size(); ++i)
-    db[i] = 20.0 * std::log10(std::max(std::abs(select(tf.response[i], quantity)), 1e-300));
-  // Start the axis at 0 Hz when the grid starts near it, so that the axis reads naturally.
-  const double f1 = tf.frequency.back();
-  const double f0 = tf.frequency.front() <= 0.05 * f1 ? 0.0 : tf.frequency.front();
-  const double ymax_data = *std::max_element(db.begin(), db.end());
-  const double ystep = nice_step(o.dynamic_range, 6);
-  const double ymax = std::ceil((ymax_data + 1.0) / ystep) * ystep;
-  const double ymin = ymax - std::ceil(o.dynamic_range / ystep) * ystep;
+  const std::vector<double> db = response_db(tf, quantity);
+  const SpectrumAxes axes = spectrum_axes(tf, db, o);
 
   cairo_surface_t* surf = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, o.width, o.height);
   cairo_t* cr = cairo_create(surf);
-  const double left = 80, right = 20, top = o.title.empty() ? 20 : 44, bottom = 60;
-  const double pw = o.width - left - right, ph = o.height - top - bottom;
-  auto X = [&](double f) { return left + (f - f0) / (f1 - f0) * pw; };
-  auto Y = [&](double v) { return top + (ymax - std::clamp(v, ymin, ymax)) / (ymax - ymin) * ph; };
-
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
   cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
   cairo_set_font_size(cr, 13);
-  char buf[64];
-  auto text_at = [&](const char* s, double x, double y, double ax, double ay) {
-    cairo_text_extents_t e;
-    cairo_text_extents(cr, s, &e);
-    cairo_move_to(cr, x - ax * e.width - e.x_bearing, y - ay * e.height - e.y_bearing);
-    cairo_show_text(cr, s);
-  };
-
-  // Grid and ticks.
-  const double xstep = nice_step(f1 - f0, 10);
-  cairo_set_line_width(cr, 1.0);
-  for (double f = std::ceil(f0 / xstep) * xstep; f <= f1 + 1e-9; f += xstep) {
-    cairo_set_source_rgb(cr, 0.9, 0.9, 0.9);
-    cairo_move_to(cr, X(f), top);
-    cairo_line_to(cr, X(f), top + ph);
-    cairo_stroke(cr);
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    std::snprintf(buf, sizeof buf, "%g", f);
-    text_at(buf, X(f), top + ph + 6, 0.5, 0.0);
-  }
-  for (double v = ymin; v <= ymax + 1e-9; v += ystep) {
-    cairo_set_source_rgb(cr, 0.9, 0.9, 0.9);
-    cairo_move_to(cr, left, Y(v));
-    cairo_line_to(cr, left + pw, Y(v));
-    cairo_stroke(cr);
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    std::snprintf(buf, sizeof buf, "%g", v);
-    text_at(buf, left - 6, Y(v), 1.0, 0.5);
-  }
-  cairo_set_source_rgb(cr, 0, 0, 0);
-  cairo_rectangle(cr, left, top, pw, ph);
-  cairo_stroke(cr);
-  text_at("frequency (Hz)", left + pw / 2, o.height - 22, 0.5, 0.0);
-  cairo_save(cr);
-  cairo_translate(cr, 18, top + ph / 2);
-  cairo_rotate(cr, -std::numbers::pi / 2);
-  text_at(quantity_label(quantity), 0, 0, 0.5, 0.5);
-  cairo_restore(cr);
-  if (!o.title.empty()) {
-    cairo_set_font_size(cr, 15);
-    text_at(o.title.c_str(), left + pw / 2, 12, 0.5, 0.0);
-    cairo_set_font_size(cr, 13);
-  }
-
-  // Formant markers under the curve.
-  const double dashes[] = {5.0, 4.0};
-  double label_end[4] = {-1e9, -1e9, -1e9, -1e9};  // right end of the last label on each of four rows
-  for (size_t k = 0; k < formants.size(); ++k) {
-    const double f = formants[k].frequency;
-    if (f < f0 || f > f1) continue;
-    cairo_set_source_rgb(cr, 0.8, 0.2, 0.1);
-    cairo_set_dash(cr, dashes, 2, 0);
-    cairo_move_to(cr, X(f), top);
-    cairo_line_to(cr, X(f), top + ph);
-    cairo_stroke(cr);
-    cairo_set_dash(cr, nullptr, 0, 0);
-    std::snprintf(buf, sizeof buf, "F%zu %.0f", k + 1, f);
-    cairo_text_extents_t e;
-    cairo_text_extents(cr, buf, &e);
-    int row = 0;
-    while (row < 3 && X(f) + 4 < label_end[row] + 4) ++row;  // close formants: next row down
-    text_at(buf, X(f) + 4, top + 4 + row * 17, 0.0, 0.0);
-    label_end[row] = X(f) + 4 + e.x_advance;
-  }
-
-  // The curve.
-  cairo_set_source_rgb(cr, 0.1, 0.25, 0.7);
-  cairo_set_line_width(cr, 1.8);
-  cairo_rectangle(cr, left, top, pw, ph);
-  cairo_clip(cr);
-  for (size_t i = 0; i < db.size(); ++i) {
-    if (i == 0) cairo_move_to(cr, X(tf.frequency[i]), Y(db[i]));
-    else cairo_line_to(cr, X(tf.frequency[i]), Y(db[i]));
-  }
-  cairo_stroke(cr);
-  cairo_reset_clip(cr);
-
+  draw_axes(cr, axes, quantity, o);
+  draw_formant_markers(cr, axes, formants);
+  draw_curve(cr, axes, tf, db);
   cairo_destroy(cr);
+
   const std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> owned(surf, cairo_surface_destroy);
   write_file_atomic_at(file, [&](const std::filesystem::path& tmp) {
     const cairo_status_t st = cairo_surface_write_to_png(surf, tmp.c_str());
