@@ -101,68 +101,70 @@ void for_each_overlapping_pair(const std::vector<Box>& boxes, Test&& test) {
       }
 }
 
-}  // namespace
+// Contiguous copies: TriMesh's matrices are column-major, so a vertex's or a face's three numbers lie in three
+// places in memory, and the pair tests read them at random.
+struct Faces {
+  std::vector<P> pts;
+  std::vector<Eigen::Vector3d> xyz;
+  std::vector<std::array<int, 3>> tri;
+};
 
-std::vector<std::pair<int, int>> find_self_intersections(const TriMesh& mesh, const std::vector<char>* skip) {
+Faces contiguous_faces(const TriMesh& mesh) {
   const Eigen::Index nf = mesh.F.rows();
-  // Contiguous copies: TriMesh's matrices are column-major, so a vertex's or a face's three numbers lie in three
-  // places in memory, and the pair tests read them at random.
-  std::vector<P> pts(static_cast<size_t>(mesh.V.rows()));
-  std::vector<Eigen::Vector3d> xyz(static_cast<size_t>(mesh.V.rows()));
+  Faces d;
+  d.pts.resize(static_cast<size_t>(mesh.V.rows()));
+  d.xyz.resize(static_cast<size_t>(mesh.V.rows()));
   for (Eigen::Index i = 0; i < mesh.V.rows(); ++i) {
-    xyz[i] = mesh.V.row(i).transpose();
-    pts[i] = P(xyz[i].x(), xyz[i].y(), xyz[i].z());
+    d.xyz[i] = mesh.V.row(i).transpose();
+    d.pts[i] = P(d.xyz[i].x(), d.xyz[i].y(), d.xyz[i].z());
   }
-  std::vector<std::array<int, 3>> tri(static_cast<size_t>(nf));
-  for (Eigen::Index f = 0; f < nf; ++f) tri[f] = {mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2)};
+  d.tri.resize(static_cast<size_t>(nf));
+  for (Eigen::Index f = 0; f < nf; ++f) d.tri[f] = {mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2)};
+  return d;
+}
 
+// The bounding box of every face that can intersect another: not skipped, not degenerate (repeated or collinear
+// vertices).
+std::vector<Box> face_boxes(const Faces& d, const std::vector<char>* skip) {
+  const Eigen::Index nf = static_cast<Eigen::Index>(d.tri.size());
   std::vector<Box> boxes;
   boxes.reserve(static_cast<size_t>(nf));
   for (Eigen::Index f = 0; f < nf; ++f) {
     if (skip && (*skip)[f]) continue;
-    const auto [a, b, c] = tri[f];
+    const auto [a, b, c] = d.tri[f];
     if (a == b || b == c || a == c) continue;
-    if (CGAL::collinear(pts[a], pts[b], pts[c])) continue;
-    Box bx{{xyz[a].x(), xyz[a].y(), xyz[a].z()}, {xyz[a].x(), xyz[a].y(), xyz[a].z()}, static_cast<int>(f)};
+    if (CGAL::collinear(d.pts[a], d.pts[b], d.pts[c])) continue;
+    Box bx{{d.xyz[a].x(), d.xyz[a].y(), d.xyz[a].z()}, {d.xyz[a].x(), d.xyz[a].y(), d.xyz[a].z()}, static_cast<int>(f)};
     for (int v : {b, c})
       for (int k = 0; k < 3; ++k) {
-        bx.lo[k] = std::min(bx.lo[k], xyz[v][k]);
-        bx.hi[k] = std::max(bx.hi[k], xyz[v][k]);
+        bx.lo[k] = std::min(bx.lo[k], d.xyz[v][k]);
+        bx.hi[k] = std::max(bx.hi[k], d.xyz[v][k]);
       }
     boxes.push_back(bx);
   }
+  return boxes;
+}
 
-  // Per face its plane in double precision, for a filter in front of the exact predicates: most pairs whose boxes
-  // overlap are neighbours sharing a vertex, or faces side by side, and one face lies clearly on one side of the
-  // other's plane. side() returns +1 / -1 only when the sign of orientation(a, b, c, p) is certain (a forward error
-  // bound of the double evaluation, 15x above the worst case), else 0 and the exact predicate decides, so the pairs
-  // found are exactly those of the exact tests alone.
-  struct FacePlane {
-    Eigen::Vector3d a, n;
-    double scale = 0;  // max |b - a| coordinate * max |c - a| coordinate
-  };
-  std::vector<FacePlane> plane(static_cast<size_t>(nf));
-  for (const Box& bx : boxes) {
-    const int f = bx.face;
-    const Eigen::Vector3d& a = xyz[tri[f][0]];
-    const Eigen::Vector3d e = xyz[tri[f][1]] - a, g = xyz[tri[f][2]] - a;
-    plane[f] = {a, e.cross(g), e.cwiseAbs().maxCoeff() * g.cwiseAbs().maxCoeff()};
+// The exact test of one pair of faces whose boxes overlap, behind a double-precision filter. Per face its plane in
+// double precision: most pairs whose boxes overlap are neighbours sharing a vertex, or faces side by side, and one
+// face lies clearly on one side of the other's plane. side() returns +1 / -1 only when the sign of
+// orientation(a, b, c, p) is certain (a forward error bound of the double evaluation, 15x above the worst case),
+// else 0 and the exact predicate decides, so the pairs found are exactly those of the exact tests alone.
+class PairTest {
+ public:
+  PairTest(const Faces& d, const std::vector<Box>& boxes) : d_(d), plane_(d.tri.size()) {
+    for (const Box& bx : boxes) {
+      const int f = bx.face;
+      const Eigen::Vector3d& a = d.xyz[d.tri[f][0]];
+      const Eigen::Vector3d e = d.xyz[d.tri[f][1]] - a, g = d.xyz[d.tri[f][2]] - a;
+      plane_[f] = {a, e.cross(g), e.cwiseAbs().maxCoeff() * g.cwiseAbs().maxCoeff()};
+    }
   }
-  auto side = [&](int f, int v) {
-    const FacePlane& fp = plane[f];
-    const Eigen::Vector3d q = xyz[v] - fp.a;
-    const double s = fp.n.dot(q), bound = 1e-13 * fp.scale * q.cwiseAbs().maxCoeff();
-    return s > bound ? 1 : s < -bound ? -1 : 0;
-  };
-  auto clear_of = [&](int f, int v, int w) {  // edge v-w strictly on one side of f's plane
-    const int sv = side(f, v);
-    return sv != 0 && side(f, w) == sv;
-  };
 
-  std::vector<std::pair<int, int>> out;
-  auto test = [&](int f, int g) {
-    const std::array<int, 3>& hv = tri[f];
-    const std::array<int, 3>& gv = tri[g];
+  // Whether faces f and g intersect (other than in the vertices and edge they share).
+  bool operator()(int f, int g) const {
+    const std::array<int, 3>& hv = d_.tri[f];
+    const std::array<int, 3>& gv = d_.tri[g];
     int shared = 0, si[3], sj[3];
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j)
@@ -171,37 +173,75 @@ std::vector<std::pair<int, int>> find_self_intersections(const TriMesh& mesh, co
           sj[shared] = j;
           ++shared;
         }
-    bool hit = false;
-    if (shared == 3) {
-      hit = true;  // the same triangle twice
-    } else if (shared == 2) {
-      // A shared edge intersects only when the two faces fold onto each other (coplanar, same side).
-      const int ho = 3 - si[0] - si[1], go = 3 - sj[0] - sj[1];
-      if (side(f, gv[go]) != 0) return;  // g's far vertex off f's plane: not coplanar
-      const P &e0 = pts[hv[si[0]]], &e1 = pts[hv[si[1]]], &ph = pts[hv[ho]], &pg = pts[gv[go]];
-      hit = CGAL::coplanar(e0, e1, ph, pg) && CGAL::coplanar_orientation(e0, e1, ph, pg) == CGAL::POSITIVE;
-    } else if (shared == 1) {
-      // A shared vertex: they intersect when the edge opposite it in one face meets the other face.
-      const int i = si[0], j = sj[0];
-      const bool s2_clear = clear_of(f, gv[(j + 1) % 3], gv[(j + 2) % 3]);
-      const bool s1_clear = clear_of(g, hv[(i + 1) % 3], hv[(i + 2) % 3]);
-      if (s1_clear && s2_clear) return;
-      const K::Triangle_3 t1(pts[hv[0]], pts[hv[1]], pts[hv[2]]), t2(pts[gv[0]], pts[gv[1]], pts[gv[2]]);
-      const K::Segment_3 s1(pts[hv[(i + 1) % 3]], pts[hv[(i + 2) % 3]]);
-      const K::Segment_3 s2(pts[gv[(j + 1) % 3]], pts[gv[(j + 2) % 3]]);
-      hit = (!s2_clear && CGAL::do_intersect(t1, s2)) || (!s1_clear && CGAL::do_intersect(t2, s1));
-    } else {
-      // Disjoint faces: one wholly on one side of the other's plane cannot meet it.
-      const int sg = side(f, gv[0]);
-      if (sg != 0 && side(f, gv[1]) == sg && side(f, gv[2]) == sg) return;
-      const int sh = side(g, hv[0]);
-      if (sh != 0 && side(g, hv[1]) == sh && side(g, hv[2]) == sh) return;
-      hit = CGAL::do_intersect(K::Triangle_3(pts[hv[0]], pts[hv[1]], pts[hv[2]]),
-                               K::Triangle_3(pts[gv[0]], pts[gv[1]], pts[gv[2]]));
-    }
-    if (hit) out.emplace_back(std::min(f, g), std::max(f, g));
+    if (shared == 3) return true;  // the same triangle twice
+    if (shared == 2) return fold_onto(f, hv, gv, si, sj);
+    if (shared == 1) return meet_at_vertex(f, g, hv, gv, si[0], sj[0]);
+    return disjoint_meet(f, g, hv, gv);
+  }
+
+ private:
+  struct FacePlane {
+    Eigen::Vector3d a, n;
+    double scale = 0;  // max |b - a| coordinate * max |c - a| coordinate
   };
-  for_each_overlapping_pair(boxes, test);
+
+  int side(int f, int v) const {
+    const FacePlane& fp = plane_[f];
+    const Eigen::Vector3d q = d_.xyz[v] - fp.a;
+    const double s = fp.n.dot(q), bound = 1e-13 * fp.scale * q.cwiseAbs().maxCoeff();
+    return s > bound ? 1 : s < -bound ? -1 : 0;
+  }
+  bool clear_of(int f, int v, int w) const {  // edge v-w strictly on one side of f's plane
+    const int sv = side(f, v);
+    return sv != 0 && side(f, w) == sv;
+  }
+
+  // A shared edge intersects only when the two faces fold onto each other (coplanar, same side).
+  bool fold_onto(int f, const std::array<int, 3>& hv, const std::array<int, 3>& gv, const int si[3],
+                 const int sj[3]) const {
+    const int ho = 3 - si[0] - si[1], go = 3 - sj[0] - sj[1];
+    if (side(f, gv[go]) != 0) return false;  // g's far vertex off f's plane: not coplanar
+    const P &e0 = d_.pts[hv[si[0]]], &e1 = d_.pts[hv[si[1]]], &ph = d_.pts[hv[ho]], &pg = d_.pts[gv[go]];
+    return CGAL::coplanar(e0, e1, ph, pg) && CGAL::coplanar_orientation(e0, e1, ph, pg) == CGAL::POSITIVE;
+  }
+
+  // A shared vertex: they intersect when the edge opposite it in one face meets the other face.
+  bool meet_at_vertex(int f, int g, const std::array<int, 3>& hv, const std::array<int, 3>& gv, int i, int j) const {
+    const bool s2_clear = clear_of(f, gv[(j + 1) % 3], gv[(j + 2) % 3]);
+    const bool s1_clear = clear_of(g, hv[(i + 1) % 3], hv[(i + 2) % 3]);
+    if (s1_clear && s2_clear) return false;
+    const auto& pts = d_.pts;
+    const K::Triangle_3 t1(pts[hv[0]], pts[hv[1]], pts[hv[2]]), t2(pts[gv[0]], pts[gv[1]], pts[gv[2]]);
+    const K::Segment_3 s1(pts[hv[(i + 1) % 3]], pts[hv[(i + 2) % 3]]);
+    const K::Segment_3 s2(pts[gv[(j + 1) % 3]], pts[gv[(j + 2) % 3]]);
+    return (!s2_clear && CGAL::do_intersect(t1, s2)) || (!s1_clear && CGAL::do_intersect(t2, s1));
+  }
+
+  // Disjoint faces: one wholly on one side of the other's plane cannot meet it.
+  bool disjoint_meet(int f, int g, const std::array<int, 3>& hv, const std::array<int, 3>& gv) const {
+    const int sg = side(f, gv[0]);
+    if (sg != 0 && side(f, gv[1]) == sg && side(f, gv[2]) == sg) return false;
+    const int sh = side(g, hv[0]);
+    if (sh != 0 && side(g, hv[1]) == sh && side(g, hv[2]) == sh) return false;
+    const auto& pts = d_.pts;
+    return CGAL::do_intersect(K::Triangle_3(pts[hv[0]], pts[hv[1]], pts[hv[2]]),
+                              K::Triangle_3(pts[gv[0]], pts[gv[1]], pts[gv[2]]));
+  }
+
+  const Faces& d_;
+  std::vector<FacePlane> plane_;
+};
+
+}  // namespace
+
+std::vector<std::pair<int, int>> find_self_intersections(const TriMesh& mesh, const std::vector<char>* skip) {
+  const Faces faces = contiguous_faces(mesh);
+  const std::vector<Box> boxes = face_boxes(faces, skip);
+  const PairTest intersect(faces, boxes);
+  std::vector<std::pair<int, int>> out;
+  for_each_overlapping_pair(boxes, [&](int f, int g) {
+    if (intersect(f, g)) out.emplace_back(std::min(f, g), std::max(f, g));
+  });
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
