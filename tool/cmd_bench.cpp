@@ -14,11 +14,11 @@
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "commands.hpp"
 #include <vtrecon/cavity/reconstruct_frame.hpp>
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/scene_io.hpp>
-
-#include "commands.hpp"
 
 namespace vtrecon::tool {
 namespace {

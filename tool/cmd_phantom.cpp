@@ -7,12 +7,12 @@
 #include <filesystem>
 #include <iostream>
 #include <sstream>
-#include <vtrecon/biomech/make_phantom.hpp>
-#include <vtrecon/error.hpp>
-#include <vtrecon/mesh/sequence_io.hpp>
 
 #include "commands.hpp"
 #include "progress.hpp"
+#include <vtrecon/biomech/make_phantom.hpp>
+#include <vtrecon/error.hpp>
+#include <vtrecon/mesh/sequence_io.hpp>
 
 namespace vtrecon::tool {
 
@@ -60,18 +60,12 @@ std::vector<double> parse_numbers(const std::string& text, const char* option) {
 PhantomDefects defects_from(const PhantomArgs& a) {
   PhantomDefects d;
   for (const auto& name : split_list(a.defects)) {
-    if (name == "wall_patch")
-      d.wall_patch = true;
-    else if (name == "gap")
-      d.gap = true;
-    else if (name == "seam")
-      d.seam = true;
-    else if (name == "vestibule")
-      d.vestibule = true;
-    else if (name == "open_sheet")
-      d.open_sheet = a.open_sheet;
-    else if (name == "nonmanifold")
-      d.nonmanifold = a.nonmanifold;
+    if (name == "wall_patch") d.wall_patch = true;
+    else if (name == "gap") d.gap = true;
+    else if (name == "seam") d.seam = true;
+    else if (name == "vestibule") d.vestibule = true;
+    else if (name == "open_sheet") d.open_sheet = a.open_sheet;
+    else if (name == "nonmanifold") d.nonmanifold = a.nonmanifold;
     else
       throw InputError("phantom: --defect: unknown defect \"" + name +
                        "\"; expected wall_patch, gap, seam, vestibule, open_sheet or nonmanifold");
@@ -112,8 +106,7 @@ Eigen::Vector3d parse_triple(const std::string& text, const char* option) {
       throw InputError(std::string(option) + ": expected three comma-separated numbers, found \"" + text + "\"");
     }
   }
-  if (v.size() != 3)
-    throw InputError(std::string(option) + ": expected three comma-separated numbers, found \"" + text + "\"");
+  if (v.size() != 3) throw InputError(std::string(option) + ": expected three comma-separated numbers, found \"" + text + "\"");
   return {v[0], v[1], v[2]};
 }
 
@@ -258,14 +251,12 @@ void register_phantom(CLI::App& app, Action& action) {
   c->add_option("--areafunction", a->areafunction, "Area-function CSV (x_cm_from_glottis,area_cm2)");
   c->add_option("--from", a->from, "Sequence: first shape (preset name or CSV)");
   c->add_option("--to", a->to, "Sequence: last shape (preset name or CSV)");
-  c->add_option("--frames", a->frames,
-                "Sequence: number of frames (>= 2), written to OUT/frame_NNN/ with OUT/sequence.json");
+  c->add_option("--frames", a->frames, "Sequence: number of frames (>= 2), written to OUT/frame_NNN/ with OUT/sequence.json");
   c->add_option("--frame-interval", a->frame_interval, "Sequence: seconds between frames")->capture_default_str();
   c->add_option("--plane-spacing", a->plane_spacing,
                 "Sequence: mm between slicing planes of frame 0, fixing the plane count of every frame")
       ->capture_default_str();
-  c->add_option("--branches", a->branches,
-                "Side branches: none, all, or a list of piriform,vallecula,sublingual,interdental");
+  c->add_option("--branches", a->branches, "Side branches: none, all, or a list of piriform,vallecula,sublingual,interdental");
   c->add_option("--gap", a->gap, "Slit width (mm) at every seam of kind gap");
   c->add_option("--overlap", a->overlap, "Penetration depth (mm) at every seam of kind overlap");
   c->add_option("--seam", a->seams, "Per-seam defect NAME=gap:MM or NAME=overlap:MM (repeatable; see --list-seams)");
@@ -281,10 +272,8 @@ void register_phantom(CLI::App& app, Action& action) {
   c->add_option("--defect", a->defects,
                 "Defects of real models, comma-separated: wall_patch, gap, seam, vestibule, open_sheet, nonmanifold "
                 "(the ground-truth cavity stays the designed one)");
-  c->add_option("--wall-patch-length", a->patch_length, "wall_patch: length along the midline, mm")
-      ->capture_default_str();
-  c->add_option("--wall-patch-width", a->patch_width, "wall_patch: width, arc length on the wall, mm")
-      ->capture_default_str();
+  c->add_option("--wall-patch-length", a->patch_length, "wall_patch: length along the midline, mm")->capture_default_str();
+  c->add_option("--wall-patch-width", a->patch_width, "wall_patch: width, arc length on the wall, mm")->capture_default_str();
   c->add_option("--wall-patch-s", a->patch_s, "wall_patch: centre along the midline, mm (0 = middle of the pharynx)");
   c->add_option("--wall-patch-angle", a->patch_angle, "wall_patch: centre angle in the section, deg (0 = left lateral)")
       ->capture_default_str();

@@ -1,5 +1,6 @@
-#include <vtrecon/acoustics/analyse_tract.hpp>
 #include <vtrecon/acoustics/write_frame_acoustics.hpp>
+
+#include <vtrecon/acoustics/analyse_tract.hpp>
 
 namespace vtrecon::acoustics {
 

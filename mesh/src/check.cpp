@@ -1,10 +1,12 @@
+#include <vtrecon/mesh/check.hpp>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <sstream>
+
 #include <vtrecon/error.hpp>
-#include <vtrecon/mesh/check.hpp>
 #include <vtrecon/mesh/self_intersections.hpp>
 #include <vtrecon/mesh/signed_volume.hpp>
 
@@ -195,8 +197,7 @@ std::vector<std::string> MeshCheck::problems() const {
                 " loops)");
   if (non_manifold_edges > 0) p.push_back(std::to_string(non_manifold_edges) + " non-manifold edges");
   if (non_manifold_vertices > 0) p.push_back(std::to_string(non_manifold_vertices) + " non-manifold vertices");
-  if (inconsistent_edges > 0)
-    p.push_back("inconsistent orientation (" + std::to_string(inconsistent_edges) + " edges)");
+  if (inconsistent_edges > 0) p.push_back("inconsistent orientation (" + std::to_string(inconsistent_edges) + " edges)");
   if (closed && oriented && !outward) p.push_back("inward orientation (negative volume)");
   if (self_intersections < 0) p.push_back("self-intersections not checked");
   if (self_intersections > 0) p.push_back(std::to_string(self_intersections) + " self-intersecting face pairs");

@@ -1,35 +1,36 @@
 // The only translation unit that instantiates CGAL Mesh_3 (its compile costs minutes and gigabytes).
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Mesh_complex_3_in_triangulation_3.h>
+#include <CGAL/Mesh_criteria_3.h>
+#include <CGAL/Mesh_triangulation_3.h>
+#include <CGAL/Polyhedral_mesh_domain_with_features_3.h>
+#include <CGAL/Labeled_mesh_domain_3.h>
+#include <CGAL/Mesh_domain_with_polyline_features_3.h>
+#include <CGAL/Side_of_triangle_mesh.h>
+#include <CGAL/Polygon_mesh_processing/bbox.h>
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Labeled_mesh_domain_3.h>
-#include <CGAL/Mesh_3/sliver_criteria.h>
-#include <CGAL/Mesh_complex_3_in_triangulation_3.h>
-#include <CGAL/Mesh_criteria_3.h>
-#include <CGAL/Mesh_domain_with_polyline_features_3.h>
-#include <CGAL/Mesh_triangulation_3.h>
-#include <CGAL/Polygon_mesh_processing/bbox.h>
-#include <CGAL/Polyhedral_mesh_domain_with_features_3.h>
 #include <CGAL/Random.h>
-#include <CGAL/Side_of_triangle_mesh.h>
-#include <CGAL/Surface_mesh.h>
 #include <CGAL/exceptions.h>
+#include <CGAL/Surface_mesh.h>
 #include <CGAL/make_mesh_3.h>
+#include <CGAL/Mesh_3/sliver_criteria.h>
 #include <CGAL/property_map.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
-#include <cstddef>
 #include <limits>
 #include <map>
 #include <set>
 #include <sstream>
 #include <unordered_map>
 #include <utility>
+#include <array>
+#include <cstddef>
+
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/check.hpp>
 #include <vtrecon/mesh/labels.hpp>
@@ -55,20 +56,13 @@ using FeatureCurve = std::pair<Polyline, std::vector<int>>;  // polyline and its
 
 std::string code_name(CGAL::Mesh_optimization_return_code c) {
   switch (c) {
-    case CGAL::BOUND_REACHED:
-      return "bound_reached";
-    case CGAL::TIME_LIMIT_REACHED:
-      return "time_limit_reached";
-    case CGAL::CANT_IMPROVE_ANYMORE:
-      return "cant_improve_anymore";
-    case CGAL::CONVERGENCE_REACHED:
-      return "convergence_reached";
-    case CGAL::MAX_ITERATION_NUMBER_REACHED:
-      return "max_iteration_number_reached";
-    case CGAL::ALL_VERTICES_FROZEN:
-      return "all_vertices_frozen";
-    default:
-      return "unknown";
+    case CGAL::BOUND_REACHED: return "bound_reached";
+    case CGAL::TIME_LIMIT_REACHED: return "time_limit_reached";
+    case CGAL::CANT_IMPROVE_ANYMORE: return "cant_improve_anymore";
+    case CGAL::CONVERGENCE_REACHED: return "convergence_reached";
+    case CGAL::MAX_ITERATION_NUMBER_REACHED: return "max_iteration_number_reached";
+    case CGAL::ALL_VERTICES_FROZEN: return "all_vertices_frozen";
+    default: return "unknown";
   }
 }
 
@@ -87,8 +81,8 @@ void validate(const VolumeMeshOptions& o) {
   require(pos(o.facet_distance_mm), "facet_distance_mm", "> 0", o.facet_distance_mm);
   require(pos(o.edge_size_mm), "edge_size_mm", "> 0", o.edge_size_mm);
   // Below 2 Mesh_3's Delaunay refinement is not guaranteed to terminate.
-  require(std::isfinite(o.cell_radius_edge_ratio) && o.cell_radius_edge_ratio >= 2, "cell_radius_edge_ratio", ">= 2",
-          o.cell_radius_edge_ratio);
+  require(std::isfinite(o.cell_radius_edge_ratio) && o.cell_radius_edge_ratio >= 2, "cell_radius_edge_ratio",
+          ">= 2", o.cell_radius_edge_ratio);
   require(pos(o.cell_size_mm), "cell_size_mm", "> 0", o.cell_size_mm);
   require(std::isfinite(o.label_border_angle_deg) && o.label_border_angle_deg >= 0 && o.label_border_angle_deg < 180,
           "label_border_angle_deg", "in [0, 180)", o.label_border_angle_deg);
@@ -98,13 +92,13 @@ void validate(const VolumeMeshOptions& o) {
           o.odt_max_iterations);
   require(o.lloyd_max_iterations >= 1 && o.lloyd_max_iterations <= 1000, "lloyd_max_iterations", "in [1, 1000]",
           o.lloyd_max_iterations);
-  require(std::isfinite(o.sliver_bound_deg) && o.sliver_bound_deg > 0 && o.sliver_bound_deg < 60, "sliver_bound_deg",
-          "in (0, 60)", o.sliver_bound_deg);
+  require(std::isfinite(o.sliver_bound_deg) && o.sliver_bound_deg > 0 && o.sliver_bound_deg < 60,
+          "sliver_bound_deg", "in (0, 60)", o.sliver_bound_deg);
   require(std::isfinite(o.perturb_bound_deg) && o.perturb_bound_deg > 0 && o.perturb_bound_deg < 60,
           "perturb_bound_deg", "in (0, 60)", o.perturb_bound_deg);
-  require(
-      std::isfinite(o.perturb_max_radius_edge) && (o.perturb_max_radius_edge == 0 || o.perturb_max_radius_edge >= 1),
-      "perturb_max_radius_edge", "0 (off) or >= 1", o.perturb_max_radius_edge);
+  require(std::isfinite(o.perturb_max_radius_edge) &&
+              (o.perturb_max_radius_edge == 0 || o.perturb_max_radius_edge >= 1),
+          "perturb_max_radius_edge", "0 (off) or >= 1", o.perturb_max_radius_edge);
   require(std::isfinite(o.boundary_relative_error) && o.boundary_relative_error >= 1e-10 &&
               o.boundary_relative_error <= 1e-3,
           "boundary_relative_error", "in [1e-10, 1e-3]", o.boundary_relative_error);
@@ -139,8 +133,8 @@ struct EdgeFaces {
 
 // Feature curves: chains of input edges between faces of different labels (plus sharp edges on request), split
 // where the chain branches or the pair of incident patches changes, so polylines meet only at their endpoints.
-std::vector<FeatureCurve> feature_curves(const TriMesh& s, const std::vector<int>& patch, const VolumeMeshOptions& o,
-                                         int& feature_edges) {
+std::vector<FeatureCurve> feature_curves(const TriMesh& s, const std::vector<int>& patch,
+                                         const VolumeMeshOptions& o, int& feature_edges) {
   const double label_border_angle_deg = o.label_border_angle_deg, feature_angle_deg = o.feature_angle_deg;
   auto rim = [&](int f) {
     return !s.has_labels() || s.labels[f] == surface_label::inlet || s.labels[f] == surface_label::outlet;
@@ -457,8 +451,8 @@ std::string describe_runaway(const C3t3& c3t3) {
     ++cells[{static_cast<int>(std::floor(q.x() / 2)), static_cast<int>(std::floor(q.y() / 2)),
              static_cast<int>(std::floor(q.z() / 2))}];
   }
-  auto densest =
-      std::max_element(cells.begin(), cells.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
+  auto densest = std::max_element(cells.begin(), cells.end(),
+                                  [](const auto& a, const auto& b) { return a.second < b.second; });
   std::ostringstream m;
   m << by_dimension[0] << " corner, " << by_dimension[1] << " feature-curve, " << by_dimension[2] << " surface and "
     << by_dimension[3] << " volume vertices";
@@ -469,11 +463,11 @@ std::string describe_runaway(const C3t3& c3t3) {
 }
 
 // Perturbation's criterion: CGAL's smallest dihedral angle, or, where a tetrahedron's radius-edge ratio exceeds
-// max_radius_edge, at most the sliver bound scaled by max_radius_edge / ratio. Perturbation moves a vertex only when
-// the worst value around it improves, so with the plain angle it happily trades a sliver for a needle or cap (the
-// reconstructed phantom: radius-edge 6.28 after perturbation, 2.92 before); with the guard such elements count as bad
-// too and are improved instead of made. before_move/valid_move are CGAL's, restated because CGAL's copy the criterion
-// by its own type (slicing off this override).
+// max_radius_edge, at most the sliver bound scaled by max_radius_edge / ratio. Perturbation moves a vertex only when the worst value
+// around it improves, so with the plain angle it happily trades a sliver for a needle or cap (the reconstructed
+// phantom: radius-edge 6.28 after perturbation, 2.92 before); with the guard such elements count as bad too and are
+// improved instead of made. before_move/valid_move are CGAL's, restated because CGAL's copy the criterion by its
+// own type (slicing off this override).
 template <class Tr>
 class DihedralWithRadiusEdgeGuard : public CGAL::Mesh_3::Min_dihedral_angle_criterion<Tr> {
   using Base = CGAL::Mesh_3::Min_dihedral_angle_criterion<Tr>;
@@ -494,7 +488,8 @@ class DihedralWithRadiusEdgeGuard : public CGAL::Mesh_3::Min_dihedral_angle_crit
         e2 = std::min(e2, CGAL::to_double(gt.compute_squared_distance_3_object()(t[i], t[j])));
     const double ratio = e2 > 0 ? std::sqrt(r2 / e2) : std::numeric_limits<double>::infinity();
     // Above the bound the value falls below the sliver bound, in proportion, so perturbation works on it.
-    return ratio <= max_radius_edge_ ? dihedral : std::min(dihedral, this->sliver_bound_ * max_radius_edge_ / ratio);
+    return ratio <= max_radius_edge_ ? dihedral
+                                     : std::min(dihedral, this->sliver_bound_ * max_radius_edge_ / ratio);
   }
   void before_move(const Cell_vector& cells) const override { before_ = worst(cells); }
   bool valid_move(const Cell_vector& cells, const bool soft = false) const override {
@@ -525,7 +520,8 @@ void refine_and_optimise(const D& domain, const VolumeMeshOptions& options, std:
   auto t0 = clock::now();
   CGAL::Mesh_error_code error = CGAL::CGAL_MESH_3_NO_ERROR;
   c3t3 = CGAL::make_mesh_3<C3t3Of<D>>(
-      domain, criteria, p::features(domain), p::no_perturb(), p::no_exude(), p::no_odt(), p::no_lloyd(), p::manifold(),
+      domain, criteria, p::features(domain), p::no_perturb(), p::no_exude(), p::no_odt(), p::no_lloyd(),
+      p::manifold(),
       p::mesh_3_options(p::maximal_number_of_vertices = max_vertices, p::pointer_to_error_code = &error));
   if (error != CGAL::CGAL_MESH_3_NO_ERROR)
     throw RunError("mesh_volume: Mesh_3 refinement of surface '" + name + "' did not converge: it reached " +
@@ -542,8 +538,8 @@ void refine_and_optimise(const D& domain, const VolumeMeshOptions& options, std:
     diag.odt_result = code_name(CGAL::odt_optimize_mesh_3(c3t3, domain, p::time_limit = 0,
                                                           p::max_iteration_number = options.odt_max_iterations));
   if (options.lloyd)
-    diag.lloyd_result = code_name(CGAL::lloyd_optimize_mesh_3(c3t3, domain, p::time_limit = 0,
-                                                              p::max_iteration_number = options.lloyd_max_iterations));
+    diag.lloyd_result = code_name(CGAL::lloyd_optimize_mesh_3(
+        c3t3, domain, p::time_limit = 0, p::max_iteration_number = options.lloyd_max_iterations));
   report(0.75);
   if (options.exude && options.exude_before_perturb)
     diag.exude_result =
@@ -552,12 +548,12 @@ void refine_and_optimise(const D& domain, const VolumeMeshOptions& options, std:
     if (options.perturb_max_radius_edge > 0) {
       const DihedralWithRadiusEdgeGuard<TrOf<D>> criterion(options.perturb_bound_deg, c3t3.triangulation(),
                                                            options.perturb_max_radius_edge);
-      diag.perturb_result =
-          code_name(CGAL::perturb_mesh_3(c3t3, domain, p::time_limit = 0, p::sliver_bound = options.perturb_bound_deg,
-                                         p::sliver_criterion = criterion));
+      diag.perturb_result = code_name(CGAL::perturb_mesh_3(c3t3, domain, p::time_limit = 0,
+                                                           p::sliver_bound = options.perturb_bound_deg,
+                                                           p::sliver_criterion = criterion));
     } else {
-      diag.perturb_result =
-          code_name(CGAL::perturb_mesh_3(c3t3, domain, p::time_limit = 0, p::sliver_bound = options.perturb_bound_deg));
+      diag.perturb_result = code_name(
+          CGAL::perturb_mesh_3(c3t3, domain, p::time_limit = 0, p::sliver_bound = options.perturb_bound_deg));
     }
   }
   report(0.9);

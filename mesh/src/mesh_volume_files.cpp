@@ -1,5 +1,6 @@
-#include <chrono>
 #include <vtrecon/mesh/mesh_volume_files.hpp>
+
+#include <chrono>
 #include <vtrecon/mesh/tet_quality.hpp>
 #include <vtrecon/mesh/write_tet_mesh_files.hpp>
 

@@ -1,8 +1,8 @@
 #include <vtrecon/viewer_offscreen/render_meshes.hpp>
 
 #define GL_GLEXT_PROTOTYPES 1
-#include <GL/gl.h>
 #include <GL/osmesa.h>
+#include <GL/gl.h>
 
 #include <algorithm>
 #include <array>
@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numeric>
+
 #include <vtrecon/error.hpp>
 
 namespace vtrecon {
@@ -381,17 +382,8 @@ struct OffscreenRenderer::Impl {
 };
 
 OffscreenRenderer::OffscreenRenderer() : impl_(std::make_unique<Impl>()) {
-  const int attribs[] = {OSMESA_FORMAT,
-                         OSMESA_RGBA,
-                         OSMESA_DEPTH_BITS,
-                         24,
-                         OSMESA_STENCIL_BITS,
-                         0,
-                         OSMESA_ACCUM_BITS,
-                         0,
-                         OSMESA_PROFILE,
-                         OSMESA_COMPAT_PROFILE,
-                         0};
+  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 0,
+                         OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_COMPAT_PROFILE, 0};
   impl_->ctx = OSMesaCreateContextAttribs(attribs, nullptr);
   if (!impl_->ctx) throw RunError("render: OSMesa could not create an off-screen OpenGL context");
 }

@@ -1,6 +1,7 @@
+#include <vtrecon/viewer_offscreen/write_frame_pictures.hpp>
+
 #include <vtrecon/cavity/certify_surface.hpp>
 #include <vtrecon/viewer_offscreen/frame_section_plots.hpp>
-#include <vtrecon/viewer_offscreen/write_frame_pictures.hpp>
 #include <vtrecon/viewer_offscreen/write_standard_pictures.hpp>
 
 namespace vtrecon {

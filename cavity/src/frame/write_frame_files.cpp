@@ -1,8 +1,9 @@
+#include <vtrecon/cavity/write_frame_files.hpp>
+
 #include <vtrecon/cavity/frame_outputs.hpp>
 #include <vtrecon/cavity/remesh_surface.hpp>
 #include <vtrecon/cavity/sections_file_json.hpp>
 #include <vtrecon/cavity/stretch_report.hpp>
-#include <vtrecon/cavity/write_frame_files.hpp>
 #include <vtrecon/mesh/append_meshes.hpp>
 #include <vtrecon/mesh/io.hpp>
 #include <vtrecon/mesh/is_closed_manifold.hpp>
