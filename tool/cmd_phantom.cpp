@@ -110,12 +110,41 @@ Eigen::Vector3d parse_triple(const std::string& text, const char* option) {
   return {v[0], v[1], v[2]};
 }
 
-int run_phantom(const PhantomArgs& a) {
-  if (a.list_seams) {
-    for (const auto& [name, kind] : phantom_seam_names()) std::cout << name << "  (default: " << kind << ")\n";
-    return 0;
+// --seam NAME=gap:MM or NAME=overlap:MM.
+SeamSetting parse_seam(const std::string& s) {
+  const auto eq = s.find('='), colon = s.find(':');
+  if (eq == std::string::npos || colon == std::string::npos || colon < eq)
+    throw InputError("phantom: --seam expects NAME=gap:MM or NAME=overlap:MM, found \"" + s + "\"");
+  SeamSetting st;
+  st.seam = s.substr(0, eq);
+  st.kind = s.substr(eq + 1, colon - eq - 1);
+  try {
+    size_t used = 0;
+    const std::string num = s.substr(colon + 1);
+    st.value_mm = std::stod(num, &used);
+    if (used != num.size()) throw std::invalid_argument(num);
+  } catch (const std::exception&) {
+    throw InputError("phantom: --seam " + s + ": the value is not a number");
   }
-  if (a.out.empty()) throw InputError("phantom: --out DIR is required");
+  return st;
+}
+
+// --rotate (degrees, applied x, then y, then z) and --translate (mm).
+Eigen::Matrix4d placement_from(const PhantomArgs& a) {
+  Eigen::Matrix4d M = Eigen::Matrix4d::Identity();
+  if (!a.rotate.empty()) {
+    const Eigen::Vector3d r = parse_triple(a.rotate, "--rotate") * (3.14159265358979323846 / 180.0);
+    M.topLeftCorner<3, 3>() =
+        (Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
+  }
+  if (!a.translate.empty()) M.topRightCorner<3, 1>() = parse_triple(a.translate, "--translate");
+  return M;
+}
+
+// Everything but the shape (area function or sequence end shapes).
+PhantomOptions phantom_options(const PhantomArgs& a) {
   PhantomOptions o;
   o.gap_mm = a.gap;
   o.overlap_mm = a.overlap;
@@ -125,76 +154,61 @@ int run_phantom(const PhantomArgs& a) {
   o.noise_mm = a.noise;
   o.seed = a.seed;
   o.defects = defects_from(a);
-  if (a.branches == "all") o.branches = phantom_branch_names();
+  if (a.branches == "all")
+    o.branches = phantom_branch_names();
   else if (a.branches != "none" && !a.branches.empty()) {
     std::stringstream ss(a.branches);
     std::string b;
     while (std::getline(ss, b, ',')) o.branches.push_back(b);
   }
-  for (const auto& s : a.seams) {
-    const auto eq = s.find('='), colon = s.find(':');
-    if (eq == std::string::npos || colon == std::string::npos || colon < eq)
-      throw InputError("phantom: --seam expects NAME=gap:MM or NAME=overlap:MM, found \"" + s + "\"");
-    SeamSetting st;
-    st.seam = s.substr(0, eq);
-    st.kind = s.substr(eq + 1, colon - eq - 1);
-    try {
-      size_t used = 0;
-      const std::string num = s.substr(colon + 1);
-      st.value_mm = std::stod(num, &used);
-      if (used != num.size()) throw std::invalid_argument(num);
-    } catch (const std::exception&) {
-      throw InputError("phantom: --seam " + s + ": the value is not a number");
-    }
-    o.seams.push_back(st);
-  }
-  Units units = Units::mm;
-  if (a.units == "cm") units = Units::cm;
-  else if (a.units == "m") units = Units::m;
-  Eigen::Matrix4d M = Eigen::Matrix4d::Identity();
-  if (!a.rotate.empty()) {
-    const Eigen::Vector3d r = parse_triple(a.rotate, "--rotate") * (3.14159265358979323846 / 180.0);
-    M.topLeftCorner<3, 3>() = (Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) *
-                               Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
-                               Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX())).toRotationMatrix();
-  }
-  if (!a.translate.empty()) M.topRightCorner<3, 1>() = parse_triple(a.translate, "--translate");
-  o.placement = M;
+  for (const auto& s : a.seams) o.seams.push_back(parse_seam(s));
+  o.placement = placement_from(a);
+  return o;
+}
 
-  const bool sequence = !a.from.empty() || !a.to.empty() || a.frames > 0;
-  if (sequence) {
-    if (a.from.empty() || a.to.empty() || a.frames < 2)
-      throw InputError("phantom: a sequence needs --from SHAPE --to SHAPE --frames N (N >= 2)");
-    if (!a.vowel.empty() || !a.areafunction.empty())
-      throw InputError("phantom: --vowel/--areafunction cannot be combined with --from/--to");
-    const AreaFunction from = shape_from(a.from, "--from"), to = shape_from(a.to, "--to");
-    if (!o.branches.empty())
-      spdlog::warn("phantom: side branches are cut with booleans, so articulator connectivity varies across frames");
-    if (!(a.frame_interval > 0) || !(a.plane_spacing > 0))
-      throw InputError("phantom: --frame-interval and --plane-spacing must be > 0");
-    ProgressBar bar("phantom sequence");
-    const auto t0 = std::chrono::steady_clock::now();
-    SequenceDescription seq;  // sequence.json beside the frames, for `vtrecon sequence`
-    seq.name = "phantom " + a.from + " -> " + a.to;
-    make_phantom_sequence(o, from, to, a.frames, [&](int k, const PhantomResult& r) {
-      char name[32];
-      std::snprintf(name, sizeof name, "frame_%03d", k);
-      write_phantom(r, o, std::filesystem::path(a.out) / name, units);
-      seq.frames.push_back({k * a.frame_interval, std::filesystem::path(a.out) / name / "scene.json", {}, {}});
-      // Tube loft with one plane count for all frames (from frame 0's length): identical surface connectivity.
-      if (k == 0)
-        seq.reconstruction = {{"loft", "tube"},
-                              {"planes", static_cast<int>(std::lround(r.midline.length() / a.plane_spacing)) + 1}};
-      bar.update(static_cast<double>(k + 1) / a.frames);
-      spdlog::debug("frame {}: cavity volume {:.1f} mm^3", k, r.cavity_volume_mesh_mm3);
-    });
-    bar.finish();
-    save_sequence(seq, std::filesystem::path(a.out) / "sequence.json");
-    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::cout << "wrote " << a.frames << " frames (" << a.from << " -> " << a.to << ") to " << a.out << " in " << sec
-              << " s\n";
-    return 0;
-  }
+Units units_from(const std::string& units) {
+  if (units == "cm") return Units::cm;
+  if (units == "m") return Units::m;
+  return Units::mm;
+}
+
+// --from SHAPE --to SHAPE --frames N: OUT/frame_NNN/ and OUT/sequence.json.
+int write_phantom_sequence(const PhantomArgs& a, const PhantomOptions& o, Units units) {
+  if (a.from.empty() || a.to.empty() || a.frames < 2)
+    throw InputError("phantom: a sequence needs --from SHAPE --to SHAPE --frames N (N >= 2)");
+  if (!a.vowel.empty() || !a.areafunction.empty())
+    throw InputError("phantom: --vowel/--areafunction cannot be combined with --from/--to");
+  const AreaFunction from = shape_from(a.from, "--from"), to = shape_from(a.to, "--to");
+  if (!o.branches.empty())
+    spdlog::warn("phantom: side branches are cut with booleans, so articulator connectivity varies across frames");
+  if (!(a.frame_interval > 0) || !(a.plane_spacing > 0))
+    throw InputError("phantom: --frame-interval and --plane-spacing must be > 0");
+  ProgressBar bar("phantom sequence");
+  const auto t0 = std::chrono::steady_clock::now();
+  SequenceDescription seq;  // sequence.json beside the frames, for `vtrecon sequence`
+  seq.name = "phantom " + a.from + " -> " + a.to;
+  make_phantom_sequence(o, from, to, a.frames, [&](int k, const PhantomResult& r) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%03d", k);
+    write_phantom(r, o, std::filesystem::path(a.out) / name, units);
+    seq.frames.push_back({k * a.frame_interval, std::filesystem::path(a.out) / name / "scene.json", {}, {}});
+    // Tube loft with one plane count for all frames (from frame 0's length): identical surface connectivity.
+    if (k == 0)
+      seq.reconstruction = {{"loft", "tube"},
+                            {"planes", static_cast<int>(std::lround(r.midline.length() / a.plane_spacing)) + 1}};
+    bar.update(static_cast<double>(k + 1) / a.frames);
+    spdlog::debug("frame {}: cavity volume {:.1f} mm^3", k, r.cavity_volume_mesh_mm3);
+  });
+  bar.finish();
+  save_sequence(seq, std::filesystem::path(a.out) / "sequence.json");
+  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::cout << "wrote " << a.frames << " frames (" << a.from << " -> " << a.to << ") to " << a.out << " in " << sec
+            << " s\n";
+  return 0;
+}
+
+// One phantom of --vowel or --areafunction (default the bundled /a/).
+int write_single_phantom(const PhantomArgs& a, PhantomOptions& o, Units units) {
   if (!a.vowel.empty() && !a.areafunction.empty())
     throw InputError("phantom: give either --vowel or --areafunction, not both");
   o.area_function = !a.areafunction.empty() ? load_area_function_csv(a.areafunction)
@@ -213,6 +227,18 @@ int run_phantom(const PhantomArgs& a) {
   std::cout << "generated in " << r.seconds << " s; wrote " << (std::filesystem::path(a.out) / "scene.json").string()
             << "\n";
   return 0;
+}
+
+int run_phantom(const PhantomArgs& a) {
+  if (a.list_seams) {
+    for (const auto& [name, kind] : phantom_seam_names()) std::cout << name << "  (default: " << kind << ")\n";
+    return 0;
+  }
+  if (a.out.empty()) throw InputError("phantom: --out DIR is required");
+  PhantomOptions o = phantom_options(a);
+  const Units units = units_from(a.units);
+  const bool sequence = !a.from.empty() || !a.to.empty() || a.frames > 0;
+  return sequence ? write_phantom_sequence(a, o, units) : write_single_phantom(a, o, units);
 }
 
 }  // namespace

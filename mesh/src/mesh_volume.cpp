@@ -219,24 +219,25 @@ void refine_and_optimise(const D& domain, const VolumeMeshOptions& options, std:
 template <class C3t3, class PatchIndex>
 void extract(const C3t3& c3t3, PatchIndex patch_index, const LabelOfFacet& label_of, const std::string& name,
              TetMesh& out);
-}  // namespace
 
-VolumeMeshResult mesh_volume(const TriMesh& surface, const VolumeMeshOptions& options,
-                             const std::function<void(double)>& progress) {
-  validate(options);
-  auto report = [&](double f) {
-    if (progress) progress(f);
-  };
-  const std::string name = surface.name.empty() ? std::string("<unnamed>") : surface.name;
+void validate_surface(const TriMesh& surface, const std::string& name) {
   if (surface.num_faces() < 4 || surface.num_vertices() < 4)
     throw InputError("mesh_volume: surface '" + name + "' has " + std::to_string(surface.num_faces()) +
                      " faces, expected a closed surface (at least 4 faces)");
   if (surface.labels.size() != 0 && surface.labels.size() != surface.F.rows())
     throw InputError("mesh_volume: surface '" + name + "' has " + std::to_string(surface.labels.size()) +
                      " labels for " + std::to_string(surface.num_faces()) + " faces, expected one per face");
-  VolumeMeshResult result;
-  auto& diag = result.diagnostics;
-  double volume = 0, area = 0;
+}
+
+struct SurfaceMeasures {
+  double volume = 0, area = 0;  // mm^3, mm^2
+};
+
+// With options.check_input the surface must pass check_mesh (its report goes to diag.input_check); else volume and
+// area are summed directly.
+SurfaceMeasures measure_input(const TriMesh& surface, const VolumeMeshOptions& options, const std::string& name,
+                              VolumeMeshDiagnostics& diag) {
+  SurfaceMeasures m;
   if (options.check_input) {
     const MeshCheck check = check_mesh(surface);
     diag.input_check = to_json(check);
@@ -246,33 +247,37 @@ VolumeMeshResult mesh_volume(const TriMesh& surface, const VolumeMeshOptions& op
       throw InputError("mesh_volume: surface '" + name + "' is not certified (" + why +
                        "), refusing to mesh it; check report: " + diag.input_check.dump());
     }
-    volume = check.volume;
-    area = check.area;
+    m.volume = check.volume;
+    m.area = check.area;
   } else {
     for (int f = 0; f < surface.num_faces(); ++f) {
       Eigen::Vector3d a = surface.V.row(surface.F(f, 0)), b = surface.V.row(surface.F(f, 1)),
                       c = surface.V.row(surface.F(f, 2));
-      volume += a.dot(b.cross(c)) / 6.0;
-      area += 0.5 * (b - a).cross(c - a).norm();
+      m.volume += a.dot(b.cross(c)) / 6.0;
+      m.area += 0.5 * (b - a).cross(c - a).norm();
     }
   }
-  // The element-count check refuses absurd sizes whatever the vertex budget; an explicit max_vertices replaces
-  // only the automatic budget.
-  const std::size_t automatic_max_vertices = check_budget(surface, options, volume, area);
-  const std::size_t max_vertices = options.max_vertices > 0 ? options.max_vertices : automatic_max_vertices;
+  return m;
+}
 
-  // Mesh_3 surface patches are numbered 1..K (0 means "no patch" inside CGAL), one per distinct label.
+// Mesh_3 surface patches are numbered 1..K (0 means "no patch" inside CGAL), one per distinct label (diag.labels,
+// ascending).
+std::vector<int> face_patches(const TriMesh& surface, VolumeMeshDiagnostics& diag) {
   std::vector<int> face_patch(surface.num_faces(), 1);
   if (surface.has_labels()) {
     std::set<int> distinct(surface.labels.data(), surface.labels.data() + surface.labels.size());
     diag.labels.assign(distinct.begin(), distinct.end());
     for (int f = 0; f < surface.num_faces(); ++f)
-      face_patch[f] = 1 + static_cast<int>(std::lower_bound(diag.labels.begin(), diag.labels.end(),
-                                                            surface.labels[f]) - diag.labels.begin());
+      face_patch[f] = 1 + static_cast<int>(std::lower_bound(diag.labels.begin(), diag.labels.end(), surface.labels[f]) -
+                                           diag.labels.begin());
   } else {
     diag.labels = {surface_label::unknown};
   }
+  return face_patch;
+}
 
+// The surface as a CGAL halfedge mesh with each face's patch in "f:patch_id".
+SurfaceMesh to_surface_mesh(const TriMesh& surface, const std::vector<int>& face_patch, const std::string& name) {
   SurfaceMesh sm;
   std::vector<SurfaceMesh::Vertex_index> vh(surface.num_vertices());
   for (int v = 0; v < surface.num_vertices(); ++v)
@@ -285,89 +290,146 @@ VolumeMeshResult mesh_volume(const TriMesh& surface, const VolumeMeshOptions& op
                        " cannot be added to a 2-manifold halfedge mesh, expected a closed 2-manifold surface");
     put(pid, fh, face_patch[f]);
   }
+  return sm;
+}
+
+// The curves to protect (feature_curves), refused past options.max_feature_edges input edges.
+std::vector<FeatureCurve> protected_curves(const TriMesh& surface, const std::vector<int>& face_patch,
+                                           const VolumeMeshOptions& options, const std::string& name,
+                                           VolumeMeshDiagnostics& diag) {
   auto curves = feature_curves(surface, face_patch, options, diag.feature_edges);
   if (diag.feature_edges > options.max_feature_edges)
-    throw RunError("mesh_volume: surface '" + name + "': protection stopped before it began: " +
-                   std::to_string(diag.feature_edges) + " input edges on feature curves, more than max_feature_edges = " +
-                   std::to_string(options.max_feature_edges) +
-                   "; raise label_border_angle_deg / feature_angle_deg or remesh the surface");
+    throw RunError(
+        "mesh_volume: surface '" + name +
+        "': protection stopped before it began: " + std::to_string(diag.feature_edges) +
+        " input edges on feature curves, more than max_feature_edges = " + std::to_string(options.max_feature_edges) +
+        "; raise label_border_angle_deg / feature_angle_deg or remesh the surface");
   diag.feature_curves = static_cast<int>(curves.size());
+  return curves;
+}
+
+const char* const kCgalHint =
+    "); try a larger edge_size_mm / facet_size_mm or a larger label_border_angle_deg, or remesh the surface";
+
+// What mesh_volume meshes and with what: shared by both domains.
+struct MeshJob {
+  const TriMesh& surface;
+  const SurfaceMesh& sm;
+  const std::vector<FeatureCurve>& curves;
+  const VolumeMeshOptions& options;
+  std::size_t max_vertices;
+  const std::string& name;
+  const std::function<void(double)>& report;
+};
+
+// Polyhedral domain: Mesh_3 intersects segments with the input triangles; facets carry their patch's label.
+void mesh_polyhedral(const MeshJob& job, CGAL::Random& domain_rng, VolumeMeshDiagnostics& diag, TetMesh& out) {
+  PolyDomain domain(job.sm, &domain_rng);
+  if (!job.curves.empty())
+    domain.add_features_and_incidences(job.curves.begin(), job.curves.end(),
+                                       CGAL::First_of_pair_property_map<FeatureCurve>(),
+                                       CGAL::Second_of_pair_property_map<FeatureCurve>());
+  C3t3Of<PolyDomain> c3t3;
+  try {
+    refine_and_optimise(domain, job.options, job.max_vertices, job.name, diag, job.report, c3t3);
+  } catch (const CGAL::Failure_exception& e) {
+    throw RunError("mesh_volume: CGAL Mesh_3 (polyhedral domain) failed on surface '" + job.name + "' (" + e.message() +
+                   kCgalHint + ", or use the implicit domain");
+  }
+  const LabelOfFacet label_of = [&](int patch, const Eigen::Vector3d&) {
+    return patch >= 1 && patch <= static_cast<int>(diag.labels.size()) ? diag.labels[patch - 1]
+                                                                       : surface_label::unknown;
+  };
+  extract(
+      c3t3, [](int patch) { return patch; }, label_of, job.name, out);
+}
+
+// The domain is the inside of the surface, asked point by point (ray parity on an AABB tree); Mesh_3 finds the
+// boundary by bisection between inside and outside points. Unlike the polyhedral domain it never intersects
+// segments with input triangles, so slivers, near-duplicate vertices and knife-edge folds of a lofted surface
+// cannot stall or break it: what it cannot resolve at the requested accuracy it leaves out.
+void mesh_implicit(const MeshJob& job, CGAL::Random& domain_rng, VolumeMeshDiagnostics& diag, TetMesh& out) {
+  const SurfaceMesh& sm = job.sm;
+  const TriMesh& surface = job.surface;
+  const VolumeMeshOptions& options = job.options;
+  const CGAL::Bbox_3 box = CGAL::Polygon_mesh_processing::bbox(sm);
+  // Rays along the surface's thinnest extent (left-right for a vocal tract) cross it the fewest times.
+  int thin = 0;
+  for (int k = 1; k < 3; ++k)
+    if (box.max(k) - box.min(k) < box.max(thin) - box.min(thin)) thin = k;
+  std::vector<std::array<Point, 3>> triangles;
+  triangles.reserve(static_cast<size_t>(surface.num_faces()));
+  for (auto f : sm.faces()) {
+    auto h = sm.halfedge(f);
+    triangles.push_back({sm.point(sm.source(h)), sm.point(sm.target(h)), sm.point(sm.target(sm.next(h)))});
+  }
+  const CGAL::Side_of_triangle_mesh<SurfaceMesh, K> cgal_inside(sm);
+  const detail::PointInSurface<K> inside(
+      triangles, thin, [&cgal_inside](const Point& q) { return cgal_inside(q) != CGAL::ON_UNBOUNDED_SIDE; });
+  const std::function<double(const Point&)> level = [&inside](const Point& q) { return inside(q) ? -1.0 : 1.0; };
+  const Point centre((box.xmin() + box.xmax()) / 2, (box.ymin() + box.ymax()) / 2, (box.zmin() + box.zmax()) / 2);
+  const double diagonal = std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
+                                    CGAL::square(box.zmax() - box.zmin()));
+  const double radius = 0.5 * diagonal + std::max(options.facet_size_mm, 1e-3 * diagonal);
+  // The bisection stops at relative_error * (bounding sphere diameter): 1e-7 of ~200 mm is 0.02 um, far below
+  // facet_distance_mm, so boundary vertices lie on the input surface.
+  ImplicitDomain domain = ImplicitDomain::create_implicit_mesh_domain(
+      level, K::Sphere_3(centre, radius * radius),
+      CGAL::parameters::relative_error_bound = options.boundary_relative_error, CGAL::parameters::p_rng = &domain_rng);
+  std::vector<Polyline> polylines;
+  for (const FeatureCurve& c : job.curves) polylines.push_back(c.first);
+  if (!polylines.empty()) domain.add_features(polylines.begin(), polylines.end());
+  C3t3Of<ImplicitDomain> c3t3;
+  try {
+    refine_and_optimise(domain, options, job.max_vertices, job.name, diag, job.report, c3t3);
+  } catch (const CGAL::Failure_exception& e) {
+    throw RunError("mesh_volume: CGAL Mesh_3 (implicit domain) failed on surface '" + job.name + "' (" + e.message() +
+                   kCgalHint);
+  }
+  // Boundary facets take the label of the nearest input face to their centroid.
+  using Primitive = CGAL::AABB_face_graph_triangle_primitive<SurfaceMesh>;
+  CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>> tree(faces(sm).first, faces(sm).second, sm);
+  tree.accelerate_distance_queries();
+  const LabelOfFacet label_of = [&](int, const Eigen::Vector3d& c) {
+    if (!surface.has_labels()) return surface_label::unknown;
+    const auto hit = tree.closest_point_and_primitive(Point(c.x(), c.y(), c.z()));
+    return static_cast<int>(surface.labels[static_cast<Eigen::Index>(hit.second.idx())]);
+  };
+  extract(
+      c3t3, [](const auto&) { return 0; }, label_of, job.name, out);
+}
+
+}  // namespace
+
+VolumeMeshResult mesh_volume(const TriMesh& surface, const VolumeMeshOptions& options,
+                             const std::function<void(double)>& progress) {
+  validate(options);
+  const std::function<void(double)> report = [&](double f) {
+    if (progress) progress(f);
+  };
+  const std::string name = surface.name.empty() ? std::string("<unnamed>") : surface.name;
+  validate_surface(surface, name);
+  VolumeMeshResult result;
+  auto& diag = result.diagnostics;
+  const SurfaceMeasures measures = measure_input(surface, options, name, diag);
+  // The element-count check refuses absurd sizes whatever the vertex budget; an explicit max_vertices replaces
+  // only the automatic budget.
+  const std::size_t automatic_max_vertices = check_budget(surface, options, measures.volume, measures.area);
+  const std::size_t max_vertices = options.max_vertices > 0 ? options.max_vertices : automatic_max_vertices;
+
+  const std::vector<int> face_patch = face_patches(surface, diag);
+  const SurfaceMesh sm = to_surface_mesh(surface, face_patch, name);
+  const std::vector<FeatureCurve> curves = protected_curves(surface, face_patch, options, name, diag);
   report(0.05);
 
-  const std::string cgal_hint =
-      "); try a larger edge_size_mm / facet_size_mm or a larger label_border_angle_deg, or remesh the surface";
   // Every random choice (initial points, perturbation directions) is drawn from generators seeded here.
   CGAL::get_default_random() = CGAL::Random(options.seed);
   CGAL::Random domain_rng(options.seed);
-  if (options.domain == VolumeDomain::polyhedral) {
-    PolyDomain domain(sm, &domain_rng);
-    if (!curves.empty())
-      domain.add_features_and_incidences(curves.begin(), curves.end(),
-                                         CGAL::First_of_pair_property_map<FeatureCurve>(),
-                                         CGAL::Second_of_pair_property_map<FeatureCurve>());
-    C3t3Of<PolyDomain> c3t3;
-    try {
-      refine_and_optimise(domain, options, max_vertices, name, diag, report, c3t3);
-    } catch (const CGAL::Failure_exception& e) {
-      throw RunError("mesh_volume: CGAL Mesh_3 (polyhedral domain) failed on surface '" + name + "' (" +
-                     e.message() + cgal_hint + ", or use the implicit domain");
-    }
-    const LabelOfFacet label_of = [&](int patch, const Eigen::Vector3d&) {
-      return patch >= 1 && patch <= static_cast<int>(diag.labels.size()) ? diag.labels[patch - 1]
-                                                                          : surface_label::unknown;
-    };
-    extract(c3t3, [](int patch) { return patch; }, label_of, name, result.mesh);
-  } else {
-    // The domain is the inside of the surface, asked point by point (ray parity on an AABB tree); Mesh_3 finds
-    // the boundary by bisection between inside and outside points. Unlike the polyhedral domain it never
-    // intersects segments with input triangles, so slivers, near-duplicate vertices and knife-edge folds of a
-    // lofted surface cannot stall or break it: what it cannot resolve at the requested accuracy it leaves out.
-    const CGAL::Bbox_3 box = CGAL::Polygon_mesh_processing::bbox(sm);
-    // Rays along the surface's thinnest extent (left-right for a vocal tract) cross it the fewest times.
-    int thin = 0;
-    for (int k = 1; k < 3; ++k)
-      if (box.max(k) - box.min(k) < box.max(thin) - box.min(thin)) thin = k;
-    std::vector<std::array<Point, 3>> triangles;
-    triangles.reserve(static_cast<size_t>(surface.num_faces()));
-    for (auto f : sm.faces()) {
-      auto h = sm.halfedge(f);
-      triangles.push_back({sm.point(sm.source(h)), sm.point(sm.target(h)), sm.point(sm.target(sm.next(h)))});
-    }
-    const CGAL::Side_of_triangle_mesh<SurfaceMesh, K> cgal_inside(sm);
-    const detail::PointInSurface<K> inside(triangles, thin, [&cgal_inside](const Point& q) {
-      return cgal_inside(q) != CGAL::ON_UNBOUNDED_SIDE;
-    });
-    const std::function<double(const Point&)> level = [&inside](const Point& q) { return inside(q) ? -1.0 : 1.0; };
-    const Point centre((box.xmin() + box.xmax()) / 2, (box.ymin() + box.ymax()) / 2, (box.zmin() + box.zmax()) / 2);
-    const double diagonal = std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
-                                      CGAL::square(box.zmax() - box.zmin()));
-    const double radius = 0.5 * diagonal + std::max(options.facet_size_mm, 1e-3 * diagonal);
-    // The bisection stops at relative_error * (bounding sphere diameter): 1e-7 of ~200 mm is 0.02 um, far below
-    // facet_distance_mm, so boundary vertices lie on the input surface.
-    ImplicitDomain domain = ImplicitDomain::create_implicit_mesh_domain(
-        level, K::Sphere_3(centre, radius * radius), CGAL::parameters::relative_error_bound = options.boundary_relative_error,
-        CGAL::parameters::p_rng = &domain_rng);
-    std::vector<Polyline> polylines;
-    for (const FeatureCurve& c : curves) polylines.push_back(c.first);
-    if (!polylines.empty()) domain.add_features(polylines.begin(), polylines.end());
-    C3t3Of<ImplicitDomain> c3t3;
-    try {
-      refine_and_optimise(domain, options, max_vertices, name, diag, report, c3t3);
-    } catch (const CGAL::Failure_exception& e) {
-      throw RunError("mesh_volume: CGAL Mesh_3 (implicit domain) failed on surface '" + name + "' (" +
-                     e.message() + cgal_hint);
-    }
-    // Boundary facets take the label of the nearest input face to their centroid.
-    using Primitive = CGAL::AABB_face_graph_triangle_primitive<SurfaceMesh>;
-    CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>> tree(faces(sm).first, faces(sm).second, sm);
-    tree.accelerate_distance_queries();
-    const LabelOfFacet label_of = [&](int, const Eigen::Vector3d& c) {
-      if (!surface.has_labels()) return surface_label::unknown;
-      const auto hit = tree.closest_point_and_primitive(Point(c.x(), c.y(), c.z()));
-      return static_cast<int>(surface.labels[static_cast<Eigen::Index>(hit.second.idx())]);
-    };
-    extract(c3t3, [](const auto&) { return 0; }, label_of, name, result.mesh);
-  }
+  const MeshJob job{surface, sm, curves, options, max_vertices, name, report};
+  if (options.domain == VolumeDomain::polyhedral)
+    mesh_polyhedral(job, domain_rng, diag, result.mesh);
+  else
+    mesh_implicit(job, domain_rng, diag, result.mesh);
   result.mesh.name = surface.name;
   report(1.0);
   return result;
