@@ -175,6 +175,28 @@ TEST(PlanesAlongMidline, FramesTurnWithARotatedMidline) {
   EXPECT_TRUE(midline_lateral_axis({{0, 0, 0}, {0, 0, 10}, {0, 0, 20}}).isZero());
 }
 
+// The damped iteration always stops moving; a line longer than max_length_ratio times the glottis-lips distance has
+// left the lumen and must not be reported converged. The bent tube's centre line is 1.2 times its chord: accepted at
+// the default 2.0, refused (with where it strays) when the bound is set below that.
+TEST(EstimateMidline, ALineMuchLongerThanTheLandmarksDistanceIsNotConverged) {
+  const BentLine line;
+  const test::Shape tube = test::tube(line.sample(-5.0, 0.5), 10.0, 96);
+  const std::vector<MeshView> views = {tube.view()};
+  const EmbreeScene scene(views);
+  const Landmarks lm = l_landmarks();
+  MidlineEstimateOptions o;
+  const MidlineEstimate ok = estimate_midline(scene, lm, o);
+  EXPECT_TRUE(ok.converged) << ok.message;
+  EXPECT_GT(ok.length_ratio, 1.05);
+  EXPECT_LT(ok.length_ratio, 2.0);
+  o.max_length_ratio = 1.05;
+  const MidlineEstimate bad = estimate_midline(scene, lm, o);
+  EXPECT_FALSE(bad.converged);
+  EXPECT_NE(bad.message.find("it has left the lumen"), std::string::npos) << bad.message;
+  EXPECT_NE(bad.message.find("strays farthest"), std::string::npos) << bad.message;
+  EXPECT_EQ(bad.message.find("not converged after"), std::string::npos) << "it did settle: " << bad.message;
+}
+
 TEST(EstimateMidline, BentTubeConvergesToItsCentreLine) {
   const BentLine line;
   const std::vector<Eigen::Vector3d> centre = line.sample(-5.0, 0.5);

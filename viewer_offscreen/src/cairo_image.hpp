@@ -1,5 +1,6 @@
 #pragma once
-// Internal: conversions between Image (RGB8) and cairo RGB24 surfaces, shared by the plots and stamp_text.
+// Internal: conversions between Image (RGB8) and cairo RGB24 surfaces, shared by the plots and stamp_text, and the
+// plots' axis titles.
 #include <cairo.h>
 
 #include <string>
@@ -12,5 +13,10 @@ namespace vtrecon::detail {
 // RunError when cairo cannot allocate it. The caller destroys it.
 cairo_surface_t* make_surface(int width, int height, const Image* image, const std::string& what);
 Image surface_to_image(cairo_surface_t* surface);
+
+// A plot's x title centred under the plot box (left, top, pw x ph) of an image `height` tall, its y title rotated
+// along the left edge, and its title above, at 1.2 times the font size (`font` px, which stays set afterwards).
+void draw_axis_titles(cairo_t* cr, double left, double top, double pw, double ph, double height, double font,
+                      const std::string& x_title, const std::string& y_title, const std::string& title);
 
 }  // namespace vtrecon::detail

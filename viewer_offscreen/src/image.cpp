@@ -158,6 +158,24 @@ Image surface_to_image(cairo_surface_t* s) {
   return out;
 }
 
+void draw_axis_titles(cairo_t* cr, double left, double top, double pw, double ph, double height, double font,
+                      const std::string& x_title, const std::string& y_title, const std::string& title) {
+  cairo_text_extents_t e;
+  cairo_text_extents(cr, x_title.c_str(), &e);
+  cairo_move_to(cr, left + pw / 2 - e.x_advance / 2, height - 0.6 * font);
+  cairo_show_text(cr, x_title.c_str());
+  cairo_text_extents(cr, y_title.c_str(), &e);
+  cairo_save(cr);
+  cairo_move_to(cr, 1.2 * font, top + ph / 2 + e.x_advance / 2);
+  cairo_rotate(cr, -M_PI / 2);
+  cairo_show_text(cr, y_title.c_str());
+  cairo_restore(cr);
+  cairo_set_font_size(cr, 1.2 * font);
+  cairo_move_to(cr, left, 1.8 * font);
+  cairo_show_text(cr, title.c_str());
+  cairo_set_font_size(cr, font);
+}
+
 }  // namespace detail
 
 void stamp_text(Image& image, const std::string& text, Corner corner, double font_px) {

@@ -119,22 +119,9 @@ void draw_grid(cairo_t* cr, const PlotFrame& f) {
 
 // Axis titles and the plot's title.
 void draw_titles(cairo_t* cr, const PlotFrame& f, const AreaPlotOptions& o) {
-  const std::string xl = "distance from the glottis s (mm)";
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, xl.c_str(), &e);
-  cairo_move_to(cr, f.left + f.pw / 2 - e.x_advance / 2, o.height - 0.6 * f.font_px);
-  cairo_show_text(cr, xl.c_str());
   const std::string yl = o.area_in_cm2 ? "area (cm\u00b2)" : "area (mm\u00b2)";
-  cairo_text_extents(cr, yl.c_str(), &e);
-  cairo_save(cr);
-  cairo_move_to(cr, 1.2 * f.font_px, f.top + f.ph / 2 + e.x_advance / 2);
-  cairo_rotate(cr, -M_PI / 2);
-  cairo_show_text(cr, yl.c_str());
-  cairo_restore(cr);
-  cairo_set_font_size(cr, 1.2 * f.font_px);
-  cairo_move_to(cr, f.left, 1.8 * f.font_px);
-  cairo_show_text(cr, o.title.c_str());
-  cairo_set_font_size(cr, f.font_px);
+  detail::draw_axis_titles(cr, f.left, f.top, f.pw, f.ph, o.height, f.font_px, "distance from the glottis s (mm)", yl,
+                           o.title);
 }
 
 // One curve in order of s, clipped to the plot, optionally dashed and with a dot per point (up to 200 points).

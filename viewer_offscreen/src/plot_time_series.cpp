@@ -70,19 +70,7 @@ Axes draw_axes(cairo_t* cr, int width, int height, double x0, double x1, double 
     cairo_move_to(cr, a.left - e.x_advance - 0.4 * a.font, a.Y(y) + 0.35 * a.font);
     cairo_show_text(cr, t.c_str());
   }
-  cairo_text_extents(cr, xl.c_str(), &e);
-  cairo_move_to(cr, a.left + a.pw / 2 - e.x_advance / 2, height - 0.6 * a.font);
-  cairo_show_text(cr, xl.c_str());
-  cairo_text_extents(cr, yl.c_str(), &e);
-  cairo_save(cr);
-  cairo_move_to(cr, 1.2 * a.font, a.top + a.ph / 2 + e.x_advance / 2);
-  cairo_rotate(cr, -M_PI / 2);
-  cairo_show_text(cr, yl.c_str());
-  cairo_restore(cr);
-  cairo_set_font_size(cr, 1.2 * a.font);
-  cairo_move_to(cr, a.left, 1.8 * a.font);
-  cairo_show_text(cr, title.c_str());
-  cairo_set_font_size(cr, a.font);
+  detail::draw_axis_titles(cr, a.left, a.top, a.pw, a.ph, height, a.font, xl, yl, title);
   return a;
 }
 

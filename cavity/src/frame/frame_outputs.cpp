@@ -97,6 +97,7 @@ nlohmann::json frame_report_json(const FrameResult& r, const ReconstructOptions&
     report["midline_estimate"] = {{"iterations", r.midline->iterations}, {"converged", r.midline->converged},
                                   {"change_mm", r.midline->change}, {"message", r.midline->message},
                                   {"residual_mm", r.midline->residual}, {"from_sections", r.midline->used_sections},
+                                  {"length_ratio", r.midline->length_ratio},
                                   {"symmetry_plane", r.midline->symmetry
                                                          ? nlohmann::json{{"normal", {r.midline->symmetry->normal.x(),
                                                                                      r.midline->symmetry->normal.y(),

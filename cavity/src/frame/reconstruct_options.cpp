@@ -223,6 +223,7 @@ void read_midline_estimate(Fields& g, ReconstructOptions& o) {
   g.number("damping", o.midline_estimate.damping, true);
   g.boolean("symmetric", o.midline_estimate.symmetric);
   g.number("symmetric_max_error_mm", o.midline_estimate.symmetric_max_error, true);
+  g.number("max_length_ratio", o.midline_estimate.max_length_ratio, true);
 }
 
 }  // namespace
@@ -381,7 +382,8 @@ nlohmann::json to_json(const ReconstructOptions& o) {
         {"damping_after", o.midline_estimate.damping_after},
         {"damping", o.midline_estimate.damping},
         {"symmetric", o.midline_estimate.symmetric},
-        {"symmetric_max_error_mm", o.midline_estimate.symmetric_max_error}}},
+        {"symmetric_max_error_mm", o.midline_estimate.symmetric_max_error},
+        {"max_length_ratio", o.midline_estimate.max_length_ratio}}},
   };
 }
 

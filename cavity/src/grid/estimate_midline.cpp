@@ -405,6 +405,32 @@ bool centring_iteration(Fan& fan, const Landmarks& lm, const MidlineEstimateOpti
   return change < opt.tolerance;
 }
 
+// A midline much longer than the glottis-lips distance has left the lumen (max_length_ratio): not converged, and the
+// message says where it strays farthest from the glottis-lips chord.
+void check_length(const Landmarks& lm, const MidlineEstimateOptions& opt, MidlineEstimate& out) {
+  const std::vector<Eigen::Vector3d>& m = out.midline;
+  const double chord = (lm.lips - lm.glottis).norm();
+  double length = 0.0, far = -1.0, far_s = 0.0, s = 0.0;
+  Eigen::Vector3d far_p = lm.glottis;
+  const Eigen::Vector3d d = (lm.lips - lm.glottis) / chord;
+  for (size_t i = 0; i < m.size(); ++i) {
+    if (i > 0) s += (m[i] - m[i - 1]).norm();
+    const Eigen::Vector3d r = m[i] - lm.glottis;
+    const double off = (r - r.dot(d) * d).norm();
+    if (off > far) far = off, far_s = s, far_p = m[i];
+  }
+  length = s;
+  out.length_ratio = length / chord;
+  if (!(opt.max_length_ratio > 0) || out.length_ratio <= opt.max_length_ratio) return;
+  out.converged = false;
+  std::ostringstream msg;
+  msg << "the midline is " << length << " mm long, " << out.length_ratio << " times the glottis-lips distance of "
+      << chord << " mm (max_length_ratio " << opt.max_length_ratio
+      << "): it has left the lumen; it strays farthest from the glottis-lips chord at s = " << far_s << " mm, "
+      << str(far_p) << ", " << far << " mm off it (give landmarks.midline by hand, or check the landmarks)";
+  out.message += msg.str();
+}
+
 }  // namespace
 
 MidlineEstimate estimate_midline(const EmbreeScene& scene, const Landmarks& lm, const MidlineEstimateOptions& opt) {
@@ -433,7 +459,9 @@ MidlineEstimate estimate_midline(const EmbreeScene& scene, const Landmarks& lm, 
     }
   out.midline = resample(poly, opt.spacing);
   out.rays_cast = fan.rays_cast;
-  if (!out.converged) {
+  const bool settled = out.converged;
+  check_length(lm, opt, out);
+  if (!settled) {
     std::ostringstream m;
     m << "not converged after " << out.iterations << " iterations: last change " << out.change.back()
       << " mm > tolerance " << opt.tolerance << " mm";

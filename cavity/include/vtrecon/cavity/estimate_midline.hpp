@@ -53,6 +53,13 @@ struct MidlineEstimateOptions {
   // mean mirror distance at most symmetric_max_error_mm; otherwise the midline moves freely (and the report says so).
   bool symmetric = true;
   double symmetric_max_error = 2.0;  // mm
+  // A midline longer than this many times the glottis-lips distance is not accepted as converged: it has left the
+  // lumen (looped through the tongue or round a side cavity). A tract turns by about a right angle between the
+  // glottis and the lips, so its length is at most about sqrt(2) times that distance for two straight legs and less
+  // for a rounded bend (Badin: 175 mm for 102 mm, 1.71, its pharynx leaning back); 2.0 leaves room for a wavy path and
+  // still catches a loop. The damped iteration always stops moving, so without this check a wandering estimate
+  // would be reported converged. 0 = no check.
+  double max_length_ratio = 2.0;
 };
 
 struct MidlineEstimate {
@@ -69,6 +76,7 @@ struct MidlineEstimate {
   // smoothing. What "centred" means after the damping has stopped the iteration.
   double residual = 0.0;
   bool used_sections = false;            // centres from a SectionCentre callback, not ray fans
+  double length_ratio = 0.0;             // the midline's length over the glottis-lips distance
   std::optional<SymmetryPlane> symmetry;  // when the midline was kept in the mid-sagittal plane
 };
 
