@@ -12,6 +12,7 @@ import pytest
 import vtrecon
 
 distributed = pytest.importorskip("distributed")
+dask = pytest.importorskip("dask")
 
 OPTIONS = {"spacing_mm": 3.0}  # fewer planes: a quicker frame, the same code paths
 
@@ -38,7 +39,8 @@ def serial(sequence):
 
 @pytest.fixture(scope="module")
 def client():
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as c:
+    with dask.config.set(vtrecon.sweep.worker_config()), \
+            distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as c:
         with distributed.Client(c) as cl:
             yield cl
 
@@ -59,6 +61,27 @@ def test_cluster_results_are_identical_to_serial(serial, client):
     for a, b in zip(ref, res):
         same(a, b)
     assert not np.array_equal(res[0]["area_function"]["area_mm2"], res[1]["area_function"]["area_mm2"])  # frames differ
+
+
+def test_worker_config_drops_only_the_malloc_trim_threshold(client):
+    env = client.run(lambda: {k: os.environ.get(k) for k in ("MALLOC_TRIM_THRESHOLD_", "OMP_NUM_THREADS")})
+    assert len(env) == 2
+    for e in env.values():
+        assert e["MALLOC_TRIM_THRESHOLD_"] is None  # Dask's default would set 65536 (1.2-1.5x slower frames)
+        assert e["OMP_NUM_THREADS"] == "1"          # Dask's other settings are kept
+
+
+def test_frames_per_task_changes_nothing_but_the_batching(serial, client):
+    frames, ref = serial
+    for k in (1, 3, len(frames)):  # one frame per task, uneven batches, everything in one task
+        res = vtrecon.sweep(frames, OPTIONS, client=client, frames_per_task=k)
+        assert [r["index"] for r in res] == list(range(len(frames)))
+        for a, b in zip(ref, res):
+            same(a, b)
+        if k == len(frames):
+            assert len({r["pid"] for r in res}) == 1  # a single task runs in a single worker
+    with pytest.raises(vtrecon.InputError, match="frames_per_task"):
+        vtrecon.sweep(frames, OPTIONS, client=client, frames_per_task=-1)
 
 
 def test_a_failing_frame_is_reported_and_the_others_complete(serial, client, tmp_path):
@@ -86,7 +109,8 @@ def test_a_worker_killed_mid_sweep_is_retried_elsewhere(serial, client):
             return
         w, keys = next(iter(busy.items()))
         killed["pid"] = client.run(os.getpid)[w]
-        killed["frames"] = [int(str(k).split("-")[2]) for k in keys]
+        # Keys vtrecon-frames-<first>-<last>-<sweep>: every frame of every task the worker holds.
+        killed["frames"] = [i for k in keys for i in range(int(str(k).split("-")[2]), int(str(k).split("-")[3]) + 1)]
         os.kill(killed["pid"], signal.SIGKILL)
 
     res = vtrecon.sweep(frames, OPTIONS, client=client, on_result=kill_a_busy_worker)

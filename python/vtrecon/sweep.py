@@ -138,8 +138,38 @@ def _resumable(entry, frame, out):
             and all(os.path.exists(os.path.join(out, p)) for p in entry.get("files", [])) and entry.get("files"))
 
 
+def worker_config():
+    """Dask configuration for worker processes that run VTRecon at full speed: use it as
+    ``with dask.config.set(vtrecon.sweep.worker_config()): LocalCluster(...)`` (``--local`` does).
+
+    Dask's nanny starts workers with ``MALLOC_TRIM_THRESHOLD_=65536`` (to hand freed memory back to the system).
+    Setting that variable also fixes glibc's mmap threshold, so every allocation above 128 KiB becomes a fresh mmap
+    and munmap; reconstruction allocates many such buffers (CGAL, Embree), and a frame then ran 1.2-1.5 times slower
+    in a worker than in a plain process (measured in docs/python.md). This keeps Dask's other settings (one thread
+    for OpenMP, MKL and OpenBLAS) and drops that one."""
+    import dask
+    env = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}) or {})
+    env.pop("MALLOC_TRIM_THRESHOLD_", None)
+    return {"distributed.nanny.pre-spawn-environ": env}
+
+
+def run_frames(frames, options, out=None, return_surface=True, frame_timeout=0.0):
+    """Several frames in one task, one after the other (see ``frames_per_task``); one result per frame."""
+    return [run_frame(fr, options, out, return_surface, frame_timeout) for fr in frames]
+
+
+def _frames_per_task(frames_per_task, n_frames, client):
+    """0 = automatic: two tasks per worker, so that Dask's cost per task (tens of ms: scheduling, the round trip)
+    is paid a few times per worker rather than once per frame, while a slow frame still leaves the other worker
+    tasks to take. Measured in docs/python.md."""
+    if frames_per_task > 0:
+        return frames_per_task
+    workers = max(1, len(client.scheduler_info().get("workers", {})))
+    return max(1, -(-n_frames // (2 * workers)))
+
+
 def sweep(frames, options=None, client=None, out=None, retries=2, return_surface=True, on_result=None,
-          frame_timeout=0.0):
+          frame_timeout=0.0, frames_per_task=0):
     """Reconstructs every frame; returns one dict per frame, in frame order.
 
     Each dict: index, time_s, scene, ok, error (the one-line message when not ok), error_type, certified,
@@ -148,7 +178,13 @@ def sweep(frames, options=None, client=None, out=None, retries=2, return_surface
     manifest in ``out`` lists them as done. ``on_result(result)`` is called in this process as each frame finishes.
     ``frame_timeout`` (seconds, 0 = none): a frame still running after it stops at its next stage boundary and is
     returned with ok=False (RunError), recorded as failed in the manifest, so the next run with ``out`` retries it.
+    ``frames_per_task`` (cluster only): frames sent to a worker together, in frame order (0 = automatic: two tasks
+    per worker). A worker that dies takes its task's frames with it; Dask runs the task again elsewhere, and the
+    results are the same because each frame depends only on its scene and options.
     """
+    if not isinstance(frames_per_task, int) or isinstance(frames_per_task, bool) or frames_per_task < 0:
+        from . import InputError
+        raise InputError(f"sweep: frames_per_task must be an integer >= 0 (0 = automatic), got {frames_per_task!r}")
     if not isinstance(frame_timeout, (int, float)) or isinstance(frame_timeout, bool) or not frame_timeout >= 0 \
             or frame_timeout == float("inf"):
         from . import InputError
@@ -184,10 +220,15 @@ def sweep(frames, options=None, client=None, out=None, retries=2, return_surface
             finish(run_frame(fr, options, out, return_surface, frame_timeout))
     else:
         from distributed import as_completed
-        futures = client.map(run_frame, todo, options=options, out=out, return_surface=return_surface,
-                             frame_timeout=frame_timeout, retries=retries, pure=False, key=[f"vtrecon-frame-{fr['index']}-{id(todo)}" for fr in todo])
+        k = _frames_per_task(frames_per_task, len(todo), client)
+        tasks = [todo[i:i + k] for i in range(0, len(todo), k)]
+        # Keys name the frames of each task (vtrecon-frames-<first>-<last>-<sweep>), for dashboards and for tests.
+        keys = [f"vtrecon-frames-{t[0]['index']}-{t[-1]['index']}-{id(todo)}" for t in tasks]
+        futures = client.map(run_frames, tasks, options=options, out=out, return_surface=return_surface,
+                             frame_timeout=frame_timeout, retries=retries, pure=False, key=keys)
         for fut in as_completed(futures):
-            finish(fut.result())
+            for r in fut.result():
+                finish(r)
     return sorted(results, key=lambda r: r["index"])
 
 
@@ -202,6 +243,8 @@ def main(argv=None):
     g.add_argument("--local", type=int, default=0, metavar="N",
                    help="start a LocalCluster of N worker processes (0: run serially in this process)")
     p.add_argument("--retries", type=int, default=2, help="retries of a frame after an unexpected worker error")
+    p.add_argument("--frames-per-task", type=int, default=0, metavar="N",
+                   help="frames sent to a worker together (0 = automatic: two tasks per worker)")
     p.add_argument("--frame-timeout", type=float, default=0.0, metavar="SECONDS",
                    help="wall-clock limit per frame: a frame still running stops at its next stage and is recorded "
                         "as failed (rerun with the same --out to retry it); 0 = no limit (default)")
@@ -214,15 +257,17 @@ def main(argv=None):
             from distributed import Client
             client = Client(a.scheduler)
         elif a.local > 0:
+            import dask
             from distributed import Client, LocalCluster
-            cluster = LocalCluster(n_workers=a.local, threads_per_worker=1, processes=True, dashboard_address=None)
+            with dask.config.set(worker_config()):
+                cluster = LocalCluster(n_workers=a.local, threads_per_worker=1, processes=True, dashboard_address=None)
             client = Client(cluster)
         try:
             def report(r):
                 state = "resumed" if r.get("resumed") else "ok" if r["ok"] else "FAILED: " + r["error"]
                 print(f"frame {r['index']} (t = {r['time_s']:g} s): {state}", flush=True)
             results = sweep(frames, options, client=client, out=a.out, retries=a.retries, return_surface=False,
-                            on_result=report, frame_timeout=a.frame_timeout)
+                            on_result=report, frame_timeout=a.frame_timeout, frames_per_task=a.frames_per_task)
         finally:
             if client is not None:
                 client.close()
