@@ -5,6 +5,7 @@ add_library(vtrecon_cavity
   # grid/: slicing grids, midline and symmetry-plane estimates, landmarks, the Section type
   src/grid/estimate_midline.cpp
   src/grid/estimate_symmetry_plane.cpp
+  src/grid/trace_clearance_path.cpp
   src/grid/section.cpp
   src/grid/slicing_grid.cpp
   src/grid/validate_landmarks.cpp

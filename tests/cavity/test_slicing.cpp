@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <vtrecon/cavity/estimate_midline.hpp>
 #include <vtrecon/cavity/slicing_grid.hpp>
+#include <vtrecon/cavity/trace_clearance_path.hpp>
 #include <vtrecon/error.hpp>
 #include <vtrecon/geom/slice_mesh.hpp>
 #include <vtrecon/mesh/io.hpp>
@@ -307,4 +308,104 @@ TEST(EstimateMidline, ArtisynthAirwayLumen) {
   EXPECT_LT(length, 230.0);
   std::printf("ArtiSynth lumen: march %d steps, %d iterations, last change %.4f mm, length %.1f mm, %.2f s\n",
               m.tracking_steps, m.iterations, m.change.back(), length, m.seconds);
+}
+
+// The minimal path of ds / clearance^2 in the tube's mid-plane runs down the middle of the bent tube, from the
+// glottis to the lips, and never touches its wall. The tube is open at both ends: the convex hull of the cut keeps
+// the path from leaving through an end and running round the outside of the bend, which is shorter.
+TEST(ClearancePath, FollowsTheBentTubesMiddle) {
+  const BentLine line;
+  const test::Shape tube = test::tube(line.sample(-5.0, 0.5), 10.0, 96);
+  const std::vector<MeshView> views = {tube.view()};
+  const EmbreeScene scene(views);
+  const Landmarks lm = l_landmarks();
+  const ClearancePath p = trace_clearance_path(scene, lm, {0, 1, 0});
+  ASSERT_TRUE(p.found) << p.message;
+  EXPECT_NEAR((p.points.front() - lm.glottis).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((p.points.back() - lm.lips).norm(), 0.0, 1e-12);
+  const std::vector<Eigen::Vector3d> truth = line.sample(0.0, 0.05);
+  double worst = 0.0, truth_length = 0.0;
+  for (size_t i = 1; i < truth.size(); ++i) truth_length += (truth[i] - truth[i - 1]).norm();
+  for (const auto& q : p.points) {
+    EXPECT_NEAR(q.y(), 0.0, 1e-9);  // in the plane
+    worst = std::max(worst, distance_to_polyline(q, truth));
+  }
+  // Within a grid step of the centre line (a 10 mm tube; measured 0.22 mm).
+  EXPECT_LT(worst, 0.5);
+  EXPECT_GT(p.min_clearance_on_path_mm, 8.0);
+  // The centre line from the glottis to the lips is truth_length - 5 mm long (the tube runs 5 mm past the lips).
+  EXPECT_NEAR(p.length_mm, truth_length - 5.0, 0.06 * truth_length);
+  EXPECT_GT(p.free_cells, 0);
+  EXPECT_LT(p.free_cells, p.grid_cells);
+  std::printf("clearance path: %.1f mm (centre line %.1f), worst %.2f mm off, %d of %d cells free\n", p.length_mm,
+              truth_length - 5.0, worst, p.free_cells, p.grid_cells);
+  // Rotated with the scene: the same path, turned.
+  const Eigen::Matrix3d R = (Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized())).toRotationMatrix();
+  test::Shape turned = tube;
+  for (int i = 0; i < turned.num_vertices(); ++i) {
+    const Eigen::Vector3d q = R * turned.vertex(i);
+    for (int k = 0; k < 3; ++k) turned.V[3 * i + k] = q[k];
+  }
+  const std::vector<MeshView> tviews = {turned.view()};
+  const EmbreeScene tscene(tviews);
+  Landmarks tlm = lm;
+  tlm.glottis = R * lm.glottis;
+  tlm.lips = R * lm.lips;
+  const ClearancePath tp = trace_clearance_path(tscene, tlm, R * Eigen::Vector3d(0, 1, 0));
+  ASSERT_TRUE(tp.found) << tp.message;
+  EXPECT_NEAR(tp.length_mm, p.length_mm, 0.02 * p.length_mm);
+  double tworst = 0.0;
+  for (const auto& q : tp.points) tworst = std::max(tworst, distance_to_polyline(R.transpose() * q, truth));
+  EXPECT_LT(tworst, 0.5);
+}
+
+// Walls everywhere between the landmarks: no path, and a message that says so; bad options are input errors.
+TEST(ClearancePath, NoRouteIsReportedAndBadOptionsAreInputErrors) {
+  test::Shape a = test::box({-5, -5, -5}, {5, 5, 5}), b = test::box({20, -5, -5}, {30, 5, 5});
+  const std::vector<MeshView> views = {a.view(), b.view()};
+  const EmbreeScene scene(views);
+  Landmarks lm;
+  lm.glottis = {0, 0, 0};  // inside box a (its inside is free: far from its walls) ...
+  lm.lips = {25, 0, 0};    // ... and inside box b: the walls of both lie between
+  ClearancePathOptions o;
+  o.end_radius_mm = 1.0;
+  const ClearancePath p = trace_clearance_path(scene, lm, {0, 1, 0}, o);
+  EXPECT_FALSE(p.found);
+  EXPECT_NE(p.message.find("no route"), std::string::npos) << p.message;
+  o.min_clearance_mm = 0.25;  // below the grid step: a wall band diagonal steps can cross
+  EXPECT_THROW(trace_clearance_path(scene, lm, {0, 1, 0}, o), InputError);
+  EXPECT_THROW(trace_clearance_path(scene, lm, {0, 2, 0}), InputError);
+}
+
+// first_guess clearance_path settles on the bent tube's centre line as the march does; automatic keeps the march's
+// estimate when it converges, and when it does not (here: a length bound the true line breaks), restarts from the
+// clearance path and says so.
+TEST(EstimateMidline, FromTheClearancePath) {
+  const BentLine line;
+  const test::Shape tube = test::tube(line.sample(-5.0, 0.5), 10.0, 96);
+  const std::vector<MeshView> views = {tube.view()};
+  const EmbreeScene scene(views);
+  const Landmarks lm = l_landmarks();
+  MidlineEstimateOptions o;
+  o.first_guess = MidlineFirstGuess::clearance_path;
+  const MidlineEstimate m = estimate_midline(scene, lm, o);
+  ASSERT_TRUE(m.symmetry.has_value());
+  EXPECT_EQ(m.first_guess, "clearance_path");
+  EXPECT_EQ(m.tracking_steps, 0);
+  EXPECT_TRUE(m.converged) << m.message;
+  const std::vector<Eigen::Vector3d> truth = line.sample(0.0, 0.05);
+  double worst = 0.0;
+  for (const auto& p : m.midline) worst = std::max(worst, distance_to_polyline(p, truth));
+  EXPECT_LT(worst, 0.3);
+  o.first_guess = MidlineFirstGuess::automatic;
+  const MidlineEstimate a = estimate_midline(scene, lm, o);
+  EXPECT_EQ(a.first_guess, "march");
+  EXPECT_TRUE(a.converged);
+  EXPECT_FALSE(a.clearance_path.found);  // not traced: the march's estimate was kept
+  o.max_length_ratio = 1.05;
+  const MidlineEstimate r = estimate_midline(scene, lm, o);
+  EXPECT_FALSE(r.converged);
+  EXPECT_TRUE(r.clearance_path.found);
+  EXPECT_NE(r.message.find("restarted from the clearance path, which did not converge either"), std::string::npos)
+      << r.message;
 }

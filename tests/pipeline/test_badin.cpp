@@ -22,6 +22,7 @@
 #include <vtrecon/cavity/compare_sections.hpp>
 #include <vtrecon/cavity/find_stretches.hpp>
 #include <vtrecon/cavity/reconstruct_frame.hpp>
+#include <vtrecon/cavity/trace_clearance_path.hpp>
 #include <vtrecon/geom/point_segment.hpp>
 #include <vtrecon/geom/slice_mesh.hpp>
 #include <vtrecon/mesh/io.hpp>
@@ -322,4 +323,56 @@ TEST(Badin, DumpSections) {
   }
   std::ofstream out(std::string(dir) + "/self_intersections.txt");
   for (const auto& [k, v] : per_plane) out << k << " " << v << "\n";
+}
+
+// The clearance path on Badin's articulators, from the two landmarks: up the pharynx and under the palate, about as
+// long as the hand-placed midline (178 mm), never through the tongue. Measured: 185 mm, min clearance 1.12 mm.
+TEST(Badin, ClearancePathRunsUpThePharynxAndUnderThePalate) {
+  VTRECON_REQUIRE_SHARED();
+  Scene scene = load_scene(badin_file());
+  scene.landmarks.midline.clear();
+  const EmbreeScene bvh = build_scene_bvh(scene);
+  const ClearancePath p = trace_clearance_path(bvh, scene.landmarks, {0, 1, 0});
+  ASSERT_TRUE(p.found) << p.message;
+  double max_x_pharynx = 0, z_vault = 0;
+  for (const Eigen::Vector3d& q : p.points) {
+    if (q.z() > 55 && q.z() < 90) max_x_pharynx = std::max(max_x_pharynx, q.x());
+    if (std::abs(q.x() - 90) < 3) z_vault = std::max(z_vault, q.z());
+  }
+  std::cout << "[badin] clearance path " << p.length_mm << " mm, pharynx x " << max_x_pharynx << ", vault z "
+            << z_vault << ", min clearance " << p.min_clearance_on_path_mm << " mm\n";
+  EXPECT_NEAR(p.length_mm, 178.0, 18.0);
+  EXPECT_NEAR(max_x_pharynx, 138.0, 4.0);
+  EXPECT_NEAR(z_vault, 116.5, 4.0);
+  EXPECT_GT(p.min_clearance_on_path_mm, 0.5);
+}
+
+// Badin scaled by 0.9 about the origin (a smaller head): the march from the glottis turns into the valleculae and
+// never reaches the lips, or (with the meshes rounded to 9 digits) its estimate loops through the tongue (363 mm
+// for a 92 mm glottis-lips distance); the chord it fell back to runs through the tongue. The automatic first guess
+// takes the clearance path in both cases; the estimate converges and the surface is certified.
+TEST(Badin, ScaledByNineTenthsStartsFromTheClearancePath) {
+  VTRECON_REQUIRE_SHARED();
+  Scene scene = load_scene(badin_file());
+  ReconstructOptions o = reconstruct_options_from_json(scene.reconstruction, badin_file().string());
+  scene.landmarks.midline.clear();
+  o.grid = GridKind::auto_midline;
+  const double k = 0.9;
+  for (Articulator& a : scene.articulators) a.mesh.V *= k;
+  scene.landmarks.glottis *= k;
+  scene.landmarks.lips *= k;
+  o.window_radius *= k;
+  const EmbreeScene bvh = build_scene_bvh(scene);
+  const FrameResult r = reconstruct_frame(scene, bvh, o);
+  ASSERT_TRUE(r.midline.has_value());
+  std::cout << "[badin 0.9] midline: first guess " << r.midline->first_guess << ", " << r.midline->iterations
+            << " iterations, length ratio " << r.midline->length_ratio << "; " << r.midline->message << "\n";
+  EXPECT_EQ(r.midline->first_guess, "clearance_path");
+  EXPECT_TRUE(r.midline->converged) << r.midline->message;
+  EXPECT_NE(r.midline->message.find("from the clearance path"), std::string::npos);
+  EXPECT_LT(r.midline->length_ratio, 1.8);
+  ASSERT_EQ(r.stretches.size(), 1u);
+  ASSERT_TRUE(r.certification.has_value()) << r.loft_error;
+  EXPECT_TRUE(r.certification->certified()) << r.loft_error;
+  EXPECT_TRUE(r.leaked_planes.empty());
 }

@@ -35,6 +35,20 @@ std::string area_function_csv(const std::vector<AreaFunctionRow>& rows) {
 
 namespace {
 
+nlohmann::json points_json(const std::vector<Eigen::Vector3d>& p) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const Eigen::Vector3d& q : p) a.push_back({q.x(), q.y(), q.z()});
+  return a;
+}
+
+// The automatic midline's clearance-path first guess, when it was traced (null otherwise).
+nlohmann::json clearance_path_json(const MidlineEstimate& m) {
+  const ClearancePath& c = m.clearance_path;
+  if (c.grid_cells == 0 && c.message.empty()) return nullptr;
+  return {{"found", c.found},           {"length_mm", c.length_mm},   {"min_clearance_mm", c.min_clearance_on_path_mm},
+          {"grid_cells", c.grid_cells}, {"free_cells", c.free_cells}, {"message", c.message}};
+}
+
 nlohmann::json leaks_json(const FrameResult& r) {
   nlohmann::json leaks = nlohmann::json::array();
   for (int i : r.leaked_planes) {
@@ -98,6 +112,9 @@ nlohmann::json frame_report_json(const FrameResult& r, const ReconstructOptions&
                                   {"change_mm", r.midline->change}, {"message", r.midline->message},
                                   {"residual_mm", r.midline->residual}, {"from_sections", r.midline->used_sections},
                                   {"length_ratio", r.midline->length_ratio},
+                                  {"first_guess", r.midline->first_guess},
+                                  {"first_guess_mm", points_json(r.midline->first_guess_points)},
+                                  {"clearance_path", clearance_path_json(*r.midline)},
                                   {"symmetry_plane", r.midline->symmetry
                                                          ? nlohmann::json{{"normal", {r.midline->symmetry->normal.x(),
                                                                                      r.midline->symmetry->normal.y(),

@@ -224,6 +224,20 @@ void read_midline_estimate(Fields& g, ReconstructOptions& o) {
   g.boolean("symmetric", o.midline_estimate.symmetric);
   g.number("symmetric_max_error_mm", o.midline_estimate.symmetric_max_error, true);
   g.number("max_length_ratio", o.midline_estimate.max_length_ratio, true);
+  g.choice<MidlineFirstGuess>("first_guess", o.midline_estimate.first_guess,
+                              {{"automatic", MidlineFirstGuess::automatic},
+                               {"clearance_path", MidlineFirstGuess::clearance_path},
+                               {"march", MidlineFirstGuess::march}});
+  ClearancePathOptions& c = o.midline_estimate.clearance_path;
+  g.number("path_grid_step_mm", c.grid_step_mm, true);
+  g.number("path_min_clearance_mm", c.min_clearance_mm, true);
+  g.number("path_clearance_power", c.clearance_power);
+  g.number("path_end_radius_mm", c.end_radius_mm);
+  g.integer("path_smoothing", o.midline_estimate.clearance_path_smoothing, 0);
+  if (c.min_clearance_mm < c.grid_step_mm)
+    throw InputError(g.where() + ": /reconstruction/midline_estimate/path_min_clearance_mm: expected at least "
+                     "path_grid_step_mm (" + std::to_string(c.grid_step_mm) + "), found " +
+                     std::to_string(c.min_clearance_mm));
 }
 
 }  // namespace
@@ -383,7 +397,16 @@ nlohmann::json to_json(const ReconstructOptions& o) {
         {"damping", o.midline_estimate.damping},
         {"symmetric", o.midline_estimate.symmetric},
         {"symmetric_max_error_mm", o.midline_estimate.symmetric_max_error},
-        {"max_length_ratio", o.midline_estimate.max_length_ratio}}},
+        {"max_length_ratio", o.midline_estimate.max_length_ratio},
+        {"first_guess",
+         o.midline_estimate.first_guess == MidlineFirstGuess::march
+             ? "march"
+             : (o.midline_estimate.first_guess == MidlineFirstGuess::automatic ? "automatic" : "clearance_path")},
+        {"path_grid_step_mm", o.midline_estimate.clearance_path.grid_step_mm},
+        {"path_min_clearance_mm", o.midline_estimate.clearance_path.min_clearance_mm},
+        {"path_clearance_power", o.midline_estimate.clearance_path.clearance_power},
+        {"path_end_radius_mm", o.midline_estimate.clearance_path.end_radius_mm},
+        {"path_smoothing", o.midline_estimate.clearance_path_smoothing}}},
   };
 }
 

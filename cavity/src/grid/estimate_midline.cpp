@@ -245,6 +245,7 @@ void validate_midline_input(const EmbreeScene& scene, const Landmarks& lm, const
   if (!(opt.spacing > 0.0) || !std::isfinite(opt.spacing)) throw InputError("estimate_midline: spacing must be > 0 mm");
   if (opt.rays < 8) throw InputError("estimate_midline: rays must be >= 8, got " + std::to_string(opt.rays));
   if (!(opt.max_radius > 0.0)) throw InputError("estimate_midline: max_radius must be > 0 mm");
+  if (opt.clearance_path_smoothing < 0) throw InputError("estimate_midline: clearance_path_smoothing must be >= 0");
   if (!(opt.tolerance > 0.0)) throw InputError("estimate_midline: tolerance must be > 0 mm");
   if (!(opt.relaxation > 0.0 && opt.relaxation <= 1.0))
     throw InputError("estimate_midline: relaxation must be in (0, 1]");
@@ -431,6 +432,104 @@ void check_length(const Landmarks& lm, const MidlineEstimateOptions& opt, Midlin
   out.message += msg.str();
 }
 
+// The clearance path resampled at the spacing and smoothed (ends held), or empty when it was not found.
+std::vector<Eigen::Vector3d> clearance_guess(const EmbreeScene& scene, const Landmarks& lm,
+                                             const MidlineEstimateOptions& opt, const Eigen::Vector3d& sym,
+                                             MidlineEstimate& out) {
+  out.clearance_path = trace_clearance_path(scene, lm, sym, opt.clearance_path);
+  if (!out.clearance_path.found) return {};
+  std::vector<Eigen::Vector3d> p = resample(out.clearance_path.points, opt.spacing);
+  const int N = static_cast<int>(p.size());
+  for (int pass = 0; pass < opt.clearance_path_smoothing; ++pass) {
+    std::vector<Eigen::Vector3d> q = p;
+    for (int i = 1; i + 1 < N; ++i) q[i] = 0.25 * p[i - 1] + 0.5 * p[i] + 0.25 * p[i + 1];
+    p.swap(q);
+  }
+  return p;
+}
+
+// The first guess without landmarks.midline: the clearance path when asked for and possible, else the march, else
+// the chord; out.first_guess says which, out.message why a preferred one was not used.
+std::vector<Eigen::Vector3d> first_guess(const EmbreeScene& scene, Fan& fan, const Landmarks& lm,
+                                         const MidlineEstimateOptions& opt, const SectionCentre& section_centre,
+                                         const std::optional<Eigen::Vector3d>& sym, MidlineEstimate& out) {
+  if (opt.first_guess == MidlineFirstGuess::clearance_path) {
+    if (sym) {
+      std::vector<Eigen::Vector3d> p = clearance_guess(scene, lm, opt, *sym, out);
+      if (p.size() >= 3) {
+        out.first_guess = "clearance_path";
+        return p;
+      }
+      out.message += "no clearance path: " + out.clearance_path.message + "; marched instead. ";
+    } else {
+      out.message += "no clearance path without a mid-sagittal plane; marched instead. ";
+    }
+  }
+  std::vector<Eigen::Vector3d> guess = track(fan, lm, opt, out.tracking_steps, section_centre, sym);
+  if (guess.size() >= 3) {
+    out.first_guess = "march";
+    return guess;
+  }
+  // The chord runs through the tongue in a bent tract: automatic takes the clearance path before it.
+  if (opt.first_guess == MidlineFirstGuess::automatic && sym) {
+    std::vector<Eigen::Vector3d> p = clearance_guess(scene, lm, opt, *sym, out);
+    if (p.size() >= 3) {
+      out.first_guess = "clearance_path";
+      out.message += "the march from the glottis did not reach the lips; started from the clearance path. ";
+      return p;
+    }
+  }
+  out.first_guess = "chord";
+  out.message += "the march from the glottis did not reach the lips; started from the straight line. ";
+  return {lm.glottis, lm.lips};
+}
+
+// The centring iterations from `poly`; out.midline, converged, the length check and the message.
+void iterate(Fan& fan, const Landmarks& lm, const MidlineEstimateOptions& opt, const SectionCentre& section_centre,
+             const std::optional<Eigen::Vector3d>& sym, std::vector<Eigen::Vector3d> poly, MidlineEstimate& out) {
+  out.first_guess_points = resample(poly, opt.spacing);
+  for (int it = 1; it <= opt.max_iterations; ++it)
+    if (centring_iteration(fan, lm, opt, section_centre, sym, it, poly, out)) {
+      out.converged = true;
+      break;
+    }
+  out.midline = resample(poly, opt.spacing);
+  const bool settled = out.converged;
+  check_length(lm, opt, out);
+  if (!settled) {
+    std::ostringstream m;
+    m << "not converged after " << out.iterations << " iterations: last change " << out.change.back()
+      << " mm > tolerance " << opt.tolerance << " mm";
+    out.message += m.str();
+  }
+}
+
+// first_guess automatic: the estimate from the march failed (it wandered: too long, or never settled); start again
+// from the clearance path, and keep that estimate when it converges. The message records both.
+void restart_from_clearance_path(const EmbreeScene& scene, Fan& fan, const Landmarks& lm,
+                                 const MidlineEstimateOptions& opt, const SectionCentre& section_centre,
+                                 const Eigen::Vector3d& sym, MidlineEstimate& out) {
+  MidlineEstimate retry;
+  retry.symmetry = out.symmetry;
+  retry.tracking_steps = out.tracking_steps;
+  std::vector<Eigen::Vector3d> poly = clearance_guess(scene, lm, opt, sym, retry);
+  if (poly.size() < 3) {
+    out.clearance_path = retry.clearance_path;
+    out.message += "; no clearance path to restart from: " + retry.clearance_path.message;
+    return;
+  }
+  retry.first_guess = "clearance_path";
+  iterate(fan, lm, opt, section_centre, sym, poly, retry);
+  if (!retry.converged) {
+    out.clearance_path = retry.clearance_path;
+    out.message += "; restarted from the clearance path, which did not converge either: " + retry.message;
+    return;
+  }
+  retry.message = "the estimate from the march did not converge (" + out.message +
+                  "); restarted from the clearance path. " + retry.message;
+  out = std::move(retry);
+}
+
 }  // namespace
 
 MidlineEstimate estimate_midline(const EmbreeScene& scene, const Landmarks& lm, const MidlineEstimateOptions& opt) {
@@ -445,28 +544,15 @@ MidlineEstimate estimate_midline(const EmbreeScene& scene, const Landmarks& lm, 
   MidlineEstimate out;
   const std::optional<Eigen::Vector3d> sym = symmetry_normal(scene, lm, opt, poly, out);
   Fan fan(scene, opt);
-  if (poly.size() == 2) {
-    std::vector<Eigen::Vector3d> guess = track(fan, lm, opt, out.tracking_steps, section_centre, sym);
-    if (guess.size() >= 3)
-      poly = std::move(guess);
-    else
-      out.message = "the march from the glottis did not reach the lips; started from the straight line. ";
-  }
-  for (int it = 1; it <= opt.max_iterations; ++it)
-    if (centring_iteration(fan, lm, opt, section_centre, sym, it, poly, out)) {
-      out.converged = true;
-      break;
-    }
-  out.midline = resample(poly, opt.spacing);
+  if (poly.size() == 2)
+    poly = first_guess(scene, fan, lm, opt, section_centre, sym, out);
+  else
+    out.first_guess = "landmarks.midline";
+  iterate(fan, lm, opt, section_centre, sym, poly, out);
+  if (!out.converged && opt.first_guess == MidlineFirstGuess::automatic && sym &&
+      (out.first_guess == "march" || out.first_guess == "chord"))
+    restart_from_clearance_path(scene, fan, lm, opt, section_centre, *sym, out);
   out.rays_cast = fan.rays_cast;
-  const bool settled = out.converged;
-  check_length(lm, opt, out);
-  if (!settled) {
-    std::ostringstream m;
-    m << "not converged after " << out.iterations << " iterations: last change " << out.change.back()
-      << " mm > tolerance " << opt.tolerance << " mm";
-    out.message += m.str();
-  }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

@@ -20,12 +20,24 @@
 #include <vector>
 
 #include <vtrecon/cavity/estimate_symmetry_plane.hpp>
+#include <vtrecon/cavity/trace_clearance_path.hpp>
 #include <vtrecon/geom/plane.hpp>
 
 #include <vtrecon/geom/embree_scene.hpp>
 #include <vtrecon/mesh/scene.hpp>
 
 namespace vtrecon {
+
+// How the first guess is made when no landmarks.midline is given (see the header comment and
+// trace_clearance_path.hpp).
+enum class MidlineFirstGuess {
+  automatic,       // the march, or the clearance path when the march does not reach the lips; when the estimate
+                   // from the march does not converge (or is longer than max_length_ratio allows: it wandered),
+                   // again from the clearance path, kept when that one converges
+  clearance_path,  // the minimal path of ds / clearance^p in the mid-sagittal plane; the march when the scene is not
+                   // mirror-symmetric (no plane to lay the grid in) or no such path exists
+  march,           // the step-by-step march from the glottis only
+};
 
 struct MidlineEstimateOptions {
   double spacing = 2.0;        // mm between midline points (= the slicing planes of each iteration)
@@ -60,6 +72,17 @@ struct MidlineEstimateOptions {
   // still catches a loop. The damped iteration always stops moving, so without this check a wandering estimate
   // would be reported converged. 0 = no check.
   double max_length_ratio = 2.0;
+  // The first guess without landmarks.midline. Automatic by default: the march, whose estimates are the ones
+  // measured on Badin and its rotations, and the clearance path when the march's estimate fails. A global route is
+  // not sent through the tongue by one wrong turn at a side pocket, as the march was on Badin scaled by 0.9; but
+  // the damped iteration stops wherever it is, and from the clearance path it stopped elsewhere on rotated copies
+  // of Badin (volumes 0 to +27 % off, one uncertified, against 0 to +21 % from the march), so it is the fallback.
+  MidlineFirstGuess first_guess = MidlineFirstGuess::automatic;
+  ClearancePathOptions clearance_path;
+  // Passes of (1/4, 1/2, 1/4) smoothing over the clearance path's points once resampled at `spacing`: the path
+  // steps from cell to cell, so it zigzags by up to half a grid step, which tilts central-difference plane normals
+  // by several degrees. 4 passes average over about 4 spacings, short against the radius of the tract's bend.
+  int clearance_path_smoothing = 4;
 };
 
 struct MidlineEstimate {
@@ -70,6 +93,10 @@ struct MidlineEstimate {
   int unenclosed_points = 0;             // last iteration: interior points whose ray fan did not close
   int rays_cast = 0;                     // over the march and all iterations
   int tracking_steps = 0;                // steps of the first-guess march (0 when landmarks.midline was given)
+  // What the iteration started from: "landmarks.midline", "clearance_path", "march" or "chord" (the march failed).
+  std::string first_guess;
+  ClearancePath clearance_path;          // when it was traced (first_guess clearance_path, or tried and failed)
+  std::vector<Eigen::Vector3d> first_guess_points;  // the polyline the kept estimate's iterations started from, mm
   double seconds = 0.0;
   std::string message;                   // why it did not converge, when it did not
   // Last iteration: the largest distance between a midline point and the centre of its section (mm), before
