@@ -6,6 +6,7 @@ add_library(vtrecon_acoustics
   src/synthesize_vowel.cpp
   src/synthesize_vowel_3d.cpp
   src/wall_pressure.cpp
+  src/plot_canvas.cpp
   src/plot_spectrum.cpp
   src/analyse_tract.cpp
   src/write_frame_acoustics.cpp

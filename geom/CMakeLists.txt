@@ -1,6 +1,9 @@
 # geom: plain geometric types (planes, 2D polygons), Embree acceleration, plane slicing, ray casting.
 add_library(vtrecon_geom
   src/plane.cpp
+  src/plane_from_point_normal.cpp
+  src/rigid_transform.cpp
+  src/ray_fan.cpp
   src/embree_scene.cpp
   src/slice_mesh.cpp
   src/polygon.cpp

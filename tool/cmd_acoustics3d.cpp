@@ -14,9 +14,9 @@
 #include <vtrecon/acoustics/compare_1d_3d.hpp>
 #include <vtrecon/error.hpp>
 #include <vtrecon/acoustics/wall_pressure.hpp>
-#include <vtrecon/mesh/labels.hpp>
 #include <vtrecon/mesh/read_tet_mesh.hpp>
 #include <vtrecon/viewer_offscreen/render_surface_field.hpp>
+#include <vtrecon/viewer_offscreen/tract_frame_from_openings.hpp>
 
 namespace vtrecon::tool {
 namespace {
@@ -28,35 +28,13 @@ struct Acoustics3dArgs {
   bool no_fields = false, no_png = false, no_complex = false, json = false, no_wav = false;
 };
 
-// The view of a tract from its caps, so the lateral view shows its length whatever the mesh's axes: superior
-// against the glottis cap's outward normal, anterior along the lip cap's (made orthogonal). The documented scene
-// convention when either cap is missing or the two are parallel.
-AnatomicalFrame frame_from_caps(const TriMesh& s) {
-  Eigen::Vector3d n_in = Eigen::Vector3d::Zero(), n_out = Eigen::Vector3d::Zero();
-  for (int f = 0; f < s.num_faces(); ++f) {
-    const Eigen::Vector3d a = s.V.row(s.F(f, 0)), b = s.V.row(s.F(f, 1)), c = s.V.row(s.F(f, 2));
-    const Eigen::Vector3d n = (b - a).cross(c - a);  // 2 x area, outward
-    if (s.labels[f] == surface_label::inlet) n_in += n;
-    if (s.labels[f] == surface_label::outlet) n_out += n;
-  }
-  AnatomicalFrame fr;
-  const Eigen::Vector3d sup = -n_in.normalized();
-  const Eigen::Vector3d ant = n_out - n_out.dot(sup) * sup;
-  if (n_in.norm() == 0 || n_out.norm() == 0 || ant.norm() < 0.1 * n_out.norm()) return fr;
-  fr.superior = sup;
-  fr.anterior = ant.normalized();
-  fr.left = fr.superior.cross(fr.anterior);
-  fr.from_landmarks = true;
-  return fr;
-}
-
 // pressure_F<k>.png next to pressure_F<k>.vtu: |p| on the cavity's boundary at each formant, lateral view.
 void write_wall_pressure_pngs(const vtrecon::acoustics::Analysis3dResult& r, const std::string& out) {
   for (size_t k = 0; k < r.fields.size() && k < r.formants.formants.size(); ++k) {
     auto w = vtrecon::acoustics::wall_pressure(r.system.mesh, r.fields[k]);
     for (double& v : w.abs_p) v *= 1e-6;  // Pa per m^3/s -> Pa per cm^3/s
     SurfaceFieldOptions so;
-    so.frame = frame_from_caps(w.surface);
+    so.frame = tract_frame_from_openings(w.surface);
     char title[160];
     std::snprintf(title, sizeof title, "%s: |p| at F%zu = %.0f Hz (max %.3g Pa per cm^3/s)", r.system.mesh.name.c_str(),
                   k + 1, r.formants.formants[k].frequency, *std::max_element(w.abs_p.begin(), w.abs_p.end()));

@@ -6,11 +6,9 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <memory>
-#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,6 +16,7 @@
 #include "commands.hpp"
 #include <vtrecon/cavity/reconstruct_frame.hpp>
 #include <vtrecon/error.hpp>
+#include <vtrecon/geom/ray_fan.hpp>
 #include <vtrecon/mesh/scene_io.hpp>
 
 namespace vtrecon::tool {
@@ -48,18 +47,12 @@ double peak_rss_mib() {
 // The rays LoS casts: `rays_per_plane` directions evenly spread in each plane, from the section's seed (the view
 // point LoS would use) or, for a leaked plane without one, from the grid's midline point.
 std::vector<Ray> in_plane_rays(const FrameResult& r, int rays_per_plane, double max_distance) {
+  const std::vector<Point2> directions = fan_directions(rays_per_plane);
   std::vector<Ray> rays;
   rays.reserve(r.sections.size() * static_cast<size_t>(rays_per_plane));
   for (const Section& s : r.sections) {
-    const Eigen::Vector3d origin = s.plane.to_3d(s.seed);
-    for (int k = 0; k < rays_per_plane; ++k) {
-      const double a = 2.0 * std::numbers::pi * k / rays_per_plane;
-      Ray ray;
-      ray.origin = origin;
-      ray.direction = std::cos(a) * s.plane.u + std::sin(a) * s.plane.v;
-      ray.t_far = 2.0 * max_distance;
-      rays.push_back(ray);
-    }
+    const std::vector<Ray> fan = ray_fan(s.plane, s.seed, directions, 2.0 * max_distance);
+    rays.insert(rays.end(), fan.begin(), fan.end());
   }
   return rays;
 }

@@ -1,7 +1,6 @@
 // vtrecon phantom: writes a phantom scene with a known cavity (see docs/phantom.md).
 #include <spdlog/spdlog.h>
 
-#include <Eigen/Geometry>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -12,6 +11,7 @@
 #include "progress.hpp"
 #include <vtrecon/biomech/make_phantom.hpp>
 #include <vtrecon/error.hpp>
+#include <vtrecon/geom/rigid_transform.hpp>
 #include <vtrecon/mesh/sequence_io.hpp>
 
 namespace vtrecon::tool {
@@ -131,16 +131,10 @@ SeamSetting parse_seam(const std::string& s) {
 
 // --rotate (degrees, applied x, then y, then z) and --translate (mm).
 Eigen::Matrix4d placement_from(const PhantomArgs& a) {
-  Eigen::Matrix4d M = Eigen::Matrix4d::Identity();
-  if (!a.rotate.empty()) {
-    const Eigen::Vector3d r = parse_triple(a.rotate, "--rotate") * (3.14159265358979323846 / 180.0);
-    M.topLeftCorner<3, 3>() =
-        (Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
-         Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()))
-            .toRotationMatrix();
-  }
-  if (!a.translate.empty()) M.topRightCorner<3, 1>() = parse_triple(a.translate, "--translate");
-  return M;
+  const Eigen::Vector3d rotate = a.rotate.empty() ? Eigen::Vector3d::Zero() : parse_triple(a.rotate, "--rotate");
+  const Eigen::Vector3d translate =
+      a.translate.empty() ? Eigen::Vector3d::Zero() : parse_triple(a.translate, "--translate");
+  return rigid_transform(rotate, translate);
 }
 
 // Everything but the shape (area function or sequence end shapes).

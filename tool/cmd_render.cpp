@@ -5,9 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,6 +14,7 @@
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/io.hpp>
 #include <vtrecon/mesh/scene_io.hpp>
+#include <vtrecon/viewer_offscreen/load_plane_draws.hpp>
 #include <vtrecon/viewer_offscreen/render_scene.hpp>
 #include <vtrecon/viewer_offscreen/render_sequence.hpp>
 
@@ -138,65 +137,6 @@ TriMesh load_cavity(const std::string& arg, Units units) {
   return load_mesh(p, lo);
 }
 
-Eigen::Vector3d vec3(const nlohmann::json& j, const std::string& where) {
-  if (!j.is_array() || j.size() != 3 || !j[0].is_number() || !j[1].is_number() || !j[2].is_number())
-    throw InputError(where + ": expected an array of 3 numbers");
-  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
-}
-
-// Planes file: {"planes": [{"origin": [x,y,z], "normal": [..], "u": [..], "half_u_mm": .., "half_v_mm": ..}]},
-// a bare array of such objects, or a phantom's ground_truth.json (its "area_function" stations).
-std::vector<PlaneDraw> load_planes(const std::string& file, int step, double default_half) {
-  std::ifstream in(file);
-  if (!in) throw InputError("--planes " + file + ": cannot open the file");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError("--planes " + file + ": not valid JSON: " + e.what());
-  }
-  std::string key;
-  const nlohmann::json* arr = &j;
-  if (j.is_object() && j.contains("planes")) {
-    arr = &j["planes"];
-    key = "/planes";
-  } else if (j.is_object() && j.contains("area_function")) {
-    arr = &j["area_function"];
-    key = "/area_function";
-  }
-  if (!arr->is_array())
-    throw InputError("--planes " + file + ": expected an array of planes, {\"planes\": [...]} or a phantom "
-                     "ground_truth.json");
-  std::vector<PlaneDraw> out;
-  for (std::size_t i = 0; i < arr->size(); i += static_cast<std::size_t>(step)) {
-    const nlohmann::json& p = (*arr)[i];
-    const std::string where = "--planes " + file + " " + key + "/" + std::to_string(i);
-    if (!p.is_object()) throw InputError(where + ": expected an object");
-    const char* okey = p.contains("origin_mm") ? "origin_mm" : "origin";
-    if (!p.contains(okey) || !p.contains("normal"))
-      throw InputError(where + ": expected fields \"origin\" (or \"origin_mm\") and \"normal\"");
-    const Eigen::Vector3d o = vec3(p[okey], where + "/" + okey), n = vec3(p["normal"], where + "/normal");
-    if (n.norm() < 1e-12) throw InputError(where + "/normal: zero vector");
-    Eigen::Vector3d u = std::abs(n.normalized().x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-    if (p.contains("u")) u = vec3(p["u"], where + "/u");
-    PlaneDraw d;
-    d.plane = Plane::from_normal(o, n.normalized(), u);
-    d.half_u = d.half_v = default_half;
-    auto num = [&](const char* k, double& v, double scale) {
-      if (!p.contains(k)) return;
-      if (!p[k].is_number() || !(p[k].get<double>() > 0))
-        throw InputError(where + "/" + k + ": expected a number > 0");
-      v = scale * p[k].get<double>();
-    };
-    num("half_u_mm", d.half_u, 1.0);
-    num("half_v_mm", d.half_v, 1.0);
-    num("semi_u_mm", d.half_u, 1.25);
-    num("semi_v_mm", d.half_v, 1.25);
-    out.push_back(d);
-  }
-  return out;
-}
-
 Camera explicit_camera(const std::vector<double>& c) {
   if (c.size() != 10)
     throw InputError("--camera: expected 10 numbers ex,ey,ez,tx,ty,tz,ux,uy,uz,fov_deg (got " +
@@ -272,7 +212,10 @@ int run_render(const RenderArgs& a) {
   const Eigen::AlignedBox3d box = scene_bounds(scene, cavity.get());
   if (!a.planes.empty()) {
     if (a.plane_step < 1) throw InputError("--plane-step must be >= 1");
-    in.planes = load_planes(a.planes, a.plane_step, box.isEmpty() ? 20.0 : 0.2 * box.sizes().norm());
+    PlaneFileOptions po;
+    po.step = a.plane_step;
+    po.default_half_mm = box.isEmpty() ? 20.0 : 0.2 * box.sizes().norm();
+    in.planes = load_plane_draws(a.planes, po, "--planes");
   }
   const Camera cam = a.camera.empty() ? fit_camera(view, box, anatomical_frame(scene.landmarks),
                                                    static_cast<double>(w) / h, a.ortho)

@@ -17,6 +17,7 @@
 #include "sequence_run.hpp"
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/io.hpp>
+#include <vtrecon/mesh/write_file_atomic.hpp>
 #include <vtrecon/viewer_offscreen/camera.hpp>
 #include <vtrecon/viewer_offscreen/plot_area_function.hpp>
 #include <vtrecon/viewer_offscreen/render_scene.hpp>
@@ -83,22 +84,23 @@ Image side_by_side(const Image& left, const Image& right) {
 
 std::string mp4_of(const SequenceRunOptions& o, json& j) {
   if (!on_path("ffmpeg")) return "ffmpeg is not on PATH: no mp4 written (install the Debian package ffmpeg)";
-  const fs::path tmp = o.out / "movie.tmp.mp4", mp4 = o.out / "movie.mp4";
+  const fs::path mp4 = o.out / "movie.mp4";
   char fps[32];
   std::snprintf(fps, sizeof fps, "%g", o.fps);
-  // One encoder thread and no encoder/time metadata: the same frames give the same bytes.
-  const int rc = run_program({"ffmpeg", "-nostdin", "-y", "-loglevel", "error", "-framerate", fps, "-pattern_type",
-                              "glob", "-i", (o.out / "movie" / "frame_*.png").string(), "-vf",
-                              "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-pix_fmt", "yuv420p", "-threads",
-                              "1", "-map_metadata", "-1", "-fflags", "+bitexact", "-flags:v", "+bitexact",
-                              tmp.string()});
-  std::error_code ec;
-  if (rc != 0) {
-    fs::remove(tmp, ec);
-    return "ffmpeg failed (exit code " + std::to_string(rc) + "): no mp4 written";
+  try {
+    // ffmpeg writes the temporary file itself ("-f mp4": its name does not end in .mp4).
+    write_file_atomic_at(mp4, [&](const fs::path& tmp) {
+      // One encoder thread and no encoder/time metadata: the same frames give the same bytes.
+      const int rc = run_program({"ffmpeg", "-nostdin", "-y", "-loglevel", "error", "-framerate", fps,
+                                  "-pattern_type", "glob", "-i", (o.out / "movie" / "frame_*.png").string(), "-vf",
+                                  "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-pix_fmt", "yuv420p",
+                                  "-threads", "1", "-map_metadata", "-1", "-fflags", "+bitexact", "-flags:v",
+                                  "+bitexact", "-f", "mp4", tmp.string()});
+      if (rc != 0) throw RunError("ffmpeg failed (exit code " + std::to_string(rc) + "): no mp4 written");
+    });
+  } catch (const RunError& e) {
+    return e.what();
   }
-  fs::rename(tmp, mp4, ec);
-  if (ec) return "cannot rename " + tmp.string() + ": " + ec.message();
   j["mp4"] = "movie.mp4";
   return "";
 }

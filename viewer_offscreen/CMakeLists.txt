@@ -3,8 +3,10 @@ add_library(vtrecon_viewer_offscreen
   src/palette.cpp
   src/image.cpp
   src/camera.cpp
+  src/tract_frame_from_openings.cpp
   src/render_meshes.cpp
   src/render_scene.cpp
+  src/load_plane_draws.cpp
   src/plot_section.cpp
   src/plot_area_function.cpp
   src/render_sequence.cpp

@@ -5,24 +5,18 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <memory>
 #include <numbers>
 #include <vector>
 
 #include <vtrecon/error.hpp>
-#include <vtrecon/mesh/write_file_atomic.hpp>
+
+#include "plot_canvas.hpp"
 
 namespace vtrecon::acoustics {
 namespace {
 
-// A "nice" tick step (1, 2 or 5 times a power of ten) giving about `target` ticks over `range`.
-double nice_step(double range, int target) {
-  const double raw = range / target;
-  const double p = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * p >= raw) return m * p;
-  return 10.0 * p;
-}
+using detail::nice_step;
+using detail::text_at;
 
 const char* quantity_label(FormantQuantity q) {
   switch (q) {
@@ -61,14 +55,6 @@ SpectrumAxes spectrum_axes(const TransferFunction& tf, const std::vector<double>
   a.pw = o.width - a.left - a.right;
   a.ph = o.height - a.top - a.bottom;
   return a;
-}
-
-// Text anchored at (x, y): ax, ay are the fractions of its width and height left of and above the anchor.
-void text_at(cairo_t* cr, const char* s, double x, double y, double ax, double ay) {
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, s, &e);
-  cairo_move_to(cr, x - ax * e.width - e.x_bearing, y - ay * e.height - e.y_bearing);
-  cairo_show_text(cr, s);
 }
 
 // Grid and ticks, the plot's box, the axis titles and the title.
@@ -161,22 +147,11 @@ void plot_spectrum_png(const TransferFunction& tf, FormantQuantity quantity, con
   const std::vector<double> db = response_db(tf, quantity);
   const SpectrumAxes axes = spectrum_axes(tf, db, o);
 
-  cairo_surface_t* surf = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, o.width, o.height);
-  cairo_t* cr = cairo_create(surf);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, 13);
-  draw_axes(cr, axes, quantity, o);
-  draw_formant_markers(cr, axes, formants);
-  draw_curve(cr, axes, tf, db);
-  cairo_destroy(cr);
-
-  const std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> owned(surf, cairo_surface_destroy);
-  write_file_atomic_at(file, [&](const std::filesystem::path& tmp) {
-    const cairo_status_t st = cairo_surface_write_to_png(surf, tmp.c_str());
-    if (st != CAIRO_STATUS_SUCCESS) throw RunError(file.string() + ": cannot write PNG: " + cairo_status_to_string(st));
-  });
+  const detail::PlotCanvas canvas(o.width, o.height);
+  draw_axes(canvas.cr(), axes, quantity, o);
+  draw_formant_markers(canvas.cr(), axes, formants);
+  draw_curve(canvas.cr(), axes, tf, db);
+  canvas.write_png(file);
 }
 
 }  // namespace vtrecon::acoustics

@@ -9,16 +9,13 @@
 
 #include <vtrecon/error.hpp>
 
+#include "plot_canvas.hpp"
+
 namespace vtrecon::acoustics {
 namespace {
 
-double nice_step(double range, int target) {
-  const double raw = range / target;
-  const double p = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * p >= raw) return m * p;
-  return 10.0 * p;
-}
+using detail::nice_step;
+using detail::text_at;
 
 double db_of(const TractResponse& r, FormantQuantity q) {
   return 20.0 * std::log10(std::max(std::abs(select(r, q)), 1e-300));
@@ -29,13 +26,6 @@ struct Frame {
   double X(double f) const { return left + (f - f0) / (f1 - f0) * pw; }
   double Y(double v) const { return top + (ymax - std::clamp(v, ymin, ymax)) / (ymax - ymin) * ph; }
 };
-
-void text_at(cairo_t* cr, const char* s, double x, double y, double ax, double ay) {
-  cairo_text_extents_t e;
-  cairo_text_extents(cr, s, &e);
-  cairo_move_to(cr, x - ax * e.width - e.x_bearing, y - ay * e.height - e.y_bearing);
-  cairo_show_text(cr, s);
-}
 
 void axes(cairo_t* cr, const Frame& F, const SpectrumPlotOptions& o, const char* ylabel) {
   char buf[64];
@@ -119,24 +109,10 @@ void plot_transfer_comparison_png(const std::vector<TransferCurve>& curves, Form
   F.ymin = F.ymax - std::ceil(o.dynamic_range / ys) * ys;
   F.pw = o.width - F.left - 20;
   F.ph = o.height - F.top - 60;
-  cairo_surface_t* surf = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, o.width, o.height);
-  cairo_t* cr = cairo_create(surf);
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
-  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(cr, 13);
-  axes(cr, F, o, q == FormantQuantity::u_lips ? "|U_lips / U_glottis| (dB)" : "|H| (dB re 1 Pa s/m^3)");
-  for (size_t k = 0; k < curves.size(); ++k) curve(cr, F, curves[k], q, static_cast<int>(k));
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  const cairo_status_t st = cairo_surface_write_to_png(surf, tmp.c_str());
-  cairo_destroy(cr);
-  cairo_surface_destroy(surf);
-  if (st != CAIRO_STATUS_SUCCESS) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw RunError(file.string() + ": cannot write PNG: " + cairo_status_to_string(st));
-  }
-  std::filesystem::rename(tmp, file);
+  const detail::PlotCanvas canvas(o.width, o.height);
+  axes(canvas.cr(), F, o, q == FormantQuantity::u_lips ? "|U_lips / U_glottis| (dB)" : "|H| (dB re 1 Pa s/m^3)");
+  for (size_t k = 0; k < curves.size(); ++k) curve(canvas.cr(), F, curves[k], q, static_cast<int>(k));
+  canvas.write_png(file);
 }
 
 }  // namespace vtrecon::acoustics

@@ -12,6 +12,7 @@
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/io.hpp>
 #include <vtrecon/mesh/labels.hpp>
+#include <vtrecon/mesh/write_file_atomic.hpp>
 #include <vtrecon/mesh/write_tet_mesh.hpp>
 
 namespace vtrecon {
@@ -48,41 +49,6 @@ int label_of(const TetMesh& m, int f) {
   return m.boundary_labels.size() == m.B.rows() ? m.boundary_labels[f] : surface_label::unknown;
 }
 int physical_tag(int label) { return label > 0 ? label : kUnknownPhysicalTag; }
-
-// A file is produced under "<file>.tmp" and renamed into place by commit(), so readers never see half a file.
-class AtomicFile {
- public:
-  explicit AtomicFile(fs::path file) : file_(std::move(file)), tmp_(file_.string() + ".tmp") {
-    out_.open(tmp_, std::ios::binary | std::ios::trunc);
-    if (!out_) throw RunError("write_tet_mesh: cannot open '" + tmp_.string() + "' for writing");
-    out_.precision(17);
-  }
-  ~AtomicFile() {
-    if (!committed_) {
-      out_.close();
-      std::error_code ec;
-      fs::remove(tmp_, ec);
-    }
-  }
-  std::ostream& out() { return out_; }
-  // Flushes and closes; rename happens in commit() so several files can be renamed together.
-  void close() {
-    out_.close();
-    if (out_.fail()) throw RunError("write_tet_mesh: writing '" + tmp_.string() + "' failed (disk full?)");
-  }
-  void commit() {
-    std::error_code ec;
-    fs::rename(tmp_, file_, ec);
-    if (ec) throw RunError("write_tet_mesh: cannot rename '" + tmp_.string() + "' to '" + file_.string() + "': " +
-                           ec.message());
-    committed_ = true;
-  }
-
- private:
-  fs::path file_, tmp_;
-  std::ofstream out_;
-  bool committed_ = false;
-};
 
 struct Groups {
   std::vector<int> labels;      // distinct boundary labels, sorted: surface entity k+1 holds labels[k]
@@ -323,24 +289,26 @@ void write_vtu(const TetMesh& m, std::ostream& o, bool appended, const std::vect
 // TetGen numbers from 1 here (its readers accept the first index given in the file).
 void write_tetgen(const TetMesh& m, const fs::path& file) {
   const fs::path stem = file.parent_path() / file.stem();
-  AtomicFile node(stem.string() + ".node"), ele(stem.string() + ".ele"), face(stem.string() + ".face");
-  node.out() << m.num_nodes() << " 3 0 0\n";
-  for (int v = 0; v < m.num_nodes(); ++v)
-    node.out() << v + 1 << ' ' << m.V(v, 0) << ' ' << m.V(v, 1) << ' ' << m.V(v, 2) << '\n';
-  ele.out() << m.num_tets() << " 4 1\n";
-  for (int t = 0; t < m.num_tets(); ++t)
-    ele.out() << t + 1 << ' ' << m.T(t, 0) + 1 << ' ' << m.T(t, 1) + 1 << ' ' << m.T(t, 2) + 1 << ' '
-              << m.T(t, 3) + 1 << ' ' << subdomain_of(m, t) << '\n';
-  face.out() << m.num_boundary_faces() << " 1\n";
-  for (int f = 0; f < m.num_boundary_faces(); ++f)
-    face.out() << f + 1 << ' ' << m.B(f, 0) + 1 << ' ' << m.B(f, 1) + 1 << ' ' << m.B(f, 2) + 1 << ' '
-               << label_of(m, f) << '\n';
-  node.close();
-  ele.close();
-  face.close();
-  node.commit();
-  ele.commit();
-  face.commit();
+  auto node = [&](std::ostream& o) {
+    o.precision(17);
+    o << m.num_nodes() << " 3 0 0\n";
+    for (int v = 0; v < m.num_nodes(); ++v)
+      o << v + 1 << ' ' << m.V(v, 0) << ' ' << m.V(v, 1) << ' ' << m.V(v, 2) << '\n';
+  };
+  auto ele = [&](std::ostream& o) {
+    o << m.num_tets() << " 4 1\n";
+    for (int t = 0; t < m.num_tets(); ++t)
+      o << t + 1 << ' ' << m.T(t, 0) + 1 << ' ' << m.T(t, 1) + 1 << ' ' << m.T(t, 2) + 1 << ' ' << m.T(t, 3) + 1 << ' '
+        << subdomain_of(m, t) << '\n';
+  };
+  auto face = [&](std::ostream& o) {
+    o << m.num_boundary_faces() << " 1\n";
+    for (int f = 0; f < m.num_boundary_faces(); ++f)
+      o << f + 1 << ' ' << m.B(f, 0) + 1 << ' ' << m.B(f, 1) + 1 << ' ' << m.B(f, 2) + 1 << ' ' << label_of(m, f)
+        << '\n';
+  };
+  write_files_atomic({{stem.string() + ".node", node}, {stem.string() + ".ele", ele}, {stem.string() + ".face", face}},
+                     true);
 }
 
 bool format_matches(TetMeshFormat f, const std::string& ext) {
@@ -414,17 +382,20 @@ void write_tet_mesh(const TetMesh& mesh, const fs::path& file, const WriteTetMes
     write_tetgen(mesh, file);
     return;
   }
-  AtomicFile out(file);
-  switch (format) {
-    case TetMeshFormat::msh41: write_msh41(mesh, out.out()); break;
-    case TetMeshFormat::msh22: write_msh22(mesh, out.out()); break;
-    case TetMeshFormat::vtu_ascii: write_vtu(mesh, out.out(), false, options.point_vectors); break;
-    case TetMeshFormat::vtu_base64: write_vtu(mesh, out.out(), true, options.point_vectors); break;
-    case TetMeshFormat::medit: write_medit(mesh, out.out()); break;
-    default: break;
-  }
-  out.close();
-  out.commit();
+  write_file_atomic(
+      file,
+      [&](std::ostream& out) {
+        out.precision(17);
+        switch (format) {
+          case TetMeshFormat::msh41: write_msh41(mesh, out); break;
+          case TetMeshFormat::msh22: write_msh22(mesh, out); break;
+          case TetMeshFormat::vtu_ascii: write_vtu(mesh, out, false, options.point_vectors); break;
+          case TetMeshFormat::vtu_base64: write_vtu(mesh, out, true, options.point_vectors); break;
+          case TetMeshFormat::medit: write_medit(mesh, out); break;
+          default: break;
+        }
+      },
+      true);
 }
 
 }  // namespace vtrecon

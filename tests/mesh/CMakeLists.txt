@@ -1,6 +1,6 @@
 # mesh module tests. Core (IO, welding, checks, FEM surfaces, scenes) in test_mesh.
 vtrecon_add_test(test_mesh
-  SOURCES test_io.cpp test_check.cpp test_fem.cpp test_scene.cpp test_signed_volume.cpp test_append_meshes.cpp test_write_tet_mesh_files.cpp
+  SOURCES test_io.cpp test_check.cpp test_fem.cpp test_scene.cpp test_signed_volume.cpp test_append_meshes.cpp test_write_tet_mesh_files.cpp test_write_file_atomic.cpp
   LIBS vtrecon_mesh)
 # The self-intersection broad phase against brute force with CGAL's exact predicates.
 vtrecon_add_test(test_self_intersections

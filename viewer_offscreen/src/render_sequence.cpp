@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include <vtrecon/error.hpp>
+#include <vtrecon/mesh/write_file_atomic.hpp>
 
 extern char** environ;
 
@@ -105,21 +106,19 @@ SequenceResult render_sequence(std::span<const Scene> scenes, std::span<const do
       return res;
     }
     const std::filesystem::path mp4 = o.out_dir / (o.prefix + "sequence.mp4");
-    const std::filesystem::path tmp = o.out_dir / (o.prefix + "sequence.tmp.mp4");
     char fps[32];
     std::snprintf(fps, sizeof fps, "%g", o.fps);
-    // yuv420p needs even sizes; pad by one pixel rather than scale, so frames stay pixel-exact.
-    const int rc = run_program({"ffmpeg", "-nostdin", "-y", "-loglevel", "error", "-framerate", fps, "-i",
-                                (o.out_dir / (o.prefix + "%0" + std::to_string(digits) + "d.png")).string(),
-                                "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-pix_fmt", "yuv420p",
-                                "-movflags", "+faststart", tmp.string()});
-    if (rc != 0) {
-      std::filesystem::remove(tmp, ec);
-      throw RunError("render_sequence: ffmpeg failed (exit code " + std::to_string(rc) + ") assembling " +
-                     mp4.string() + " from the PNG frames");
-    }
-    std::filesystem::rename(tmp, mp4, ec);
-    if (ec) throw RunError("render_sequence: cannot rename " + tmp.string() + " to " + mp4.string());
+    // ffmpeg writes the temporary file itself ("-f mp4": its name does not end in .mp4).
+    write_file_atomic_at(mp4, [&](const std::filesystem::path& tmp) {
+      // yuv420p needs even sizes; pad by one pixel rather than scale, so frames stay pixel-exact.
+      const int rc = run_program({"ffmpeg", "-nostdin", "-y", "-loglevel", "error", "-framerate", fps, "-i",
+                                  (o.out_dir / (o.prefix + "%0" + std::to_string(digits) + "d.png")).string(),
+                                  "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-pix_fmt", "yuv420p",
+                                  "-movflags", "+faststart", "-f", "mp4", tmp.string()});
+      if (rc != 0)
+        throw RunError("render_sequence: ffmpeg failed (exit code " + std::to_string(rc) + ") assembling " +
+                       mp4.string() + " from the PNG frames");
+    });
     res.mp4 = mp4;
   }
   return res;

@@ -7,6 +7,7 @@
 #include <string>
 
 #include <vtrecon/error.hpp>
+#include <vtrecon/geom/ray_fan.hpp>
 
 #include "boundary/boundary_common.hpp"
 #include "boundary/boundary_gb_core.hpp"
@@ -27,23 +28,6 @@ void validate_los_input(const Plane& plane, const Point2& view, const LosOptions
     throw InputError("LoS: jump_abs and max_bridge_angle_deg must be positive, jump_rel and max_gap >= 0");
 }
 
-// The n ray directions in plane coordinates, ray i at angle 2 pi i / n.
-std::vector<Point2> ray_directions(int n) {
-  std::vector<Point2> dir2(n);
-  // With n a multiple of 4 the other quadrants are the first one turned by exact quarter turns: a quarter of the
-  // sin/cos calls (they were ~4 % of a LoS frame), directions within an ulp of cos/sin of their own angles.
-  const int q = n % 4 == 0 ? n / 4 : n;
-  for (int i = 0; i < q; ++i) {
-    const double a = 2.0 * std::numbers::pi * i / n;
-    dir2[i] = Point2(std::cos(a), std::sin(a));
-  }
-  for (int i = q; i < n; ++i) {
-    const Point2& d = dir2[i - q];
-    dir2[i] = Point2(-d.y(), d.x());
-  }
-  return dir2;
-}
-
 // What every ray of the fan hit: its distance (infinity when it escaped), whether it escaped (bad), the geometry hit,
 // and per geometry the number of rays that hit its inner side.
 struct FanHits {
@@ -57,14 +41,7 @@ struct FanHits {
 FanHits cast_fan(const EmbreeScene& scene, const Plane& plane, const Point2& view, const std::vector<Point2>& dir2,
                  double max_distance) {
   const int n = static_cast<int>(dir2.size());
-  const Eigen::Vector3d origin = plane.to_3d(view);
-  std::vector<Ray> rays(n);
-  for (int i = 0; i < n; ++i) {
-    rays[i].origin = origin;
-    rays[i].direction = dir2[i].x() * plane.u + dir2[i].y() * plane.v;
-    rays[i].t_near = 0.0;
-    rays[i].t_far = max_distance;
-  }
+  const std::vector<Ray> rays = ray_fan(plane, view, dir2, max_distance);
   std::vector<RayHit> hits(n);
   scene.intersect(rays, hits);
 
@@ -331,7 +308,7 @@ Section detect_boundary_los(const EmbreeScene& scene, const Plane& plane, const 
   sec.diagnostics.method = "LoS";
   sec.diagnostics.rays_cast = n;
 
-  const std::vector<Point2> dir2 = ray_directions(n);
+  const std::vector<Point2> dir2 = fan_directions(n);
   FanHits hits = cast_fan(scene, plane, view, dir2, opt.max_distance);
   reject_view_inside_articulator(hits, view, n);
   if (hits.hit_count == 0) {
