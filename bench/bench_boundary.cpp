@@ -73,8 +73,8 @@ const Phantom& phantom() {
 void BM_GC_per_plane(benchmark::State& state) {
   const Phantom& p = phantom();
   GcOptions o;
-  o.window.radius = 25;
-  o.r_min = 0.5;
+  o.window.radius_mm = 25;
+  o.r_min_mm = 0.5;
   double area = 0;
   int disks = 0;
   for (auto _ : state) {
@@ -92,7 +92,7 @@ BENCHMARK(BM_GC_per_plane)->Unit(benchmark::kMillisecond);
 void BM_CF_per_plane(benchmark::State& state) {
   const Phantom& p = phantom();
   CfOptions o;
-  o.window.radius = 25;
+  o.window.radius_mm = 25;
   double area = 0;
   for (auto _ : state) {
     const Section s = detect_boundary_cf(p.slice, {0, 0}, o);
@@ -106,7 +106,7 @@ BENCHMARK(BM_CF_per_plane)->Unit(benchmark::kMillisecond);
 void BM_GB_per_plane_leaks(benchmark::State& state) {
   const Phantom& p = phantom();
   GbOptions o;
-  o.window.radius = 25;
+  o.window.radius_mm = 25;
   for (auto _ : state) benchmark::DoNotOptimize(detect_boundary_gb(p.slice, {0, 0}, o).diagnostics.leaked);
 }
 BENCHMARK(BM_GB_per_plane_leaks)->Unit(benchmark::kMillisecond);

@@ -37,7 +37,7 @@ ReconstructOptions options(BoundaryMethod method, int planes, int rays) {
   ReconstructOptions o;
   o.method = method;
   o.loft = LoftMethod::tube;
-  o.spacing = fixture().length / planes;
+  o.spacing_mm = fixture().length / planes;
   o.los.rays = rays;
   return o;
 }

@@ -159,7 +159,7 @@ void BM_Gc(benchmark::State& state) {
     failed = 0;
     for (size_t i = 0; i < c.slices.size(); ++i) {
       GcOptions go = ro.gc;
-      go.window = {g.sections[i].seed, ro.window_radius, false};
+      go.window = {g.sections[i].seed, ro.window_radius_mm, false};
       try {
         benchmark::DoNotOptimize(detect_boundary_gc(c.slices[i], g.sections[i].seed, go).polygons.size());
       } catch (const RunError&) {

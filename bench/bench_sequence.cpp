@@ -70,7 +70,7 @@ void BM_SequenceGcBranching(benchmark::State& state) {
   ReconstructOptions o;
   o.method = BoundaryMethod::gc;
   o.loft = LoftMethod::branching;
-  o.spacing = 2.0;
+  o.spacing_mm = 2.0;
   run(state, o);
 }
 BENCHMARK(BM_SequenceGcBranching)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);

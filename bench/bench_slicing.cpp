@@ -47,7 +47,7 @@ struct Fixture {
     std::vector<Eigen::Vector3d> inner(centre.begin() + 10, centre.end() - 10);
     double len = 0.0;
     for (size_t i = 1; i < inner.size(); ++i) len += (inner[i] - inner[i - 1]).norm();
-    o.spacing = len / 99.0;
+    o.spacing_mm = len / 99.0;
     grid = planes_along_midline(inner, o);
   }
 };

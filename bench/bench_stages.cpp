@@ -32,7 +32,7 @@ const TriMesh& reconstructed_cavity() {
     const PhantomResult ph = make_phantom(po);
     ReconstructOptions o;
     o.loft = LoftMethod::branching;
-    o.spacing = 2.0;
+    o.spacing_mm = 2.0;
     EmbreeScene bvh = build_scene_bvh(ph.scene);
     cavity = reconstruct_frame(ph.scene, bvh, o).surface;
   }

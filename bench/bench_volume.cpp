@@ -57,7 +57,7 @@ const TriMesh& reconstructed_cavity() {
   static const TriMesh surface = [] {
     ReconstructOptions o;
     o.loft = LoftMethod::branching;
-    o.spacing = 2.0;
+    o.spacing_mm = 2.0;
     EmbreeScene bvh = build_scene_bvh(phantom().scene);
     FrameResult r = reconstruct_frame(phantom().scene, bvh, o);
     if (!r.certification || !r.certification->certified())

@@ -114,7 +114,7 @@ struct RayFloor {
 
 // Physical reference: the same number of in-plane rays LoS casts, as one stream query on the same BVH.
 RayFloor time_ray_floor(const FrameResult& last, const ReconstructOptions& ro, const EmbreeScene& scene_bvh, int runs) {
-  const std::vector<Ray> rays = in_plane_rays(last, ro.los.rays, ro.los.max_distance);
+  const std::vector<Ray> rays = in_plane_rays(last, ro.los.rays, ro.los.max_distance_mm);
   std::vector<RayHit> hits(rays.size());
   std::vector<double> ray_times;
   RayFloor f;

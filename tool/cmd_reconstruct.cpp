@@ -91,7 +91,7 @@ ReconstructOptions options_of(const Options& opt, const Scene& scene) {
   if (!opt.method.empty()) set_reconstruct_option(ro, "method", opt.method);
   if (!opt.loft.empty()) set_reconstruct_option(ro, "loft", opt.loft);
   if (!opt.grid.empty()) set_reconstruct_option(ro, "grid", opt.grid);
-  if (opt.spacing > 0) ro.spacing = opt.spacing;
+  if (opt.spacing > 0) ro.spacing_mm = opt.spacing;
   return ro;
 }
 
@@ -104,7 +104,7 @@ int run(const Options& opt) {
   OutputStaging staging(opt.out, /*lock=*/true);
 
   spdlog::info("{}: {} articulators, grid {}, {} mm spacing, method {}, loft {}", opt.scene, scene.articulators.size(),
-               grid_kind_name(ro.grid), ro.spacing, boundary_method_name(ro.method), loft_method_name(ro.loft));
+               grid_kind_name(ro.grid), ro.spacing_mm, boundary_method_name(ro.method), loft_method_name(ro.loft));
   const auto t0 = std::chrono::steady_clock::now();
   EmbreeScene bvh = build_scene_bvh(scene);
   const double bvh_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -125,7 +125,7 @@ int run(const Options& opt) {
   if (truth.sections) print_sections_vs_truth(*truth.sections);
   int exit_code = write_surface(r, truth, opt, out, report);
   // Stretches (runs of reconstructed planes lofted on their own): the certified ones, also as one mesh (shown).
-  const FrameStretchFiles stretches = write_frame_stretches(r, truth, ro.window_radius, out, report);
+  const FrameStretchFiles stretches = write_frame_stretches(r, truth, ro.window_radius_mm, out, report);
   print_stretches(r, stretches);
   if (opt.render) {
     report["pictures"] = nlohmann::json::array();

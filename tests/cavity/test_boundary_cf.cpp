@@ -13,8 +13,8 @@ namespace {
 CfOptions cf_options() {
   CfOptions o;
   o.window.center = {10, 10};
-  o.window.radius = 30;
-  o.max_gap = 1.0;
+  o.window.radius_mm = 30;
+  o.max_gap_mm = 1.0;
   return o;
 }
 Eigen::AlignedBox2d bbox(const Section& sec) {
@@ -74,7 +74,7 @@ TEST(BoundaryCF, TailsRemovedAndSliversFilled) {
 TEST(BoundaryCF, GapWiderThanMaxGapStillLeaks) {
   const Situation s = gap();
   CfOptions o = cf_options();
-  o.max_gap = 0.4;  // the gap is 0.5
+  o.max_gap_mm = 0.4;  // the gap is 0.5
   const Section sec = detect_boundary_cf(s.slice(), s.seed, o);
   EXPECT_TRUE(sec.diagnostics.leaked);
   EXPECT_TRUE(sec.polygons.empty());
@@ -96,7 +96,7 @@ TEST(BoundaryCF, BadInput) {
   const Situation s = gap();
   EXPECT_THROW(detect_boundary_cf(s.slice(), {-1, 5}, cf_options()), RunError);
   CfOptions o = cf_options();
-  o.max_gap = 0;
+  o.max_gap_mm = 0;
   EXPECT_THROW(detect_boundary_cf(s.slice(), s.seed, o), InputError);
   const Section empty = detect_boundary_cf(PlaneSlice{}, s.seed, cf_options());
   EXPECT_TRUE(empty.diagnostics.leaked);

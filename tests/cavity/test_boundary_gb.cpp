@@ -15,7 +15,7 @@ namespace {
 GbOptions window_around(Point2 c = {10, 10}, double r = 30) {
   GbOptions o;
   o.window.center = c;
-  o.window.radius = r;
+  o.window.radius_mm = r;
   return o;
 }
 }  // namespace

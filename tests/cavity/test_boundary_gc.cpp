@@ -1,4 +1,4 @@
-// GC on the thesis' 2D situations: gaps below 2*r_min closed, side cavities above it found, holes and several
+// GC on the thesis' 2D situations: gaps below 2*r_min_mm closed, side cavities above it found, holes and several
 // polygons per plane, region within 0.5% of the exact area.
 #include <gtest/gtest.h>
 
@@ -22,8 +22,8 @@ namespace {
 GcOptions gc_options(Point2 c = {10, 10}, double r = 30) {
   GcOptions o;
   o.window.center = c;
-  o.window.radius = r;
-  o.r_min = 0.5;
+  o.window.radius_mm = r;
+  o.r_min_mm = 0.5;
   return o;
 }
 }  // namespace
@@ -102,7 +102,7 @@ TEST(BoundaryGC, IslandGivesAPolygonWithAHole) {
 }
 
 TEST(BoundaryGC, SideCavityThroughWideChannelIsFound) {
-  const Situation s = side_cavity(2.0);  // channel 2 mm > 2 * r_min
+  const Situation s = side_cavity(2.0);  // channel 2 mm > 2 * r_min_mm
   const Section sec = detect_boundary_gc(s.slice(), s.seed, gc_options({14, 10}, 30));
   ASSERT_FALSE(sec.diagnostics.leaked) << sec.diagnostics.message;
   ASSERT_EQ(sec.polygons.size(), 1u);
@@ -110,7 +110,7 @@ TEST(BoundaryGC, SideCavityThroughWideChannelIsFound) {
 }
 
 TEST(BoundaryGC, NarrowChannelClosedAndEnclosedCavitySeparate) {
-  const Situation s = side_cavity(0.6);  // channel 0.6 mm < 2 * r_min = 1 mm
+  const Situation s = side_cavity(0.6);  // channel 0.6 mm < 2 * r_min_mm = 1 mm
   GcOptions o = gc_options({14, 10}, 30);
   const Section main_only = detect_boundary_gc(s.slice(), s.seed, o);
   ASSERT_EQ(main_only.polygons.size(), 1u);
@@ -128,17 +128,17 @@ TEST(BoundaryGC, NarrowChannelClosedAndEnclosedCavitySeparate) {
 TEST(BoundaryGC, LargerRminClosesTheWideChannelToo) {
   const Situation s = side_cavity(2.0);
   GcOptions o = gc_options({14, 10}, 30);
-  o.r_min = 1.2;  // 2 * r_min = 2.4 > 2 mm
+  o.r_min_mm = 1.2;  // 2 * r_min_mm = 2.4 > 2 mm
   const Section sec = detect_boundary_gc(s.slice(), s.seed, o);
   ASSERT_EQ(sec.polygons.size(), 1u);
   EXPECT_NEAR(sec.area, 400.0, 0.005 * 400.0);
 }
 
 TEST(BoundaryGC, LeakReportsTheNarrowestPassage) {
-  // The gap situation with r_min small enough to pass the 0.5 mm slits: the leak is reported at a slit.
+  // The gap situation with r_min_mm small enough to pass the 0.5 mm slits: the leak is reported at a slit.
   const Situation s = gap();
   GcOptions o = gc_options();
-  o.r_min = 0.2;
+  o.r_min_mm = 0.2;
   const Section sec = detect_boundary_gc(s.slice(), s.seed, o);
   ASSERT_TRUE(sec.diagnostics.leaked);
   EXPECT_TRUE(sec.polygons.empty());
@@ -151,10 +151,10 @@ TEST(BoundaryGC, LeakReportsTheNarrowestPassage) {
 TEST(BoundaryGC, BadInput) {
   const Situation s = gap();
   EXPECT_THROW(detect_boundary_gc(s.slice(), {-1, 5}, gc_options()), RunError);      // inside the wall
-  EXPECT_THROW(detect_boundary_gc(s.slice(), {0.2, 5}, gc_options()), RunError);     // no r_min disk fits
+  EXPECT_THROW(detect_boundary_gc(s.slice(), {0.2, 5}, gc_options()), RunError);     // no r_min_mm disk fits
   EXPECT_THROW(detect_boundary_gc(s.slice(), {100, 5}, gc_options()), InputError);   // outside the window
   GcOptions o = gc_options();
-  o.r_min = -1;
+  o.r_min_mm = -1;
   EXPECT_THROW(detect_boundary_gc(s.slice(), s.seed, o), InputError);
   const Section empty = detect_boundary_gc(PlaneSlice{}, s.seed, gc_options());
   EXPECT_TRUE(empty.diagnostics.leaked);
@@ -273,7 +273,7 @@ TEST(BoundaryGC, DefaultPhantomSectionsAreSimpleDisjointRings) {
     SCOPED_TRACE("spacing " + std::to_string(spacing));
     ReconstructOptions ro;
     ro.loft = LoftMethod::none;
-    ro.spacing = spacing;
+    ro.spacing_mm = spacing;
     const FrameResult fr = reconstruct_frame(ph.scene, bvh, ro);
     int reconstructed = 0, polygons = 0;
     for (const Section& sec : fr.sections) {

@@ -60,10 +60,10 @@ Run run(const PhantomResult& ph) {
     const double window = std::max(st.semi_u_mm, st.semi_v_mm) + ph.tissue_mm + 10.0;
     const SliceResult cut = slice_scene(scene, plane);
     GcOptions gc;
-    gc.window.radius = window;
-    gc.r_min = 0.5;
+    gc.window.radius_mm = window;
+    gc.r_min_mm = 0.5;
     LosOptions los;
-    los.max_distance = window;
+    los.max_distance_mm = window;
     auto record = [&](Errors& e, auto&& f) {
       ++e.planes;
       try {

@@ -31,9 +31,9 @@ TEST(BoundaryRobust, RigidMotionKeepsAreas) {
   for (const Situation& s0 : {gap_and_overlap(), concave_three_circles(), tails_and_slivers()}) {
     const Situation s1 = moved(s0, 0.64, {137.5, -52.25});
     CfOptions cf;
-    cf.window.radius = 30;
+    cf.window.radius_mm = 30;
     GcOptions gc;
-    gc.window.radius = 30;
+    gc.window.radius_mm = 30;
     cf.window.center = gc.window.center = {10, 10};
     const double a0 = detect_boundary_cf(s0.slice(), s0.seed, cf).area;
     const double g0 = detect_boundary_gc(s0.slice(), s0.seed, gc).area;
@@ -65,12 +65,12 @@ TEST(BoundaryRobust, ArbitraryChainsNeverCrash) {
     }
     const Point2 seed(U(rng) * 0.5, U(rng) * 0.5);
     GbOptions gb;
-    gb.window.radius = 15;
+    gb.window.radius_mm = 15;
     CfOptions cf;
-    cf.window.radius = 15;
+    cf.window.radius_mm = 15;
     GcOptions gc;
-    gc.window.radius = 15;
-    gc.r_min = 0.3;
+    gc.window.radius_mm = 15;
+    gc.r_min_mm = 0.3;
     gc.find_enclosed = trial % 2 == 0;
     const double window_area = M_PI * 15 * 15;
     // One outcome of a run: its area and leak flag, or "RunError".
@@ -118,7 +118,7 @@ TEST(BoundaryRobust, SlicerOutputFeedsEveryMethod) {
   for (const SlicePolyline& c : cut.slice.chains) EXPECT_TRUE(c.closed);
   GbOptions gb;
   gb.window.center = {10, 10};
-  gb.window.radius = 30;
+  gb.window.radius_mm = 30;
   CfOptions cf;
   cf.window = gb.window;
   GcOptions gc;
@@ -140,7 +140,7 @@ TEST(BoundaryRobust, RingShapedArticulator) {
   s.chains.push_back({inner, true, 0});
   GbOptions gb;
   gb.window.center = {10, 10};
-  gb.window.radius = 30;
+  gb.window.radius_mm = 30;
   CfOptions cf;
   cf.window = gb.window;
   GcOptions gc;

@@ -1,6 +1,6 @@
 // Leak sealing (detect_boundary_sealed) and 3D clearances in GC, on extruded and sheared prisms whose exact answer is
 // known: a missing wall closed by the chord between its ends, an outside pocket behind a slit left out, a seam
-// cut at a grazing angle never entered, a passage wider than max_bridge reported with its width.
+// cut at a grazing angle never entered, a passage wider than max_bridge_mm reported with its width.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -90,7 +90,7 @@ TEST(Sealed, PassageWiderThanMaxBridgeIsReportedWithItsWidth) {
   const PrismScene prisms(s);
   const EmbreeScene scene(prisms.views);
   SealOptions o;
-  o.max_bridge = 15.0;
+  o.max_bridge_mm = 15.0;
   const Section sec = detect_boundary_sealed(s.slice(), s.seed, scene, gc(), o);
   EXPECT_TRUE(sec.diagnostics.leaked);
   EXPECT_TRUE(sec.polygons.empty());
@@ -126,7 +126,7 @@ TEST(Sealed, OutsidePocketBehindASlitIsLeftOut) {
 TEST(Sealed, GrazingSeamIsNeverEnteredWithThreeDimensionalClearance) {
   // Closed square, but its right wall is two blocks 0.5 mm apart in 3D across a seam that meets the plane at 10
   // degrees (walls sheared by cot 10 deg along y): in the cut the seam looks 0.5 / sin 10 deg = 2.88 mm wide, wider
-  // than 2 * r_min, and leads outside.
+  // than 2 * r_min_mm, and leads outside.
   const double deg = std::numbers::pi / 180.0, shear = 1.0 / std::tan(10 * deg);
   const double w = 0.5 / std::sin(10 * deg);
   Situation s;

@@ -399,7 +399,7 @@ TEST(LoftBranching, SimplificationDropsOnlyVerticesWithinTheTolerance) {
   // Contours sampled every 0.016 mm (2000 vertices on r = 5): within 0.005 mm of the chords most vertices go.
   const std::vector<Section> s = cylinder_sections(5.0, 10.0, 3, 2000);
   BranchingLoftOptions none;
-  none.simplify_tolerance = 0;
+  none.simplify_tolerance_mm = 0;
   const BranchingLoftResult full = loft_branching(s, none);
   const BranchingLoftResult r = loft_branching(s);
   expect_certified(r.mesh);
@@ -412,7 +412,7 @@ TEST(LoftBranching, SimplificationDropsOnlyVerticesWithinTheTolerance) {
   for (int i = 0; i < r.mesh.num_vertices(); ++i)
     EXPECT_NEAR(std::hypot(r.mesh.V(i, 0), r.mesh.V(i, 1)), 5.0, 1e-9);
   BranchingLoftOptions bad;
-  bad.simplify_tolerance = -1;
+  bad.simplify_tolerance_mm = -1;
   EXPECT_THROW(loft_branching(s, bad), InputError);
 }
 
@@ -428,7 +428,7 @@ TEST(LoftBranching, MicroSpikesAreRemoved) {
   EXPECT_EQ(r.mesh.num_vertices(), 2 * 4);
   EXPECT_NEAR(volume(r.mesh), 200.0, 1e-9);
   BranchingLoftOptions none;
-  none.simplify_tolerance = 0;
+  none.simplify_tolerance_mm = 0;
   EXPECT_EQ(loft_branching(s, none).mesh.num_vertices(), 2 * 7);
 }
 

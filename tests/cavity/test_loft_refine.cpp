@@ -150,7 +150,7 @@ TEST(RefineSections, FailedPlanesAndTheBudgetLeaveEventsUnresolved) {
 TEST(RefineSections, RejectsBadInput) {
   const std::vector<Section> s = sections_of(branch_cavity, 0, 20, 2);
   RefineSectionsOptions o;
-  o.event_resolution = 0;
+  o.event_resolution_mm = 0;
   EXPECT_THROW(refine_sections(s, detector(branch_cavity), o), InputError);
   o = {};
   o.max_wall_slope = -1;

@@ -194,7 +194,7 @@ TEST(ReconstructSequence, BadInputStopsTheSequenceAndNamesTheFrame) {
     EXPECT_NE(std::string(e.what()).find("frame 2: frame file missing"), std::string::npos) << e.what();
   }
   ReconstructOptions bad = los_tube();
-  bad.spacing = -1;
+  bad.spacing_mm = -1;
   EXPECT_THROW(reconstruct_sequence(scenes, bad, so), InputError);
   so.threads = -1;
   EXPECT_THROW(reconstruct_sequence(scenes, los_tube(), so), InputError);

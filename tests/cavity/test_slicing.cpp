@@ -56,8 +56,8 @@ TEST(SemiPolarGrid, PharynxFanAndOralPlanesFromLandmarks) {
   SemiPolarGridOptions o;
   o.pharynx_direction = {0, 0, 1};
   o.oral_direction = {1, 0, 0};
-  o.bend_radius = 20.0;
-  o.spacing = 2.0;
+  o.bend_radius_mm = 20.0;
+  o.spacing_mm = 2.0;
   const SlicingGrid g = semi_polar_grid(l_landmarks(), o);
   ASSERT_GT(g.planes.size(), 50u);
   // Corner at (0, 0, 65): the fan axis runs laterally through (20, 0, 45).
@@ -106,7 +106,7 @@ TEST(SemiPolarGrid, DirectionsFromTheMidlineAndRadiusThatDoesNotFit) {
   Landmarks lm = l_landmarks();
   lm.midline = {{0, 0, 0}, {0, 0, 30}, {0, 0, 65}, {35, 0, 65}, {70, 0, 65}};
   SemiPolarGridOptions o;
-  o.bend_radius = 200.0;  // larger than the 65 mm pharynx leg allows
+  o.bend_radius_mm = 200.0;  // larger than the 65 mm pharynx leg allows
   const SlicingGrid g = semi_polar_grid(lm, o);
   EXPECT_NEAR(g.bend_radius, 65.0, 1e-9);
   EXPECT_FALSE(g.note.empty());
@@ -125,7 +125,7 @@ TEST(MidlinePlanes, NormalToAnArcWithoutTwistAndCrossingAtItsCentre) {
     arc.emplace_back(30 * std::cos(a), 0, 30 * std::sin(a));
   }
   MidlinePlanesOptions o;
-  o.spacing = 3.0;
+  o.spacing_mm = 3.0;
   o.u_hint = {0, 1, 0};
   const SlicingGrid g = planes_along_midline(arc, o);
   EXPECT_EQ(g.planes.size(), 17u);  // 47.1 mm / 3 mm = 16 intervals
@@ -207,12 +207,12 @@ TEST(EstimateMidline, BentTubeConvergesToItsCentreLine) {
   // 10 mm tube around the bend.
   const Landmarks lm = l_landmarks();
   MidlineEstimateOptions o;
-  o.spacing = 2.0;
+  o.spacing_mm = 2.0;
   const MidlineEstimate m = estimate_midline(scene, lm, o);
   EXPECT_TRUE(m.converged) << m.message;
   EXPECT_GT(m.iterations, 2);
   ASSERT_EQ(m.change.size(), static_cast<size_t>(m.iterations));
-  EXPECT_LT(m.change.back(), o.tolerance);
+  EXPECT_LT(m.change.back(), o.tolerance_mm);
   EXPECT_GT(m.tracking_steps, 50);  // the first guess came from the march, not the chord
   EXPECT_LT(m.change.back(), m.change.front());
   const std::vector<Eigen::Vector3d> truth = line.sample(0.0, 0.05);
@@ -227,8 +227,8 @@ TEST(EstimateMidline, BentTubeConvergesToItsCentreLine) {
   const MidlineEstimate m2 = estimate_midline(scene, rough, o);
   EXPECT_TRUE(m2.converged) << m2.message;
   EXPECT_EQ(m2.tracking_steps, 0);
-  // The corner is 10 mm outside the tube: the first iterations move by the full max_move.
-  EXPECT_NEAR(m2.change.front(), o.max_move, 1e-9);
+  // The corner is 10 mm outside the tube: the first iterations move by the full max_move_mm.
+  EXPECT_NEAR(m2.change.front(), o.max_move_mm, 1e-9);
   double worst2 = 0.0;
   for (const auto& p : m2.midline) worst2 = std::max(worst2, distance_to_polyline(p, truth));
   EXPECT_LT(worst2, 0.4) << "iterations " << m2.iterations;

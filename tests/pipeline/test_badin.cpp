@@ -56,7 +56,7 @@ Badin run_badin(bool hand_midline, bool tube = false) {
   x.result = reconstruct_frame(x.scene, bvh, x.options);
   const TriMesh lumen = load_mesh(test::shared_dir() / "meshes" / "artisynth-badin" / "airway_reference_lumen.obj");
   CompareSectionsOptions co;
-  co.window_radius = x.options.window_radius;
+  co.window_radius_mm = x.options.window_radius_mm;
   x.vs_lumen = compare_sections(x.result.sections, lumen, co);
   return x;
 }

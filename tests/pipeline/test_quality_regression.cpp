@@ -53,7 +53,7 @@ PhantomOptions phantom(bool branches) {
 FrameResult reconstruct(const PhantomResult& ph, LoftMethod loft, double spacing) {
   ReconstructOptions o;
   o.loft = loft;
-  o.spacing = spacing;
+  o.spacing_mm = spacing;
   EmbreeScene bvh = build_scene_bvh(ph.scene);
   return reconstruct_frame(ph.scene, bvh, o);
 }

@@ -33,7 +33,7 @@ FrameResult run(const Scene& scene, BoundaryMethod method, LoftMethod loft, doub
   ReconstructOptions o;
   o.method = method;
   o.loft = loft;
-  o.spacing = spacing;
+  o.spacing_mm = spacing;
   EmbreeScene bvh = build_scene_bvh(scene);
   return reconstruct_frame(scene, bvh, o);
 }
@@ -41,7 +41,7 @@ FrameResult run(const Scene& scene, BoundaryMethod method, LoftMethod loft, doub
 // The main tube: s ranges of the branches (with a 2 mm margin) are left out.
 CompareSectionsOptions main_tube_only(const PhantomResult& ph) {
   CompareSectionsOptions c;
-  for (const PhantomBranch& b : ph.branches) c.exclude_s.push_back({b.s_begin_mm - 2.0, b.s_end_mm + 2.0});
+  for (const PhantomBranch& b : ph.branches) c.exclude_s_mm.push_back({b.s_begin_mm - 2.0, b.s_end_mm + 2.0});
   return c;
 }
 
@@ -53,7 +53,7 @@ void expect_section_accuracy(const PhantomResult& ph, const FrameResult& r, cons
     ++leaked;
     const double s = r.sections[i].s;
     bool in_branch = false;
-    for (const auto& [a, b] : tube.exclude_s) in_branch = in_branch || (s >= a && s <= b);
+    for (const auto& [a, b] : tube.exclude_s_mm) in_branch = in_branch || (s >= a && s <= b);
     if (!in_branch) ++leaked_in_tube;
     if (!in_branch) std::printf("[figures] %s: plane %d (s = %.2f mm) leaked: %s\n", what, i, s,
                                 r.sections[i].diagnostics.message.c_str());

@@ -44,7 +44,7 @@ TEST(Budgets, GcDisksPerPlane) {
   const test::Situation s = test::aligned();
   GcOptions o;
   o.window.center = {10, 10};
-  o.window.radius = 30;
+  o.window.radius_mm = 30;
   const Section ok = detect_boundary_gc(s.slice(), s.seed, o);
   EXPECT_NEAR(ok.area, s.expected_area, 0.01 * s.expected_area);
   ASSERT_GT(ok.diagnostics.disks, 3);
@@ -66,17 +66,17 @@ TEST(Budgets, GcContourGridCells) {
   const test::Situation s = test::aligned();
   GcOptions o;
   o.window.center = {10, 10};
-  o.window.radius = 30;
-  o.grid_step = 0.125;  // the 20 x 20 mm region: ~161 x 161 cells
+  o.window.radius_mm = 30;
+  o.grid_step_mm = 0.125;  // the 20 x 20 mm region: ~161 x 161 cells
   const Section ok = detect_boundary_gc(s.slice(), s.seed, o);
   EXPECT_NEAR(ok.area, s.expected_area, 0.01 * s.expected_area);
   o.max_grid_cells = 10000;
   const std::string m = error_of<RunError>([&] { detect_boundary_gc(s.slice(), s.seed, o); });
   EXPECT_NE(m.find("more than max_grid_cells = 10000"), std::string::npos) << m;
   EXPECT_NE(m.find("at grid_step 0.125"), std::string::npos) << m;
-  // An explicit grid step far below r_min / 4 trips the default budget (4M cells) before the grid is allocated.
+  // An explicit grid step far below r_min_mm / 4 trips the default budget (4M cells) before the grid is allocated.
   o.max_grid_cells = GcOptions{}.max_grid_cells;
-  o.grid_step = 0.001;
+  o.grid_step_mm = 0.001;
   const std::string d = error_of<RunError>([&] { detect_boundary_gc(s.slice(), s.seed, o); });
   EXPECT_NE(d.find("more than max_grid_cells = 4000000"), std::string::npos) << d;
   o.max_grid_cells = 0;

@@ -100,8 +100,8 @@ void validate_point(const Point2& p, const std::string& what, const std::string&
 
 void validate_window(const BoundaryWindow& w, const std::string& method) {
   validate_point(w.center, "window.center", method);
-  if (!(w.radius > 0.0) || !std::isfinite(w.radius))
-    throw InputError(method + ": window.radius must be a positive number of mm, got " + std::to_string(w.radius));
+  if (!(w.radius_mm > 0.0) || !std::isfinite(w.radius_mm))
+    throw InputError(method + ": window.radius_mm must be a positive number, got " + std::to_string(w.radius_mm));
 }
 
 void validate_slice(const PlaneSlice& slice, const std::string& method) {
@@ -119,25 +119,25 @@ void validate_slice(const PlaneSlice& slice, const std::string& method) {
 
 bool window_contains(const BoundaryWindow& w, const Point2& p) {
   const Point2 d = p - w.center;
-  if (w.square) return std::abs(d.x()) < w.radius && std::abs(d.y()) < w.radius;
-  return d.norm() < w.radius;
+  if (w.square) return std::abs(d.x()) < w.radius_mm && std::abs(d.y()) < w.radius_mm;
+  return d.norm() < w.radius_mm;
 }
 
 double window_clearance(const BoundaryWindow& w, const Point2& p) {
   const Point2 d = p - w.center;
-  if (w.square) return w.radius - std::max(std::abs(d.x()), std::abs(d.y()));
-  return w.radius - d.norm();
+  if (w.square) return w.radius_mm - std::max(std::abs(d.x()), std::abs(d.y()));
+  return w.radius_mm - d.norm();
 }
 
 Ring2 window_ring(const BoundaryWindow& w, int segments) {
   Ring2 r;
   if (w.square) {
-    const double h = w.radius;
+    const double h = w.radius_mm;
     r = {w.center + Point2(-h, -h), w.center + Point2(h, -h), w.center + Point2(h, h), w.center + Point2(-h, h)};
     return r;
   }
   const int n = std::max(8, segments);
-  const double R = w.radius / std::cos(std::numbers::pi / n);  // circumscribed: the polygon contains the disk
+  const double R = w.radius_mm / std::cos(std::numbers::pi / n);  // circumscribed: the polygon contains the disk
   for (int i = 0; i < n; ++i) {
     const double a = 2.0 * std::numbers::pi * i / n;
     r.push_back(w.center + R * Point2(std::cos(a), std::sin(a)));

@@ -197,7 +197,7 @@ bool crosses_walls(const PlaneSlice& walls, const std::vector<Point2>& curve) {
 
 SealCurve curve_seal(const PlaneSlice& walls, const Point2& a, const Point2& b, const Point2& seed, double keep_clear,
                      const SealCurveOptions& o) {
-  if (!(o.window > 0) || !(o.max_angle_deg > 0 && o.max_angle_deg < 90) || !(o.spacing > 0) ||
+  if (!(o.window > 0) || !(o.max_angle_deg > 0 && o.max_angle_deg < 90) || !(o.spacing_mm > 0) ||
       !(o.support >= 0 && o.support <= 1))
     throw InputError("seal.curve: window must be > 0, max_angle_deg in (0, 90), spacing_mm > 0 and support in [0, 1]");
   SealCurve out;
@@ -210,7 +210,7 @@ SealCurve curve_seal(const PlaneSlice& walls, const Point2& a, const Point2& b, 
   const double angle_b = end_angle(wall_end(walls, b, a, seed, w), -e, c, max_angle, o.support);
   // A curve that would cross a wall or crowd the seed is flattened: half its angles, then the chord.
   for (double scale : {1.0, 0.5}) {
-    std::vector<Point2> curve = bezier(a, b, scale * angle_a, scale * angle_b, o.spacing);
+    std::vector<Point2> curve = bezier(a, b, scale * angle_a, scale * angle_b, o.spacing_mm);
     if (curve.size() == 2) break;
     if (crosses_walls(walls, curve) || distance_to_polyline(curve, seed) < keep_clear) continue;
     out.points = std::move(curve);

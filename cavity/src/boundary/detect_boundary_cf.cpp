@@ -84,10 +84,10 @@ void validate_cf_input(const PlaneSlice& slice, const Point2& seed, const CfOpti
   detail::validate_slice(slice, "CF");
   detail::validate_point(seed, "seed", "CF");
   detail::validate_window(opt.window, "CF");
-  if (!(opt.max_gap > 0.0) || !std::isfinite(opt.max_gap))
-    throw InputError("CF: max_gap must be a positive number of mm, got " + std::to_string(opt.max_gap));
-  if (!(opt.bridge_half_width > 0.0) || !(opt.sheet_half_thickness > 0.0))
-    throw InputError("CF: bridge_half_width and sheet_half_thickness must be positive (mm)");
+  if (!(opt.max_gap_mm > 0.0) || !std::isfinite(opt.max_gap_mm))
+    throw InputError("CF: max_gap_mm must be a positive number, got " + std::to_string(opt.max_gap_mm));
+  if (!(opt.bridge_half_width_mm > 0.0) || !(opt.sheet_half_thickness_mm > 0.0))
+    throw InputError("CF: bridge_half_width_mm and sheet_half_thickness_mm must be positive");
 }
 
 // Open sheets become thin strips, one rectangle per segment (overlapping at the joints).
@@ -95,7 +95,7 @@ void add_sheet_strips(const PlaneSlice& slice, const std::vector<Segment2>& segs
                       std::vector<Solid>& solids) {
   for (const Segment2& s : segs) {
     if (slice.chains[s.chain].closed) continue;
-    const double h = opt.sheet_half_thickness;
+    const double h = opt.sheet_half_thickness_mm;
     solids.push_back({{bridge_quad(s.a, s.b, h, h)}, s.articulator});
   }
 }
@@ -146,7 +146,8 @@ std::vector<Candidate> closing_candidates(const PlaneSlice& slice, const Segment
     const SlicePolyline& ch = slice.chains[c];
     for (int i = 0; i < static_cast<int>(ch.points.size()); ++i) {
       const Point2& p = ch.points[i];
-      const auto nn = grid.nearest(p, opt.max_gap, [&](const Segment2& s) { return s.articulator != ch.articulator; });
+      const auto nn =
+          grid.nearest(p, opt.max_gap_mm, [&](const Segment2& s) { return s.articulator != ch.articulator; });
       if (nn.segment < 0 || nn.distance <= 1e-9) continue;
       const Segment2& sb = segs[nn.segment];
       if (detail::inside_articulator(slice, sb.articulator, p)) continue;  // an overlap, not a gap
@@ -162,7 +163,7 @@ std::vector<Candidate> closing_candidates(const PlaneSlice& slice, const Segment
 // a channel seals it, and the throat leaves the funnel in front of it to the region. Returns one bridge per run.
 std::vector<GapBridge> add_closing_bridges(std::vector<Candidate> cands, const Point2& seed, const CfOptions& opt,
                                            std::vector<Solid>& solids) {
-  const double overshoot = std::max(opt.bridge_half_width, 2.0 * opt.sheet_half_thickness);
+  const double overshoot = std::max(opt.bridge_half_width_mm, 2.0 * opt.sheet_half_thickness_mm);
   std::sort(cands.begin(), cands.end(), [](const Candidate& l, const Candidate& r) {
     return l.chain != r.chain ? l.chain < r.chain
                               : (l.chain_b != r.chain_b ? l.chain_b < r.chain_b : l.vertex < r.vertex);
@@ -180,7 +181,7 @@ std::vector<GapBridge> add_closing_bridges(std::vector<Candidate> cands, const P
     for (size_t k = i; k <= j; ++k) {
       const Candidate& c = cands[k];
       if (c.d > dmin * (1.0 + 1e-9) + 1e-12) continue;
-      const Ring2 quad = bridge_quad(c.p, c.q, opt.bridge_half_width, overshoot);
+      const Ring2 quad = bridge_quad(c.p, c.q, opt.bridge_half_width_mm, overshoot);
       if (contains(quad, seed)) continue;
       solids.push_back({{quad}, kBridgeEdge});
       if (!reported) found.push_back({c.p, c.q, c.a, c.b, c.d});
@@ -242,7 +243,7 @@ int fill_pair_lenses(const PlaneSlice& slice, const SegmentGrid& grid, const std
     const std::vector<int> bb = walk(x2.second, x1.second, nb, -1);
     const std::vector<int>& pb =
         path_length(x2.first.p, bf, B, x1.first.p) <= path_length(x2.first.p, bb, B, x1.first.p) ? bf : bb;
-    if (!thin_side(grid, pa, A, artB, opt.max_gap) || !thin_side(grid, pb, B, artA, opt.max_gap)) continue;
+    if (!thin_side(grid, pa, A, artB, opt.max_gap_mm) || !thin_side(grid, pb, B, artA, opt.max_gap_mm)) continue;
     Ring2 lens{x1.first.p};
     for (int i : pa) lens.push_back(A[i]);
     lens.push_back(x2.first.p);
@@ -272,12 +273,12 @@ void report_region_bridges(const std::vector<GapBridge>& found, const CfOptions&
     for (const GapBridge& r : on_region) {
       const Point2 q = detail::closest_on_segment(r.a, r.b, m);
       // The region's bridge run runs along a side of this bridge's quad.
-      if ((q - m).norm() <= 0.5 * g.width + 2.0 * opt.bridge_half_width + 1e-9) near_region = true;
+      if ((q - m).norm() <= 0.5 * g.width + 2.0 * opt.bridge_half_width_mm + 1e-9) near_region = true;
     }
     if (!near_region) continue;
     bool dup = false;
     for (GapBridge& e : sec.diagnostics.bridges)
-      if ((0.5 * (e.a + e.b) - m).norm() < opt.max_gap) {
+      if ((0.5 * (e.a + e.b) - m).norm() < opt.max_gap_mm) {
         if (g.width < e.width) e = g;
         dup = true;
       }

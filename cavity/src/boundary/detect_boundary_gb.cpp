@@ -44,7 +44,7 @@ Section run_booleans(const PlaneSlice& slice, const Point2& seed, const Boundary
   sec.diagnostics.method = method;
   if (!window_contains(window, seed))
     throw InputError(method + ": the seed " + point_text(seed) + " lies outside the window (centre " +
-                     point_text(window.center) + ", radius " + std::to_string(window.radius) + " mm)");
+                     point_text(window.center) + ", radius " + std::to_string(window.radius_mm) + " mm)");
   FreeComponent fc = free_component(solids, window_ring(window, window_segments), seed);
   if (fc.seed_on_edge)
     throw RunError(method + ": the seed " + point_text(seed) +

@@ -324,10 +324,10 @@ class GcRun {
         probe(probe_),
         grid(detail::slice_segments(slice_)),
         segs(grid.segments()),
-        rmin(opt_.r_min),
+        rmin(opt_.r_min_mm),
         win(opt_.window),
-        wbox(win.center - Point2(win.radius, win.radius), win.center + Point2(win.radius, win.radius)),
-        index(wbox, std::max(rmin, 2.0 * win.radius / 256.0)),
+        wbox(win.center - Point2(win.radius_mm, win.radius_mm), win.center + Point2(win.radius_mm, win.radius_mm)),
+        index(wbox, std::max(rmin, 2.0 * win.radius_mm / 256.0)),
         K(opt_.samples_per_disk),
         directions(2 * static_cast<size_t>(K)) {  // unit sample directions, phase 0 then phase 1/2
     for (int k = 0; k < 2 * K; ++k) {
@@ -336,7 +336,7 @@ class GcRun {
     }
   }
 
-  // A disk centre in 3D: at least r_min from every articulator surface (GcOptions::clearance_3d).
+  // A disk centre in 3D: at least r_min_mm from every articulator surface (GcOptions::clearance_3d).
   bool free_in_3d(const Point2& c) const {
     return !scene || !(scene->closest_point(slice.plane.to_3d(c), rmin).distance < rmin);
   }
@@ -451,8 +451,8 @@ Growth GcRun::grow(const Point2& p0, double r0, int region) {
       double rb = nn.distance;
       int seg = nn.segment;
       if (rb < rmin) {
-        // Slide away from the nearest boundary point to free radius r_min: the disk still contains b, so it is
-        // connected to its parent, and passages at least 2*r_min wide can be entered.
+        // Slide away from the nearest boundary point to free radius r_min_mm: the disk still contains b, so it is
+        // connected to its parent, and passages at least 2*r_min_mm wide can be entered.
         if (nn.segment < 0 || rb <= 1e-12) continue;
         const Point2 b2 = nn.point + (b - nn.point) * (rmin * (1.0 + 1e-6) / rb);
         if (index.covered(b2, disks)) continue;
@@ -511,7 +511,7 @@ void GcRun::grow_enclosed_regions() {
       }
       // A side cavity that is a seam the plane cuts obliquely (0.5 mm wide in 3D, several mm in the cut) is a
       // sliver of false air: every disk of it is at least twice as wide in the cut as its 3D clearance, and that
-      // clearance is under r_min. Dropped. A thin cavity the plane cuts square (an interdental space) is kept:
+      // clearance is under r_min_mm. Dropped. A thin cavity the plane cuts square (an interdental space) is kept:
       // there the cut shows its true width.
       if (alive[region] && probe) {
         bool real = false;
@@ -527,7 +527,7 @@ void GcRun::grow_enclosed_regions() {
 
 void GcRun::drop_outside_regions() {
   // A side cavity opens beside the tract (piriform fossae behind the aryepiglottic folds, sublingual cavity under
-  // the tongue tip): an enclosed region farther than enclosed_max_distance from the seed's region is air between
+  // the tongue tip): an enclosed region farther than enclosed_max_distance_mm from the seed's region is air between
   // the outer faces of articulators, outside the tract, and is dropped.
   std::vector<double> gap(alive.size(), std::numeric_limits<double>::infinity());
   for (const Disk& d : disks) {
@@ -536,7 +536,7 @@ void GcRun::drop_outside_regions() {
       if (m.region == 0) gap[d.region] = std::min(gap[d.region], (d.c - m.c).norm() - d.r - m.r);
   }
   for (size_t k = 1; k < alive.size(); ++k)
-    if (alive[k] && gap[k] > opt.enclosed_max_distance) alive[k] = 0;
+    if (alive[k] && gap[k] > opt.enclosed_max_distance_mm) alive[k] = 0;
   // An enclosed region on the other side of an open chain the seed's region lies against is inside the tissue that
   // surface bounds (a cropped bone's interior behind the palate), however close: dropped.
   if (opt.open_chain_sides)
@@ -550,7 +550,7 @@ std::vector<Ring2> GcRun::trace(int& kept) const {
   kept = 0;
   for (const Disk& d : disks) kept += alive[d.region] ? 1 : 0;
   const double extent = std::max(wbox.sizes().maxCoeff(), 1e-6);
-  double h = opt.grid_step;
+  double h = opt.grid_step_mm;
   if (h <= 0.0) {
     Eigen::AlignedBox2d ub;
     for (const Disk& d : disks)
@@ -560,7 +560,7 @@ std::vector<Ring2> GcRun::trace(int& kept) const {
       }
     h = std::max(rmin / 4.0, (ub.isEmpty() ? extent : ub.sizes().maxCoeff()) / 512.0);
   }
-  // A budget: an explicit grid_step far below r_min / 4 over a wide union asks for a huge grid.
+  // A budget: an explicit grid_step_mm far below r_min_mm / 4 over a wide union asks for a huge grid.
   Eigen::AlignedBox2d ub;
   for (const Disk& d : disks)
     if (alive[d.region]) ub.extend(d.c - Point2(d.r, d.r)), ub.extend(d.c + Point2(d.r, d.r));
@@ -601,18 +601,18 @@ Section detect_gc(const PlaneSlice& slice, const Point2& seed, const GcOptions& 
   detail::validate_slice(slice, "GC");
   detail::validate_point(seed, "seed", "GC");
   detail::validate_window(opt.window, "GC");
-  if (!(opt.r_min > 0.0) || !std::isfinite(opt.r_min))
-    throw InputError("GC: r_min must be a positive number of mm, got " + std::to_string(opt.r_min));
+  if (!(opt.r_min_mm > 0.0) || !std::isfinite(opt.r_min_mm))
+    throw InputError("GC: r_min_mm must be a positive number, got " + std::to_string(opt.r_min_mm));
   if (opt.samples_per_disk < 6)
     throw InputError("GC: samples_per_disk must be at least 6, got " + std::to_string(opt.samples_per_disk));
-  if (!(opt.grid_step >= 0.0) || !(opt.snap_factor >= 0.0) || opt.max_disks < 1 || opt.max_grid_cells < 1)
-    throw InputError("GC: grid_step and snap_factor must be >= 0, max_disks and max_grid_cells >= 1");
+  if (!(opt.grid_step_mm >= 0.0) || !(opt.snap_factor >= 0.0) || opt.max_disks < 1 || opt.max_grid_cells < 1)
+    throw InputError("GC: grid_step_mm and snap_factor must be >= 0, max_disks and max_grid_cells >= 1");
   if (!(opt.pocket_neck_ratio >= 0.0 && opt.pocket_neck_ratio < 1.0))
     throw InputError("GC: pocket_neck_ratio must be in [0, 1), got " + std::to_string(opt.pocket_neck_ratio));
   const BoundaryWindow& win = opt.window;
   if (!detail::window_contains(win, seed))
     throw InputError("GC: the seed " + detail::point_text(seed) + " lies outside the window (centre " +
-                     detail::point_text(win.center) + ", radius " + std::to_string(win.radius) + " mm)");
+                     detail::point_text(win.center) + ", radius " + std::to_string(win.radius_mm) + " mm)");
   if (const int a = detail::articulator_containing(slice, seed); a >= 0)
     throw RunError("GC: the seed " + detail::point_text(seed) + " lies inside articulator " + std::to_string(a) +
                    ", not in the air region; seed the plane from the previous section's centroid or the midline");

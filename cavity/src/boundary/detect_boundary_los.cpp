@@ -21,10 +21,11 @@ void validate_los_input(const Plane& plane, const Point2& view, const LosOptions
   if (!plane.origin.allFinite() || !plane.u.allFinite() || !plane.v.allFinite() || !plane.normal.allFinite())
     throw InputError("LoS: the plane's origin and frame must be finite");
   if (opt.rays < 8) throw InputError("LoS: rays must be at least 8, got " + std::to_string(opt.rays));
-  if (!(opt.max_distance > 0.0) || !std::isfinite(opt.max_distance))
-    throw InputError("LoS: max_distance must be a positive number of mm, got " + std::to_string(opt.max_distance));
-  if (!(opt.jump_abs > 0.0) || !(opt.jump_rel >= 0.0) || !(opt.max_bridge_angle_deg > 0.0) || !(opt.max_gap >= 0.0))
-    throw InputError("LoS: jump_abs and max_bridge_angle_deg must be positive, jump_rel and max_gap >= 0");
+  if (!(opt.max_distance_mm > 0.0) || !std::isfinite(opt.max_distance_mm))
+    throw InputError("LoS: max_distance_mm must be a positive number, got " + std::to_string(opt.max_distance_mm));
+  if (!(opt.jump_abs_mm > 0.0) || !(opt.jump_rel >= 0.0) || !(opt.max_bridge_angle_deg > 0.0) ||
+      !(opt.max_gap_mm >= 0.0))
+    throw InputError("LoS: jump_abs_mm and max_bridge_angle_deg must be positive, jump_rel and max_gap_mm >= 0");
 }
 
 // The n ray directions in plane coordinates, ray i at angle 2 pi i / n.
@@ -102,7 +103,7 @@ Section finish(Section& sec, Clock::time_point t0) {
 }
 
 double jump_threshold(const LosOptions& opt, double a, double b) {
-  return std::max(opt.jump_abs, opt.jump_rel * std::min(a, b));
+  return std::max(opt.jump_abs_mm, opt.jump_rel * std::min(a, b));
 }
 
 // One pass over the runs of good rays: marks bad every maximal jump-free run lying farther than its neighbours on
@@ -177,7 +178,7 @@ bool bridge_escaped_runs(RayRing& ring, const std::vector<char>& bad, int good0,
     const Point2 mid = 0.5 * (A + B);
     if (len * dtheta > opt.max_bridge_angle_deg) {
       sec.diagnostics.leaked = true;
-      sec.diagnostics.leak_point = view + opt.max_distance * dir2[(i + len / 2) % n];
+      sec.diagnostics.leak_point = view + opt.max_distance_mm * dir2[(i + len / 2) % n];
       sec.diagnostics.message = "LoS: " + std::to_string(len) + " consecutive rays (" + std::to_string(len * dtheta) +
                                 " deg) escape between " + detail::point_text(A) + " and " + detail::point_text(B) +
                                 ": more than max_bridge_angle_deg = " + std::to_string(opt.max_bridge_angle_deg) +
@@ -237,7 +238,7 @@ SlitTables slit_tables(const std::vector<Point2>& pts, const LosOptions& opt) {
     const double delta = 2.0 * std::numbers::pi * m / n;
     tab.sin_m[m] = delta <= 0.5 * std::numbers::pi ? std::sin(delta) : 0.0;  // 0: no bound beyond 90 degrees
   }
-  tab.gap_bound = opt.max_gap * (1.0 + 1e-9) + 1e-12;
+  tab.gap_bound = opt.max_gap_mm * (1.0 + 1e-9) + 1e-12;
   return tab;
 }
 
@@ -248,7 +249,7 @@ int longest_slit_from(int i, int first_long, const RayRing& ring, const SlitTabl
   const int n = static_cast<int>(ring.pts.size());
   const std::vector<Point2>& pts = ring.pts;
   int best = -1;
-  const double g2 = opt.max_gap * opt.max_gap;
+  const double g2 = opt.max_gap_mm * opt.max_gap_mm;
   const double ri = ring.all_on_rays ? (pts[i] - view).norm() : 0.0;
   for (int m = first_long - i; m <= tab.M; ++m) {
     if (ri * tab.sin_m[m] > tab.gap_bound) break;
@@ -257,7 +258,7 @@ int longest_slit_from(int i, int first_long, const RayRing& ring, const SlitTabl
     const double c2 = (pts[j] - pts[i]).squaredNorm();
     if (c2 > g2) continue;
     const double chord = std::sqrt(c2);
-    if (path <= 2.0 * chord + opt.max_gap) continue;
+    if (path <= 2.0 * chord + opt.max_gap_mm) continue;
     bool behind = true;
     for (int k = 1; k < m && behind; ++k) {
       const int r = (i + k) % n;
@@ -294,7 +295,7 @@ void bridge_slits(RayRing& ring, const std::vector<Point2>& dir2, const Point2& 
   int first_long = 0;
   for (int i = 0; i < n;) {
     first_long = std::max(first_long, i + 2);
-    while (first_long <= i + tab.M && tab.L[first_long] - tab.L[i] <= opt.max_gap) ++first_long;
+    while (first_long <= i + tab.M && tab.L[first_long] - tab.L[i] <= opt.max_gap_mm) ++first_long;
     const int best = longest_slit_from(i, first_long, ring, tab, dir2, view, opt);
     if (best < 0) {
       ++i;
@@ -332,13 +333,13 @@ Section detect_boundary_los(const EmbreeScene& scene, const Plane& plane, const 
   sec.diagnostics.rays_cast = n;
 
   const std::vector<Point2> dir2 = ray_directions(n);
-  FanHits hits = cast_fan(scene, plane, view, dir2, opt.max_distance);
+  FanHits hits = cast_fan(scene, plane, view, dir2, opt.max_distance_mm);
   reject_view_inside_articulator(hits, view, n);
   if (hits.hit_count == 0) {
     sec.diagnostics.leaked = true;
-    sec.diagnostics.leak_point = view + opt.max_distance * dir2[0];
+    sec.diagnostics.leak_point = view + opt.max_distance_mm * dir2[0];
     sec.diagnostics.message =
-        "LoS: no ray hits an articulator within max_distance = " + std::to_string(opt.max_distance) +
+        "LoS: no ray hits an articulator within max_distance = " + std::to_string(opt.max_distance_mm) +
         " mm: the plane cuts no articulator around the view point";
     return finish(sec, t0);
   }
@@ -352,13 +353,13 @@ Section detect_boundary_los(const EmbreeScene& scene, const Plane& plane, const 
   const auto good0 = std::find(hits.bad.begin(), hits.bad.end(), 0);
   if (good0 == hits.bad.end()) {
     sec.diagnostics.leaked = true;
-    sec.diagnostics.leak_point = view + opt.max_distance * dir2[0];
+    sec.diagnostics.leak_point = view + opt.max_distance_mm * dir2[0];
     sec.diagnostics.message = "LoS: every ray escaped (no jump-free boundary around the view point)";
     return finish(sec, t0);
   }
   if (!bridge_escaped_runs(ring, hits.bad, static_cast<int>(good0 - hits.bad.begin()), dir2, view, opt, sec))
     return finish(sec, t0);
-  if (opt.max_gap > 0.0) bridge_slits(ring, dir2, view, opt, sec);
+  if (opt.max_gap_mm > 0.0) bridge_slits(ring, dir2, view, opt, sec);
 
   SectionPolygon poly = ring_polygon(ring, hits.geom);
   if (signed_area(poly.shape.outer) < 0) {

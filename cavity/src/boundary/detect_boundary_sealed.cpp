@@ -63,7 +63,7 @@ SegmentGrid::Nearest nearest_opposite(const SegmentGrid& grid, const Point2& p, 
 std::vector<Chord> view_chords(const EmbreeScene& scene, const PlaneSlice& slice, const Point2& seed,
                                const BoundaryWindow& window, const SealOptions& o) {
   LosOptions lo = o.view;
-  lo.max_distance = window.radius;
+  lo.max_distance_mm = window.radius_mm;
   lo.max_bridge_angle_deg = 359.0;
   std::vector<Chord> out;
   try {
@@ -128,7 +128,7 @@ std::optional<Chord> bottleneck_chord(const SegmentGrid& walls, const Section& l
 }
 
 void validate_seal_options(const SealOptions& o) {
-  if (!(o.max_bridge > 0) || !std::isfinite(o.max_bridge) || o.max_seals < 0 || !(o.hint_snap >= 0) ||
+  if (!(o.max_bridge_mm > 0) || !std::isfinite(o.max_bridge_mm) || o.max_seals < 0 || !(o.hint_snap_mm >= 0) ||
       !(o.neck_tolerance >= 0) || !(o.neck_preference >= 1))
     throw InputError(
         "seal: max_bridge_mm must be a positive number, max_seals >= 0, hint_snap_mm >= 0, "
@@ -146,7 +146,7 @@ class SealedSlice {
     for (const SlicePolyline& c : slice.chains) label_ = std::max(label_, c.articulator + 1);
   }
 
-  // A chord passing closer than seed_keep (2 * r_min) to the seed would cut the seed's own disk: never a seal.
+  // A chord passing closer than seed_keep (2 * r_min_mm) to the seed would cut the seed's own disk: never a seal.
   bool near_seed(const Chord& c) const {
     return (detail::closest_on_segment(c.a, c.b, seed_) - seed_).norm() < seed_keep_;
   }
@@ -192,7 +192,7 @@ std::optional<Chord> first_crossed_chord(const std::vector<Point2>& route, const
   double first = std::numeric_limits<double>::infinity();
   for (const std::vector<Chord>* set : {&neighbour, &view})
     for (const Chord& c : *set) {
-      if ((c.b - c.a).norm() > o.max_bridge || sealed.near_seed(c)) continue;
+      if ((c.b - c.a).norm() > o.max_bridge_mm || sealed.near_seed(c)) continue;
       const auto t = first_crossing(route, c.a, c.b);
       if (t && *t < first) {
         first = *t;
@@ -207,13 +207,13 @@ double chord_width(const Chord& c) { return (c.b - c.a).norm(); }
 // The next seal for the leaking section sec: the first candidate chord the escape route crosses, or the route's
 // bottleneck where it is narrower enough (by neck_preference) than a view chord and no farther from the seed, or
 // the bottleneck alone when no candidate is crossed. None, with the reason in `why` (and a too-wide bottleneck's
-// width and place in sec), when nothing narrower than max_bridge closes the route.
+// width and place in sec), when nothing narrower than max_bridge_mm closes the route.
 std::optional<Chord> next_seal(Section& sec, const SealedSlice& sealed, const std::vector<Chord>& neighbour,
                                const std::vector<Chord>& view, const Point2& seed, const SealOptions& o,
                                std::string& why) {
   std::optional<Chord> pick = first_crossed_chord(sec.diagnostics.leak_path, neighbour, view, sealed, o);
   const SegmentGrid walls(detail::slice_segments(sealed.work()));
-  const auto neck = bottleneck_chord(walls, sec, o.max_bridge, o.neck_tolerance,
+  const auto neck = bottleneck_chord(walls, sec, o.max_bridge_mm, o.neck_tolerance,
                                      [&](const Chord& c) { return !sealed.near_seed(c); });
   // A neighbour's seal is the virtual wall carried along the tract and stays. The neck replaces a view chord only
   // where it lies no farther from the seed (by their midpoints): a seal is never moved out beyond the opening the
@@ -221,22 +221,22 @@ std::optional<Chord> next_seal(Section& sec, const SealedSlice& sealed, const st
   // vestibule), which would take that air into the tract.
   auto reach = [&](const Chord& c) { return (0.5 * (c.a + c.b) - seed).norm(); };
   if (pick && neck && std::string(pick->source) == "view" &&
-      o.neck_preference * chord_width(*neck) <= chord_width(*pick) && chord_width(*neck) <= o.max_bridge &&
+      o.neck_preference * chord_width(*neck) <= chord_width(*pick) && chord_width(*neck) <= o.max_bridge_mm &&
       reach(*neck) <= reach(*pick))
     pick = neck;
   if (!pick) {
     pick = neck;
-    if (pick && (pick->b - pick->a).norm() > o.max_bridge) {
+    if (pick && (pick->b - pick->a).norm() > o.max_bridge_mm) {
       why = "the narrowest passage of the escape route is " + std::to_string((pick->b - pick->a).norm()) +
             " mm wide at " + detail::point_text(0.5 * (pick->a + pick->b)) +
-            ", more than max_bridge_mm = " + std::to_string(o.max_bridge);
+            ", more than max_bridge_mm = " + std::to_string(o.max_bridge_mm);
       sec.diagnostics.leak_width = (pick->b - pick->a).norm();
       sec.diagnostics.leak_point = 0.5 * (pick->a + pick->b);
       pick.reset();
     }
   }
   if (!pick && why.empty())
-    why = "no passage narrower than max_bridge_mm = " + std::to_string(o.max_bridge) + " mm closes the escape route";
+    why = "no passage narrower than max_bridge_mm = " + std::to_string(o.max_bridge_mm) + " mm closes the escape route";
   return pick;
 }
 
@@ -308,12 +308,12 @@ Section detect_boundary_sealed(const PlaneSlice& slice, const Point2& seed, cons
     if (!o.enabled || !unsealed->diagnostics.leaked) return *unsealed;
   }
 
-  SealedSlice sealed(slice, scene, seed, 2.0 * gc.r_min, o.curve);
+  SealedSlice sealed(slice, scene, seed, 2.0 * gc.r_min_mm, o.curve);
   const SegmentGrid real_walls(detail::slice_segments(slice));
-  const std::vector<Chord> neighbour = hint_chords(real_walls, slice.plane, hints, o.hint_snap);
+  const std::vector<Chord> neighbour = hint_chords(real_walls, slice.plane, hints, o.hint_snap_mm);
   if (impose_hints)
     for (const Chord& c : neighbour)
-      if ((c.b - c.a).norm() <= o.max_bridge && !sealed.near_seed(c)) sealed.add(c);
+      if ((c.b - c.a).norm() <= o.max_bridge_mm && !sealed.near_seed(c)) sealed.add(c);
   Section sec =
       unsealed && sealed.seals().empty() ? std::move(*unsealed) : detect_boundary_gc(sealed.work(), seed, gc, scene);
   const std::string why = seal_leaks(sec, sealed, neighbour, slice, seed, scene, gc, o);

@@ -15,7 +15,7 @@ FrameTruth compare_frame_with_truth(const FrameResult& frame, const ReconstructO
                                           scene_file.string() + ": /reconstruction/ground_truth");
   if (!truth.mesh) return truth;
   CompareSectionsOptions co;
-  co.window_radius = options.window_radius;
+  co.window_radius_mm = options.window_radius_mm;
   truth.sections = compare_sections(frame.sections, *truth.mesh, co);
   report["sections_vs_truth"] = to_json(*truth.sections);
   return truth;

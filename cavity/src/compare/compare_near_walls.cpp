@@ -82,15 +82,15 @@ NearWallComparison compare_near_walls(const TriMesh& rec, const TriMesh& ref, co
                                       const NearWallOptions& o) {
   if (rec.num_faces() == 0 || ref.num_faces() == 0)
     throw InputError("compare_near_walls: the reconstruction and the reference must both have faces");
-  if (!(o.near > 0) || !(o.samples_per_mm2 > 0) || o.max_samples < 1000)
+  if (!(o.near_mm > 0) || !(o.samples_per_mm2 > 0) || o.max_samples < 1000)
     throw InputError("compare_near_walls: near and samples_per_mm2 must be positive, max_samples >= 1000");
   const EmbreeScene rec_scene = scene_of(rec), ref_scene = scene_of(ref);
   NearWallComparison c;
   const std::vector<Eigen::Vector3d> ref_samples = sample(ref, o), rec_samples = sample(rec, o);
   int kept = 0;
-  c.reference_to_reconstruction = stats(near_distances(ref_samples, rec_scene, art, o.near, kept));
+  c.reference_to_reconstruction = stats(near_distances(ref_samples, rec_scene, art, o.near_mm, kept));
   c.reference_fraction_near = double(kept) / double(ref_samples.size());
-  c.reconstruction_to_reference = stats(near_distances(rec_samples, ref_scene, art, o.near, kept));
+  c.reconstruction_to_reference = stats(near_distances(rec_samples, ref_scene, art, o.near_mm, kept));
   return c;
 }
 

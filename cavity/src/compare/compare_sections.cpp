@@ -38,13 +38,13 @@ SectionsComparison compare_sections(std::span<const Section> sections, const Tri
       Point2 mean = Point2::Zero();
       for (const Point2& p : ch.points) mean += p;
       mean /= double(ch.points.size());
-      if ((mean - s.seed).norm() > options.window_radius) continue;
+      if ((mean - s.seed).norm() > options.window_radius_mm) continue;
       const double a = signed_area(ch.points);
       t.truth_area += a;
       if (a > 0) ++t.truth_polygons;
     }
     t.relative_error = t.truth_area > 0 ? (t.area - t.truth_area) / t.truth_area : 0.0;
-    const bool excluded = std::any_of(options.exclude_s.begin(), options.exclude_s.end(),
+    const bool excluded = std::any_of(options.exclude_s_mm.begin(), options.exclude_s_mm.end(),
                                       [&](const auto& r) { return s.s >= r.first && s.s <= r.second; });
     if (!t.reconstructed && t.truth_area > 0) ++c.missing;
     if (t.reconstructed && t.truth_area > 0 && !excluded) {

@@ -56,23 +56,23 @@ double clearance(const PlaneSlice& slice, const Point2& p) {
 // still what seeds the plane.
 std::optional<Point2> find_free_seed(const PlaneSlice& slice, const std::vector<Point2>& candidates,
                                      const ReconstructOptions& o) {
-  // A candidate in a thin slit (clearance under seed_min_clearance, e.g. where the tongue nearly touches the
+  // A candidate in a thin slit (clearance under seed_min_clearance_mm, e.g. where the tongue nearly touches the
   // palate) would grow the region along the slit: the freest point nearby is taken instead, so the plane is seeded
   // in the body of the lumen the neighbour's centroid points at.
-  const double comfortable = std::max(2.0 * o.gc.r_min, o.seed_min_clearance);  // used when > 0
-  // GC cannot place its first disk where the cut leaves less than r_min around the seed (a slit between the larynx
+  const double comfortable = std::max(2.0 * o.gc.r_min_mm, o.seed_min_clearance_mm);  // used when > 0
+  // GC cannot place its first disk where the cut leaves less than r_min_mm around the seed (a slit between the larynx
   // and the pharynx wall, say): such a candidate is no seed at all, the next one is tried, then the rings.
-  const double needed = o.method == BoundaryMethod::gc ? o.gc.r_min : 0.0;
+  const double needed = o.method == BoundaryMethod::gc ? o.gc.r_min_mm : 0.0;
   for (const Point2& c : candidates) {
     if (inside_material(slice, c)) continue;
     const double cl = clearance(slice, c);
     if (!(cl > needed)) continue;
-    if (o.seed_min_clearance <= 0 || cl >= comfortable) return c;
+    if (o.seed_min_clearance_mm <= 0 || cl >= comfortable) return c;
     Point2 best = c;
     double best_clear = clearance(slice, c);
-    const double step = std::max(0.25, 0.5 * o.gc.r_min);
-    for (double y = -o.seed_min_clearance * 2; y <= o.seed_min_clearance * 2; y += step)
-      for (double x = -o.seed_min_clearance * 2; x <= o.seed_min_clearance * 2; x += step) {
+    const double step = std::max(0.25, 0.5 * o.gc.r_min_mm);
+    for (double y = -o.seed_min_clearance_mm * 2; y <= o.seed_min_clearance_mm * 2; y += step)
+      for (double x = -o.seed_min_clearance_mm * 2; x <= o.seed_min_clearance_mm * 2; x += step) {
         const Point2 p = c + Point2(x, y);
         const double cl = clearance(slice, p);
         if (cl > best_clear && !inside_material(slice, p)) {
@@ -80,14 +80,14 @@ std::optional<Point2> find_free_seed(const PlaneSlice& slice, const std::vector<
           best_clear = cl;
         }
       }
-    if (best_clear >= 2.0 * o.gc.r_min) return best;
+    if (best_clear >= 2.0 * o.gc.r_min_mm) return best;
   }
-  for (double rad = 0.5; rad <= o.seed_search_radius; rad += 0.5) {
+  for (double rad = 0.5; rad <= o.seed_search_radius_mm; rad += 0.5) {
     const int steps = std::max(8, static_cast<int>(std::ceil(2 * M_PI * rad / 0.5)));
     for (int k = 0; k < steps; ++k) {
       const double a = 2 * M_PI * k / steps;
       const Point2 p = candidates.front() + rad * Point2(std::cos(a), std::sin(a));
-      if (clearance(slice, p) >= 2.0 * o.gc.r_min && !inside_material(slice, p)) return p;
+      if (clearance(slice, p) >= 2.0 * o.gc.r_min_mm && !inside_material(slice, p)) return p;
     }
   }
   return std::nullopt;
@@ -109,7 +109,7 @@ Section detect(const ReconstructOptions& o, const EmbreeScene& bvh, const PlaneS
     }
     case BoundaryMethod::los: {
       LosOptions l = o.los;
-      l.max_distance = std::min(l.max_distance, o.window_radius);
+      l.max_distance_mm = std::min(l.max_distance_mm, o.window_radius_mm);
       return detect_boundary_los(bvh, slice.plane, seed, l);
     }
     case BoundaryMethod::gc:
@@ -134,7 +134,7 @@ Section detect_from_seeds(const ReconstructOptions& o, const EmbreeScene& bvh, c
     const std::optional<Point2> f =
         k == 0 ? find_free_seed(slice, candidates, o) : find_free_seed(slice, {candidates[k]}, o);
     if (!f) continue;
-    if (std::none_of(seeds.begin(), seeds.end(), [&](const Point2& q) { return (q - *f).norm() <= o.gc.r_min; }))
+    if (std::none_of(seeds.begin(), seeds.end(), [&](const Point2& q) { return (q - *f).norm() <= o.gc.r_min_mm; }))
       seeds.push_back(*f);
   }
   if (seeds.empty()) seeds.push_back(candidates.back());
@@ -293,8 +293,8 @@ void continue_virtual_wall(const FrameContext& ctx, const NeighbourState& nb, si
       !(s.area > o.wall_continuation_ratio * prev.area))
     return;
   PlaneSlice slice;
-  Section again = process_plane(ctx, nb, s.plane, slice, o.window_radius, true, true);
-  if (again.polygons.empty() || seal_cuts_section(again, prev, o.seal.hint_snap)) return;
+  Section again = process_plane(ctx, nb, s.plane, slice, o.window_radius_mm, true, true);
+  if (again.polygons.empty() || seal_cuts_section(again, prev, o.seal.hint_snap_mm)) return;
   const double before = std::abs(std::log(s.area / prev.area)), after = std::abs(std::log(again.area / prev.area));
   if (!(after < before)) return;
   r.warnings.push_back("plane " + std::to_string(i) + " (s = " + std::to_string(gp.s) + " mm): area " +
@@ -316,7 +316,7 @@ void outline_instead_of_seals(const FrameContext& ctx, const NeighbourState& nb,
   const Section& prev = r.sections[i - 1];
   if (!o.outline_seals || s.polygons.empty() || s.diagnostics.seals.empty() || prev.polygons.empty()) return;
   PlaneSlice slice;
-  Section again = process_plane(ctx, nb, s.plane, slice, o.window_radius, true, false, &prev);
+  Section again = process_plane(ctx, nb, s.plane, slice, o.window_radius_mm, true, false, &prev);
   if (again.polygons.empty() || again.polygons.size() > s.polygons.size()) return;
   const double before = std::abs(std::log(s.area / prev.area)), after = std::abs(std::log(again.area / prev.area));
   if (!(after < before)) return;
@@ -333,11 +333,11 @@ bool retry_shifted(const FrameContext& ctx, const NeighbourState& nb, size_t i, 
   FrameResult& r = ctx.result;
   bool shifted = false;
   for (size_t k = 0; s.polygons.empty() && k < o.leak_retry_shifts.size(); ++k) {
-    const double shift = o.leak_retry_shifts[k] * o.spacing;
+    const double shift = o.leak_retry_shifts[k] * o.spacing_mm;
     Plane moved = gp.plane;
     moved.origin += shift * moved.normal;
     PlaneSlice moved_slice;
-    Section retry = process_plane(ctx, nb, moved, moved_slice, o.window_radius, false);
+    Section retry = process_plane(ctx, nb, moved, moved_slice, o.window_radius_mm, false);
     if (!retry.polygons.empty()) {
       r.warnings.push_back("plane " + std::to_string(i) + " (s = " + std::to_string(gp.s) + " mm) leaked: " +
                            s.diagnostics.message + "; moved by " + std::to_string(shift) + " mm along its normal");
@@ -358,18 +358,18 @@ Section detect_plane(const FrameContext& ctx, const NeighbourState& nb, size_t i
   o.deadline.check("boundary detection of plane " + std::to_string(i) + " of " + std::to_string(r.grid.planes.size()) +
                    " (s = " + std::to_string(gp.s) + " mm)");
   const bool retries = !o.leak_retry_shifts.empty();
-  Section s = process_plane(ctx, nb, gp.plane, r.slices[i], o.window_radius, !retries);
+  Section s = process_plane(ctx, nb, gp.plane, r.slices[i], o.window_radius_mm, !retries);
   s.s = gp.s;
   shifted = retry_shifted(ctx, nb, i, gp, s);
   if (s.polygons.empty() && retries && o.seal.enabled) {
-    Section sealed = process_plane(ctx, nb, gp.plane, r.slices[i], o.window_radius, true);
+    Section sealed = process_plane(ctx, nb, gp.plane, r.slices[i], o.window_radius_mm, true);
     sealed.s = gp.s;
     s = std::move(sealed);
   }
   // Last resort: a plane that sees no wall on part of the tract (inside a wide gap between structures, where
   // no seal has two wall ends to join) is closed by the previous section's outline where this plane has no wall.
   if (s.polygons.empty() && o.outline_fill && i > 0 && !r.sections[i - 1].polygons.empty()) {
-    Section filled = process_plane(ctx, nb, gp.plane, r.slices[i], o.window_radius, true, false, &r.sections[i - 1]);
+    Section filled = process_plane(ctx, nb, gp.plane, r.slices[i], o.window_radius_mm, true, false, &r.sections[i - 1]);
     if (!filled.polygons.empty()) {
       r.warnings.push_back("plane " + std::to_string(i) + " (s = " + std::to_string(gp.s) +
                            " mm) leaked: " + s.diagnostics.message +
@@ -400,7 +400,7 @@ void reexamine_plane(const FrameContext& ctx, size_t i) {
     for (const SectionPolygon& p : nb->polygons)
       for (const Point2& q : p.shape.outer)
         extent = std::max(extent, (b.plane.to_2d(nb->plane.to_3d(q)) - b.seed).norm());
-  const double radius = std::min(o.window_radius, o.area_jump_window_factor * extent);
+  const double radius = std::min(o.window_radius_mm, o.area_jump_window_factor * extent);
   PlaneSlice slice;
   Section again = process_plane(ctx, neighbour_state(a), b.plane, slice, radius);
   std::string what = "plane " + std::to_string(i) + " (s = " + std::to_string(b.s) + " mm): area " +
@@ -443,7 +443,7 @@ Section process_plane(const FrameContext& ctx, const NeighbourState& nb, const P
   slice = slice_scene(ctx.bvh, plane).slice;
   r.times.slicing += seconds_since(t);
   const size_t real_chains = slice.chains.size();
-  if (outline_from) add_outline_walls(slice, *outline_from, o.seal.hint_snap, ctx.bvh.num_geometries());
+  if (outline_from) add_outline_walls(slice, *outline_from, o.seal.hint_snap_mm, ctx.bvh.num_geometries());
   std::vector<Point2> candidates;
   if (nb.centroid) candidates.push_back(plane.to_2d(*nb.centroid));
   candidates.push_back(Point2::Zero());
@@ -455,7 +455,7 @@ Section process_plane(const FrameContext& ctx, const NeighbourState& nb, const P
     slice.chains.resize(real_chains);  // the virtual walls are not part of the cut
     relabel_as_bridge(s.polygons, ctx.bvh.num_geometries());
   }
-  for (const DroppedPolygon& d : drop_touching_polygons(s, o.min_polygon_gap)) {
+  for (const DroppedPolygon& d : drop_touching_polygons(s, o.min_polygon_gap_mm)) {
     const Eigen::Vector3d c = plane.to_3d(d.centroid);
     r.warnings.push_back("side polygon of " + std::to_string(d.area) + " mm^2 at (" + std::to_string(c.x()) + ", " +
                          std::to_string(c.y()) + ", " + std::to_string(c.z()) + ") dropped: it lies " +
@@ -542,7 +542,7 @@ std::optional<Eigen::Vector2d> sealed_section_centre(const ReconstructOptions& o
   // into a seam a plane cuts obliquely (on Badin without it the line cuts through the tongue: 140 mm instead of 176).
   c.gc.clearance_3d = true;
   try {
-    const Section s = detect(c, bvh, slice, *seed, {}, o.window_radius);
+    const Section s = detect(c, bvh, slice, *seed, {}, o.window_radius_mm);
     if (const SectionPolygon* mp = tract_polygon(s)) return mp->centroid;
   } catch (const Error&) {
   }

@@ -32,7 +32,7 @@ void loft_refined(const FrameContext& ctx, std::span<const Section> run, Stretch
   ro.min_overlap_fraction = bo.min_overlap_fraction;
   auto detect_between = [&ctx](const Plane& plane, const Section& before) {
     PlaneSlice slice;
-    return process_plane(ctx, neighbour_state(before), plane, slice, ctx.options.window_radius);
+    return process_plane(ctx, neighbour_state(before), plane, slice, ctx.options.window_radius_mm);
   };
   auto t0 = FrameClock::now();
   const double detection_before = r.times.slicing + r.times.boundary;

@@ -39,13 +39,13 @@ std::vector<Eigen::Vector3d> trim_polyline(const std::vector<Eigen::Vector3d>& p
 // Planes along a midline at the spacing, or exactly o.planes of them evenly spaced.
 SlicingGrid midline_planes(const std::vector<Eigen::Vector3d>& midline, const ReconstructOptions& o) {
   MidlinePlanesOptions po;
-  po.spacing = o.spacing;
+  po.spacing_mm = o.spacing_mm;
   if (o.planes < 2) return planes_along_midline(midline, po);
   double length = 0;
   for (size_t i = 1; i < midline.size(); ++i) length += (midline[i] - midline[i - 1]).norm();
   // Resampling keeps both ends; nudge the spacing until the count is the requested one (rounding at the end).
   for (double f : {1.0, 1.0 + 1e-7, 1.0 - 1e-7, 1.0 + 1e-4, 1.0 - 1e-4}) {
-    po.spacing = f * length / double(o.planes - 1);
+    po.spacing_mm = f * length / double(o.planes - 1);
     SlicingGrid g = planes_along_midline(midline, po);
     if (static_cast<int>(g.planes.size()) == o.planes) return g;
   }
@@ -57,17 +57,17 @@ SlicingGrid build_grid(const Scene& scene, const EmbreeScene& bvh, const Reconst
   switch (o.grid) {
     case GridKind::semi_polar: {
       SemiPolarGridOptions so = o.semi_polar;
-      so.spacing = o.spacing;
+      so.spacing_mm = o.spacing_mm;
       SlicingGrid g = semi_polar_grid(lm, so);
       if (g.planes.size() >= 2) {
-        g.planes.front().plane.origin += o.end_inset * g.planes.front().plane.normal;
-        g.planes.back().plane.origin -= o.end_inset * g.planes.back().plane.normal;
+        g.planes.front().plane.origin += o.end_inset_mm * g.planes.front().plane.normal;
+        g.planes.back().plane.origin -= o.end_inset_mm * g.planes.back().plane.normal;
       }
       return g;
     }
     case GridKind::auto_midline: {
       MidlineEstimateOptions mo = o.midline_estimate;
-      mo.spacing = std::max(o.spacing, o.midline_spacing);
+      mo.spacing_mm = std::max(o.spacing_mm, o.midline_spacing_mm);
       if (o.midline_from_sections && o.method == BoundaryMethod::gc)
         r.midline = estimate_midline(bvh, lm, mo, [&](const Plane& plane, const Eigen::Vector2d& seed) {
           return detail::sealed_section_centre(o, bvh, plane, seed);
@@ -75,7 +75,7 @@ SlicingGrid build_grid(const Scene& scene, const EmbreeScene& bvh, const Reconst
       else
         r.midline = estimate_midline(bvh, lm, mo);
       if (!r.midline->converged) r.warnings.push_back("midline estimate did not converge: " + r.midline->message);
-      return midline_planes(trim_polyline(r.midline->midline, o.end_inset, o.end_inset), o);
+      return midline_planes(trim_polyline(r.midline->midline, o.end_inset_mm, o.end_inset_mm), o);
     }
     case GridKind::midline:
     default: {
@@ -83,7 +83,7 @@ SlicingGrid build_grid(const Scene& scene, const EmbreeScene& bvh, const Reconst
         throw InputError(scene.source.string() +
                          ": /reconstruction/grid is \"midline\" but /landmarks/midline is missing (expected a "
                          "polyline of at least 2 points from the glottis to the lips; or use grid \"auto_midline\")");
-      return midline_planes(trim_polyline(lm.midline, o.end_inset, o.end_inset), o);
+      return midline_planes(trim_polyline(lm.midline, o.end_inset_mm, o.end_inset_mm), o);
     }
   }
 }
@@ -120,9 +120,9 @@ EmbreeScene build_scene_bvh(const Scene& scene) {
 
 FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const ReconstructOptions& o,
                               const std::function<void(double)>& progress) {
-  if (!(o.spacing > 0) || !std::isfinite(o.spacing))
-    throw InputError("reconstruction: spacing_mm must be a positive number, got " + std::to_string(o.spacing));
-  if (!(o.window_radius > 0) || !std::isfinite(o.window_radius))
+  if (!(o.spacing_mm > 0) || !std::isfinite(o.spacing_mm))
+    throw InputError("reconstruction: spacing_mm must be a positive number, got " + std::to_string(o.spacing_mm));
+  if (!(o.window_radius_mm > 0) || !std::isfinite(o.window_radius_mm))
     throw InputError("reconstruction: window_radius_mm must be a positive number");
   if (scene.articulators.empty()) throw InputError(scene.source.string() + ": the scene has no articulators");
   validate_landmarks(scene, bvh);
@@ -133,9 +133,9 @@ FrameResult reconstruct_frame(const Scene& scene, const EmbreeScene& bvh, const 
   o.deadline.check("building the slicing grid");
   r.grid = build_grid(scene, bvh, o, r);
   o.deadline.check("building the slicing grid");
-  // Midline grids start end_inset past the glottis: s is reported from the glottis.
+  // Midline grids start end_inset_mm past the glottis: s is reported from the glottis.
   if (o.grid != GridKind::semi_polar)
-    for (GridPlane& gp : r.grid.planes) gp.s += o.end_inset;
+    for (GridPlane& gp : r.grid.planes) gp.s += o.end_inset_mm;
   r.times.grid = seconds_since(t0);
   if (r.grid.planes.size() < 2) throw InputError("reconstruction: the slicing grid has fewer than 2 planes");
 

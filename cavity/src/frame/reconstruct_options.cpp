@@ -102,9 +102,9 @@ void read_grid_fields(Fields& f, ReconstructOptions& o) {
   f.choice<GridKind>(
       "grid", o.grid,
       {{"midline", GridKind::midline}, {"semi_polar", GridKind::semi_polar}, {"auto_midline", GridKind::auto_midline}});
-  f.number("spacing_mm", o.spacing, true);
+  f.number("spacing_mm", o.spacing_mm, true);
   f.integer("planes", o.planes, 0);
-  f.number("end_inset_mm", o.end_inset);
+  f.number("end_inset_mm", o.end_inset_mm);
   f.integer("max_skipped_planes", o.max_skipped_planes, 0);
   f.integer("uncross_passes", o.uncross_passes, 0);
   f.integer("uncross_window", o.uncross_window, 0);
@@ -123,13 +123,13 @@ void read_method_fields(Fields& f, ReconstructOptions& o) {
                             {"LoS", BoundaryMethod::los},
                             {"CF", BoundaryMethod::cf},
                             {"GB", BoundaryMethod::gb}});
-  f.number("window_radius_mm", o.window_radius, true);
-  f.number("seed_search_radius_mm", o.seed_search_radius);
-  f.number("seed_min_clearance_mm", o.seed_min_clearance);
-  f.number("min_polygon_gap_mm", o.min_polygon_gap);
-  if (o.min_polygon_gap < 0)
+  f.number("window_radius_mm", o.window_radius_mm, true);
+  f.number("seed_search_radius_mm", o.seed_search_radius_mm);
+  f.number("seed_min_clearance_mm", o.seed_min_clearance_mm);
+  f.number("min_polygon_gap_mm", o.min_polygon_gap_mm);
+  if (o.min_polygon_gap_mm < 0)
     throw InputError(f.where() + ": /reconstruction/min_polygon_gap_mm: expected a number >= 0, found " +
-                     std::to_string(o.min_polygon_gap));
+                     std::to_string(o.min_polygon_gap_mm));
   f.choice<LoftMethod>("loft", o.loft,
                        {{"tube", LoftMethod::tube}, {"branching", LoftMethod::branching}, {"none", LoftMethod::none}});
   if (const auto* x = f.object("ground_truth")) {
@@ -140,14 +140,14 @@ void read_method_fields(Fields& f, ReconstructOptions& o) {
 }
 
 void read_gc(Fields& g, ReconstructOptions& o) {
-  g.number("r_min_mm", o.gc.r_min, true);
+  g.number("r_min_mm", o.gc.r_min_mm, true);
   g.integer("samples_per_disk", o.gc.samples_per_disk, 4);
   g.integer("max_disks", o.gc.max_disks, 1);
   g.integer("max_grid_cells", o.gc.max_grid_cells, 1);
-  g.number("grid_step_mm", o.gc.grid_step);
+  g.number("grid_step_mm", o.gc.grid_step_mm);
   g.number("snap_factor", o.gc.snap_factor, true);
   g.boolean("find_enclosed", o.gc.find_enclosed);
-  g.number("enclosed_max_distance_mm", o.gc.enclosed_max_distance, true);
+  g.number("enclosed_max_distance_mm", o.gc.enclosed_max_distance_mm, true);
   g.boolean("clearance_3d", o.gc.clearance_3d);
   g.boolean("open_chain_sides", o.gc.open_chain_sides);
   g.boolean("enclosed_clearance_3d", o.gc.enclosed_clearance_3d);
@@ -156,33 +156,33 @@ void read_gc(Fields& g, ReconstructOptions& o) {
 
 void read_seal(Fields& g, ReconstructOptions& o) {
   g.boolean("enabled", o.seal.enabled);
-  g.number("max_bridge_mm", o.seal.max_bridge, true);
+  g.number("max_bridge_mm", o.seal.max_bridge_mm, true);
   g.integer("max_seals", o.seal.max_seals, 0);
   g.integer("view_rays", o.seal.view.rays, 8);
-  g.number("view_jump_abs_mm", o.seal.view.jump_abs, true);
+  g.number("view_jump_abs_mm", o.seal.view.jump_abs_mm, true);
   g.number("view_jump_rel", o.seal.view.jump_rel, true);
-  g.number("hint_snap_mm", o.seal.hint_snap);
+  g.number("hint_snap_mm", o.seal.hint_snap_mm);
   g.number("neck_tolerance", o.seal.neck_tolerance);
   g.number("neck_preference", o.seal.neck_preference, true);
   g.boolean("curve", o.seal.curve.enabled);
   g.number("curve_window", o.seal.curve.window, true);
   g.number("curve_max_angle_deg", o.seal.curve.max_angle_deg, true);
-  g.number("curve_spacing_mm", o.seal.curve.spacing, true);
+  g.number("curve_spacing_mm", o.seal.curve.spacing_mm, true);
   g.number("curve_support", o.seal.curve.support);
 }
 
 void read_los(Fields& g, ReconstructOptions& o) {
   g.integer("rays", o.los.rays, 8);
-  g.number("max_distance_mm", o.los.max_distance, true);
-  g.number("jump_abs_mm", o.los.jump_abs, true);
+  g.number("max_distance_mm", o.los.max_distance_mm, true);
+  g.number("jump_abs_mm", o.los.jump_abs_mm, true);
   g.number("jump_rel", o.los.jump_rel, true);
   g.number("max_bridge_angle_deg", o.los.max_bridge_angle_deg, true);
 }
 
 void read_cf(Fields& g, ReconstructOptions& o) {
-  g.number("max_gap_mm", o.cf.max_gap, true);
-  g.number("bridge_half_width_mm", o.cf.bridge_half_width, true);
-  g.number("sheet_half_thickness_mm", o.cf.sheet_half_thickness, true);
+  g.number("max_gap_mm", o.cf.max_gap_mm, true);
+  g.number("bridge_half_width_mm", o.cf.bridge_half_width_mm, true);
+  g.number("sheet_half_thickness_mm", o.cf.sheet_half_thickness_mm, true);
   g.boolean("fill", o.cf.fill);
   g.integer("window_segments", o.cf.window_segments, 8);
 }
@@ -193,36 +193,36 @@ void read_tube(Fields& g, ReconstructOptions& o) { g.integer("samples", o.tube.s
 
 void read_branching(Fields& g, ReconstructOptions& o) {
   g.number("min_overlap_fraction", o.branching.min_overlap_fraction, true);
-  g.number("simplify_tolerance_mm", o.branching.simplify_tolerance);
+  g.number("simplify_tolerance_mm", o.branching.simplify_tolerance_mm);
   g.boolean("keep_detached", o.branching.keep_detached);
   g.number("max_detached_fraction", o.branching.max_detached_fraction);
 }
 
 void read_refine(Fields& g, ReconstructOptions& o) {
-  g.number("event_resolution_mm", o.refine.event_resolution, true);
+  g.number("event_resolution_mm", o.refine.event_resolution_mm, true);
   g.integer("max_inserted_planes", o.refine.max_inserted_planes, 0);
   g.number("max_wall_slope", o.refine.max_wall_slope);
 }
 
 void read_semi_polar(Fields& g, ReconstructOptions& o) {
-  g.number("bend_radius_mm", o.semi_polar.bend_radius, true);
+  g.number("bend_radius_mm", o.semi_polar.bend_radius_mm, true);
   g.vec3("pharynx_direction", o.semi_polar.pharynx_direction);
   g.vec3("oral_direction", o.semi_polar.oral_direction);
-  g.number("direction_length_mm", o.semi_polar.direction_length, true);
+  g.number("direction_length_mm", o.semi_polar.direction_length_mm, true);
   g.vec3("lateral_hint", o.semi_polar.lateral_hint);
 }
 
 void read_midline_estimate(Fields& g, ReconstructOptions& o) {
   g.integer("rays", o.midline_estimate.rays, 8);
-  g.number("max_radius_mm", o.midline_estimate.max_radius, true);
+  g.number("max_radius_mm", o.midline_estimate.max_radius_mm, true);
   g.integer("max_iterations", o.midline_estimate.max_iterations, 1);
-  g.number("tolerance_mm", o.midline_estimate.tolerance, true);
+  g.number("tolerance_mm", o.midline_estimate.tolerance_mm, true);
   g.boolean("from_sections", o.midline_from_sections);
-  g.number("spacing_mm", o.midline_spacing, true);
+  g.number("spacing_mm", o.midline_spacing_mm, true);
   g.integer("damping_after", o.midline_estimate.damping_after, 0);
   g.number("damping", o.midline_estimate.damping, true);
   g.boolean("symmetric", o.midline_estimate.symmetric);
-  g.number("symmetric_max_error_mm", o.midline_estimate.symmetric_max_error, true);
+  g.number("symmetric_max_error_mm", o.midline_estimate.symmetric_max_error_mm, true);
   g.number("max_length_ratio", o.midline_estimate.max_length_ratio, true);
 }
 
@@ -295,9 +295,9 @@ nlohmann::json to_json(const ReconstructOptions& o) {
   auto v3 = [](const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };
   return {
       {"grid", grid_kind_name(o.grid)},
-      {"spacing_mm", o.spacing},
+      {"spacing_mm", o.spacing_mm},
       {"planes", o.planes},
-      {"end_inset_mm", o.end_inset},
+      {"end_inset_mm", o.end_inset_mm},
       {"max_skipped_planes", o.max_skipped_planes},
       {"uncross_passes", o.uncross_passes},
       {"uncross_window", o.uncross_window},
@@ -308,81 +308,81 @@ nlohmann::json to_json(const ReconstructOptions& o) {
       {"area_jump_ratio", o.area_jump_ratio},
       {"area_jump_window_factor", o.area_jump_window_factor},
       {"method", boundary_method_name(o.method)},
-      {"window_radius_mm", o.window_radius},
-      {"seed_search_radius_mm", o.seed_search_radius},
-      {"seed_min_clearance_mm", o.seed_min_clearance},
-      {"min_polygon_gap_mm", o.min_polygon_gap},
+      {"window_radius_mm", o.window_radius_mm},
+      {"seed_search_radius_mm", o.seed_search_radius_mm},
+      {"seed_min_clearance_mm", o.seed_min_clearance_mm},
+      {"min_polygon_gap_mm", o.min_polygon_gap_mm},
       {"loft", loft_method_name(o.loft)},
       {"ground_truth", o.ground_truth},
       {"gc",
-       {{"r_min_mm", o.gc.r_min},
+       {{"r_min_mm", o.gc.r_min_mm},
         {"samples_per_disk", o.gc.samples_per_disk},
         {"max_disks", o.gc.max_disks},
         {"max_grid_cells", o.gc.max_grid_cells},
-        {"grid_step_mm", o.gc.grid_step},
+        {"grid_step_mm", o.gc.grid_step_mm},
         {"snap_factor", o.gc.snap_factor},
         {"find_enclosed", o.gc.find_enclosed},
-        {"enclosed_max_distance_mm", o.gc.enclosed_max_distance},
+        {"enclosed_max_distance_mm", o.gc.enclosed_max_distance_mm},
         {"clearance_3d", o.gc.clearance_3d},
         {"open_chain_sides", o.gc.open_chain_sides},
         {"enclosed_clearance_3d", o.gc.enclosed_clearance_3d},
         {"pocket_neck_ratio", o.gc.pocket_neck_ratio}}},
       {"seal",
        {{"enabled", o.seal.enabled},
-        {"max_bridge_mm", o.seal.max_bridge},
+        {"max_bridge_mm", o.seal.max_bridge_mm},
         {"max_seals", o.seal.max_seals},
         {"view_rays", o.seal.view.rays},
-        {"view_jump_abs_mm", o.seal.view.jump_abs},
+        {"view_jump_abs_mm", o.seal.view.jump_abs_mm},
         {"view_jump_rel", o.seal.view.jump_rel},
-        {"hint_snap_mm", o.seal.hint_snap},
+        {"hint_snap_mm", o.seal.hint_snap_mm},
         {"neck_tolerance", o.seal.neck_tolerance},
         {"neck_preference", o.seal.neck_preference},
         {"curve", o.seal.curve.enabled},
         {"curve_window", o.seal.curve.window},
         {"curve_max_angle_deg", o.seal.curve.max_angle_deg},
-        {"curve_spacing_mm", o.seal.curve.spacing},
+        {"curve_spacing_mm", o.seal.curve.spacing_mm},
         {"curve_support", o.seal.curve.support}}},
       {"los",
        {{"rays", o.los.rays},
-        {"max_distance_mm", o.los.max_distance},
-        {"jump_abs_mm", o.los.jump_abs},
+        {"max_distance_mm", o.los.max_distance_mm},
+        {"jump_abs_mm", o.los.jump_abs_mm},
         {"jump_rel", o.los.jump_rel},
         {"max_bridge_angle_deg", o.los.max_bridge_angle_deg}}},
       {"cf",
-       {{"max_gap_mm", o.cf.max_gap},
-        {"bridge_half_width_mm", o.cf.bridge_half_width},
-        {"sheet_half_thickness_mm", o.cf.sheet_half_thickness},
+       {{"max_gap_mm", o.cf.max_gap_mm},
+        {"bridge_half_width_mm", o.cf.bridge_half_width_mm},
+        {"sheet_half_thickness_mm", o.cf.sheet_half_thickness_mm},
         {"fill", o.cf.fill},
         {"window_segments", o.cf.window_segments}}},
       {"gb", {{"window_segments", o.gb.window_segments}}},
       {"tube", {{"samples", o.tube.samples}}},
       {"branching",
        {{"min_overlap_fraction", o.branching.min_overlap_fraction},
-        {"simplify_tolerance_mm", o.branching.simplify_tolerance},
+        {"simplify_tolerance_mm", o.branching.simplify_tolerance_mm},
         {"keep_detached", o.branching.keep_detached},
         {"max_detached_fraction", o.branching.max_detached_fraction}}},
       {"refine_events", o.refine_events},
       {"refine",
-       {{"event_resolution_mm", o.refine.event_resolution},
+       {{"event_resolution_mm", o.refine.event_resolution_mm},
         {"max_inserted_planes", o.refine.max_inserted_planes},
         {"max_wall_slope", o.refine.max_wall_slope}}},
       {"semi_polar",
-       {{"bend_radius_mm", o.semi_polar.bend_radius},
+       {{"bend_radius_mm", o.semi_polar.bend_radius_mm},
         {"pharynx_direction", v3(o.semi_polar.pharynx_direction)},
         {"oral_direction", v3(o.semi_polar.oral_direction)},
-        {"direction_length_mm", o.semi_polar.direction_length},
+        {"direction_length_mm", o.semi_polar.direction_length_mm},
         {"lateral_hint", v3(o.semi_polar.lateral_hint)}}},
       {"midline_estimate",
        {{"rays", o.midline_estimate.rays},
-        {"max_radius_mm", o.midline_estimate.max_radius},
+        {"max_radius_mm", o.midline_estimate.max_radius_mm},
         {"max_iterations", o.midline_estimate.max_iterations},
-        {"tolerance_mm", o.midline_estimate.tolerance},
+        {"tolerance_mm", o.midline_estimate.tolerance_mm},
         {"from_sections", o.midline_from_sections},
-        {"spacing_mm", o.midline_spacing},
+        {"spacing_mm", o.midline_spacing_mm},
         {"damping_after", o.midline_estimate.damping_after},
         {"damping", o.midline_estimate.damping},
         {"symmetric", o.midline_estimate.symmetric},
-        {"symmetric_max_error_mm", o.midline_estimate.symmetric_max_error},
+        {"symmetric_max_error_mm", o.midline_estimate.symmetric_max_error_mm},
         {"max_length_ratio", o.midline_estimate.max_length_ratio}}},
   };
 }

@@ -64,7 +64,7 @@ struct Fan {
         Ray& r = rays[i * K + k];
         r.origin = planes[i].origin;
         r.direction = ct[k] * planes[i].u + st[k] * planes[i].v;
-        r.t_far = opt.max_radius;
+        r.t_far = opt.max_radius_mm;
       }
     hits.assign(rays.size(), RayHit{});
     scene.intersect(rays, hits);
@@ -98,7 +98,7 @@ struct Fan {
     for (int k = 0; k < K; ++k) {
       const RayHit& h = hits[i * K + k];
       const bool front = !opt.skip_back_faces || h.normal.dot(rays[i * K + k].direction) <= 0;
-      if (h.hit() && front && h.t <= opt.max_radius) {
+      if (h.hit() && front && h.t <= opt.max_radius_mm) {
         t[k] = h.t;
         ++n;
       }
@@ -193,7 +193,7 @@ struct Fan {
 // reach the lips (then the chord is used).
 std::vector<Eigen::Vector3d> track(Fan& fan, const Landmarks& lm, const MidlineEstimateOptions& opt, int& steps,
                                    const SectionCentre& centre, const std::optional<Eigen::Vector3d>& sym) {
-  const double h = opt.spacing;
+  const double h = opt.spacing_mm;
   const Eigen::Vector3d G = lm.glottis, L = lm.lips;
   std::vector<Eigen::Vector3d> line = {G};
   Eigen::Vector3d dir = (L - G).normalized();
@@ -242,29 +242,30 @@ std::vector<Eigen::Vector3d> track(Fan& fan, const Landmarks& lm, const MidlineE
 }
 
 void validate_midline_input(const EmbreeScene& scene, const Landmarks& lm, const MidlineEstimateOptions& opt) {
-  if (!(opt.spacing > 0.0) || !std::isfinite(opt.spacing)) throw InputError("estimate_midline: spacing must be > 0 mm");
+  if (!(opt.spacing_mm > 0.0) || !std::isfinite(opt.spacing_mm))
+    throw InputError("estimate_midline: spacing_mm must be > 0");
   if (opt.rays < 8) throw InputError("estimate_midline: rays must be >= 8, got " + std::to_string(opt.rays));
-  if (!(opt.max_radius > 0.0)) throw InputError("estimate_midline: max_radius must be > 0 mm");
-  if (!(opt.tolerance > 0.0)) throw InputError("estimate_midline: tolerance must be > 0 mm");
+  if (!(opt.max_radius_mm > 0.0)) throw InputError("estimate_midline: max_radius_mm must be > 0");
+  if (!(opt.tolerance_mm > 0.0)) throw InputError("estimate_midline: tolerance_mm must be > 0");
   if (!(opt.relaxation > 0.0 && opt.relaxation <= 1.0))
     throw InputError("estimate_midline: relaxation must be in (0, 1]");
-  if (!(opt.max_move > 0.0)) throw InputError("estimate_midline: max_move must be > 0 mm");
+  if (!(opt.max_move_mm > 0.0)) throw InputError("estimate_midline: max_move_mm must be > 0");
   if (opt.max_iterations < 1) throw InputError("estimate_midline: max_iterations must be >= 1");
   if (!finite(lm.glottis) || !finite(lm.lips))
     throw InputError("estimate_midline: landmarks.glottis and landmarks.lips must be finite");
-  if ((lm.lips - lm.glottis).norm() < 2.0 * opt.spacing)
+  if ((lm.lips - lm.glottis).norm() < 2.0 * opt.spacing_mm)
     throw InputError("estimate_midline: landmarks.glottis " + str(lm.glottis) + " and landmarks.lips " + str(lm.lips) +
                      " are closer than two spacings");
   const Eigen::AlignedBox3d box = scene.bounds();
   if (box.isEmpty() || scene.num_triangles() == 0) throw InputError("estimate_midline: the scene has no triangles");
-  const Eigen::Vector3d margin = Eigen::Vector3d::Constant(opt.bounds_margin);
+  const Eigen::Vector3d margin = Eigen::Vector3d::Constant(opt.bounds_margin_mm);
   const Eigen::AlignedBox3d grown(box.min() - margin, box.max() + margin);
   for (const auto& [name, p] :
        {std::pair<const char*, Eigen::Vector3d>{"landmarks.glottis", lm.glottis}, {"landmarks.lips", lm.lips}})
     if (!grown.contains(p))
       throw InputError(std::string("estimate_midline: ") + name + " " + str(p) + " lies outside the scene's bounds " +
-                       str(box.min()) + " .. " + str(box.max()) + " (mm, margin " + std::to_string(opt.bounds_margin) +
-                       ")");
+                       str(box.min()) + " .. " + str(box.max()) + " (mm, bounds_margin_mm " +
+                       std::to_string(opt.bounds_margin_mm) + ")");
 }
 
 // The given midline's finite points from the glottis to the lips (both added when missing), or the straight chord
@@ -290,7 +291,7 @@ std::optional<Eigen::Vector3d> symmetry_normal(const EmbreeScene& scene, const L
   std::optional<Eigen::Vector3d> sym;
   if (!opt.symmetric) return sym;
   const SymmetryPlane sp = estimate_symmetry_plane(scene, lm);
-  if (sp.mean_error <= opt.symmetric_max_error) {
+  if (sp.mean_error <= opt.symmetric_max_error_mm) {
     out.symmetry = sp;
     sym = sp.normal;
     for (Eigen::Vector3d& p : poly) p -= (p - lm.glottis).dot(*sym) * *sym;
@@ -387,7 +388,7 @@ double move_points(std::vector<Eigen::Vector3d>& pts, const std::vector<Eigen::V
 bool centring_iteration(Fan& fan, const Landmarks& lm, const MidlineEstimateOptions& opt,
                         const SectionCentre& section_centre, const std::optional<Eigen::Vector3d>& sym, int it,
                         std::vector<Eigen::Vector3d>& poly, MidlineEstimate& out) {
-  std::vector<Eigen::Vector3d> pts = resample(poly, opt.spacing);
+  std::vector<Eigen::Vector3d> pts = resample(poly, opt.spacing_mm);
   const std::vector<Plane> planes = interior_normal_planes(pts);
   fan.cast(planes);
   CentreMoves mv = centre_moves(fan, planes, section_centre, sym, out);
@@ -395,14 +396,14 @@ bool centring_iteration(Fan& fan, const Landmarks& lm, const MidlineEstimateOpti
   if (mv.seeing == 0 && it == 1)
     throw RunError("estimate_midline: no plane along the line from landmarks.glottis " + str(lm.glottis) +
                    " to landmarks.lips " + str(lm.lips) + " sees any articulator within max_radius " +
-                   std::to_string(opt.max_radius) + " mm");
+                   std::to_string(opt.max_radius_mm) + " mm");
   smooth_moves(mv.disp, opt.smoothing_passes);
-  const double change = move_points(pts, mv.disp, relaxation_at(opt, it), opt.max_move);
+  const double change = move_points(pts, mv.disp, relaxation_at(opt, it), opt.max_move_mm);
   poly = pts;
   out.iterations = it;
   out.change.push_back(change);
   out.unenclosed_points = mv.unenclosed;
-  return change < opt.tolerance;
+  return change < opt.tolerance_mm;
 }
 
 // A midline much longer than the glottis-lips distance has left the lumen (max_length_ratio): not converged, and the
@@ -457,14 +458,14 @@ MidlineEstimate estimate_midline(const EmbreeScene& scene, const Landmarks& lm, 
       out.converged = true;
       break;
     }
-  out.midline = resample(poly, opt.spacing);
+  out.midline = resample(poly, opt.spacing_mm);
   out.rays_cast = fan.rays_cast;
   const bool settled = out.converged;
   check_length(lm, opt, out);
   if (!settled) {
     std::ostringstream m;
     m << "not converged after " << out.iterations << " iterations: last change " << out.change.back()
-      << " mm > tolerance " << opt.tolerance << " mm";
+      << " mm > tolerance " << opt.tolerance_mm << " mm";
     out.message += m.str();
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

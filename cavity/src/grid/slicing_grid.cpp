@@ -50,9 +50,9 @@ SlicingGrid semi_polar_grid(const Landmarks& lm, const SemiPolarGridOptions& opt
   const Eigen::Vector3d G = lm.glottis, L = lm.lips;
   if (!finite(G) || !finite(L)) throw InputError("semi_polar_grid: landmarks.glottis and landmarks.lips must be finite");
   if ((L - G).norm() < 1e-6) throw InputError("semi_polar_grid: landmarks.glottis and landmarks.lips coincide at " + str(G));
-  if (!(opt.spacing > 0.0) || !std::isfinite(opt.spacing))
-    throw InputError("semi_polar_grid: spacing must be a positive number of mm, got " + std::to_string(opt.spacing));
-  if (!(opt.bend_radius > 0.0)) throw InputError("semi_polar_grid: bend_radius must be > 0 mm");
+  if (!(opt.spacing_mm > 0.0) || !std::isfinite(opt.spacing_mm))
+    throw InputError("semi_polar_grid: spacing_mm must be a positive number, got " + std::to_string(opt.spacing_mm));
+  if (!(opt.bend_radius_mm > 0.0)) throw InputError("semi_polar_grid: bend_radius_mm must be > 0");
 
   Eigen::Vector3d p = opt.pharynx_direction, o = opt.oral_direction;
   if (p.norm() == 0.0 || o.norm() == 0.0) {
@@ -60,7 +60,7 @@ SlicingGrid semi_polar_grid(const Landmarks& lm, const SemiPolarGridOptions& opt
       throw InputError("semi_polar_grid: needs pharynx_direction and oral_direction, or a landmarks.midline polyline "
                        "to take them from (neither was given)");
     const std::vector<double> cum = cumulative(lm.midline);
-    const double dl = std::min(opt.direction_length, 0.5 * cum.back());
+    const double dl = std::min(opt.direction_length_mm, 0.5 * cum.back());
     if (p.norm() == 0.0) p = at_length(lm.midline, cum, dl) - lm.midline.front();
     if (o.norm() == 0.0) o = lm.midline.back() - at_length(lm.midline, cum, cum.back() - dl);
   }
@@ -70,7 +70,7 @@ SlicingGrid semi_polar_grid(const Landmarks& lm, const SemiPolarGridOptions& opt
   o.normalize();
 
   SlicingGrid grid;
-  const double h = opt.spacing;
+  const double h = opt.spacing_mm;
   const double turn = std::acos(std::clamp(p.dot(o), -1.0, 1.0));
   if (turn > M_PI - 1e-3) throw InputError("semi_polar_grid: oral_direction points back down the pharynx");
 
@@ -112,7 +112,7 @@ SlicingGrid semi_polar_grid(const Landmarks& lm, const SemiPolarGridOptions& opt
   const Eigen::Vector3d K = 0.5 * (K1 + K2);
 
   const double tan_half = std::tan(0.5 * turn);
-  double rho = opt.bend_radius;
+  double rho = opt.bend_radius_mm;
   const double fit = std::min(sK, oral_len) / tan_half;
   if (rho > fit) {
     grid.note = "bend_radius reduced from " + std::to_string(rho) + " to " + std::to_string(fit) +
@@ -167,8 +167,9 @@ Eigen::Vector3d midline_lateral_axis(const std::vector<Eigen::Vector3d>& pts) {
 }
 
 SlicingGrid planes_along_midline(const std::vector<Eigen::Vector3d>& midline, const MidlinePlanesOptions& opt) {
-  if (!(opt.spacing > 0.0) || !std::isfinite(opt.spacing))
-    throw InputError("planes_along_midline: spacing must be a positive number of mm, got " + std::to_string(opt.spacing));
+  if (!(opt.spacing_mm > 0.0) || !std::isfinite(opt.spacing_mm))
+    throw InputError("planes_along_midline: spacing_mm must be a positive number, got " +
+                     std::to_string(opt.spacing_mm));
   std::vector<Eigen::Vector3d> pts;
   for (size_t i = 0; i < midline.size(); ++i) {
     if (!finite(midline[i])) throw InputError("planes_along_midline: midline point " + std::to_string(i) + " is not finite");
@@ -177,7 +178,7 @@ SlicingGrid planes_along_midline(const std::vector<Eigen::Vector3d>& midline, co
   if (pts.size() < 2) throw InputError("planes_along_midline: the midline needs at least 2 distinct points");
   const std::vector<double> cum = cumulative(pts);
   const double total = cum.back();
-  const int n = std::max(1, static_cast<int>(std::lround(total / opt.spacing)));
+  const int n = std::max(1, static_cast<int>(std::lround(total / opt.spacing_mm)));
   const double step = total / n;
   SlicingGrid grid;
   grid.length = total;

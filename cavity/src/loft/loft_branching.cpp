@@ -460,8 +460,8 @@ void validate_options(size_t sections, const BranchingLoftOptions& options) {
   if (!(options.max_detached_fraction >= 0.0) || !std::isfinite(options.max_detached_fraction))
     throw InputError("loft_branching: max_detached_fraction = " + std::to_string(options.max_detached_fraction) +
                      "; expected a finite value >= 0");
-  if (!(options.simplify_tolerance >= 0.0) || !std::isfinite(options.simplify_tolerance))
-    throw InputError("loft_branching: simplify_tolerance = " + std::to_string(options.simplify_tolerance) +
+  if (!(options.simplify_tolerance_mm >= 0.0) || !std::isfinite(options.simplify_tolerance_mm))
+    throw InputError("loft_branching: simplify_tolerance_mm = " + std::to_string(options.simplify_tolerance_mm) +
                      " mm; expected a finite value >= 0");
 }
 
@@ -492,7 +492,7 @@ Poly read_polygon(const PolygonWithHoles2& sh, const std::string& ctx, const Bra
   for (size_t h = 0; h < sh.holes.size(); ++h)
     p.holes.push_back(detail::clean_ring(sh.holes[h], sh.hole_labels.empty() ? std::vector<int>{} : sh.hole_labels[h],
                                          false, ctx + " hole " + std::to_string(h)));
-  if (options.simplify_tolerance > 0) simplify_polygon(p, options.simplify_tolerance, diag);
+  if (options.simplify_tolerance_mm > 0) simplify_polygon(p, options.simplify_tolerance_mm, diag);
   p.shape.outer = p.outer.pts;
   for (const auto& h : p.holes) p.shape.holes.push_back(h.pts);
   p.area = area(p.shape);

@@ -137,7 +137,7 @@ struct Refiner {
               double& lo, double& hi) {
     const double w = B.s - A.s;
     // 10 % slack: a 2.01 mm slab is localised in three bisections (0.251 mm), not four.
-    if (w <= 1.1 * o.event_resolution) {
+    if (w <= 1.1 * o.event_resolution_mm) {
       lo = std::min(lo, A.s), hi = std::max(hi, B.s);
       return;
     }
@@ -193,8 +193,8 @@ Plane interpolate_planes(const Plane& a, const Plane& b, double t) {
 RefineSectionsResult refine_sections(std::span<const Section> sections, const DetectSectionFn& detect,
                                      const RefineSectionsOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (!(o.event_resolution > 0) || !std::isfinite(o.event_resolution))
-    throw InputError("refine_sections: event_resolution = " + std::to_string(o.event_resolution) +
+  if (!(o.event_resolution_mm > 0) || !std::isfinite(o.event_resolution_mm))
+    throw InputError("refine_sections: event_resolution_mm = " + std::to_string(o.event_resolution_mm) +
                      " mm; expected a positive number");
   if (o.max_inserted_planes < 0)
     throw InputError("refine_sections: max_inserted_planes = " + std::to_string(o.max_inserted_planes) +

@@ -19,7 +19,7 @@ struct FrameTruth {
 
 // The truth is `truth_mesh` (any mesh file) when not empty, else the ground_truth.json named by the scene's
 // /reconstruction/ground_truth (options.ground_truth, relative to `scene_file`; load_ground_truth.hpp), else none.
-// With a truth, the frame's sections are compared with it in a window of options.window_radius and the comparison
+// With a truth, the frame's sections are compared with it in a window of options.window_radius_mm and the comparison
 // is added to `report` as "sections_vs_truth". InputError when a named file cannot be read.
 FrameTruth compare_frame_with_truth(const FrameResult& frame, const ReconstructOptions& options,
                                     const std::filesystem::path& scene_file, const std::string& truth_mesh,

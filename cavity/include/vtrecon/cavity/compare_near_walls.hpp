@@ -1,9 +1,9 @@
 #pragma once
 // Accuracy where the data have walls. On real models much of the true tract wall has no articulator behind it
 // (Badin: only ~61 % of the lumen's contour lies within 1.5 mm of one), so a distance over the whole surface mixes
-// the method's error with the data's gaps. This measures only where an articulator is within `near` (mm, 3D) of
+// the method's error with the data's gaps. This measures only where an articulator is within `near_mm` (3D) of
 // the reference wall: samples of the reference surface there, and their distance to the reconstruction; and the
-// reverse (samples of the reconstruction within `near` of an articulator, to the reference). Also the fraction of
+// reverse (samples of the reconstruction within `near_mm` of an articulator, to the reference). Also the fraction of
 // the reconstruction's area labelled wall (on an articulator) rather than bridge.
 #include <nlohmann/json.hpp>
 
@@ -14,7 +14,9 @@
 namespace vtrecon {
 
 struct NearWallOptions {
-  double near = 1.5;              // mm: a wall sample counts when an articulator is this close (3D)
+  // A wall sample counts when an articulator is this close (3D). 1.5 mm: a few tessellation facets of the data, so a
+  // wall traced on an articulator counts and a bridge across a missing wall does not.
+  double near_mm = 1.5;
   double samples_per_mm2 = 4.0;   // area-weighted sampling density on each surface
   int max_samples = 400000;       // per surface
   unsigned seed = 1;              // fixed: the same meshes give the same figures

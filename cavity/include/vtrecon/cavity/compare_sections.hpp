@@ -31,8 +31,9 @@ struct SectionsComparison {
 };
 
 struct CompareSectionsOptions {
-  double window_radius = 40.0;  // mm around the section's seed: truth loops outside it are not counted
-  std::vector<std::pair<double, double>> exclude_s;  // s ranges (mm) left out of the statistics
+  // Around the section's seed: truth loops outside it are not counted; 40 mm as ReconstructOptions::window_radius_mm.
+  double window_radius_mm = 40.0;
+  std::vector<std::pair<double, double>> exclude_s_mm;  // s ranges left out of the statistics; none by default
 };
 
 // `truth` must be a closed, outward mesh. Never throws for empty sections.

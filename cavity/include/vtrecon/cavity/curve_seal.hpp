@@ -42,9 +42,9 @@ struct SealCurveOptions {
   // wall beside a missing patch is often least trustworthy right at its edge (the rounded edge of a cut-out turns
   // away from the lumen, curvature < 0, which would give no bow at all), and the tangent alone follows the tube.
   double support = 0.0;
-  // mm between the curve's samples: as fine as GC's snapping resolution at the default r_min, so GC traces the
-  // curve and not its facets.
-  double spacing = 1.0;
+  // Between the curve's samples. 1 mm: as fine as GC's snapping resolution at the default r_min_mm, so GC traces
+  // the curve and not its facets.
+  double spacing_mm = 1.0;
 };
 
 // What curve_seal made.

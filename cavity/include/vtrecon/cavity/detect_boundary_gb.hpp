@@ -12,7 +12,7 @@ namespace vtrecon {
 // The region of interest around the seed, plane coordinates (mm). A region that reaches its border has leaked.
 struct BoundaryWindow {
   Point2 center = Point2::Zero();
-  double radius = 40.0;  // disk radius, or half the side of the square
+  double radius_mm = 40.0;  // disk radius, or half the side of the square; as ReconstructOptions::window_radius_mm
   bool square = false;   // false: disk, true: axis-aligned square
 };
 

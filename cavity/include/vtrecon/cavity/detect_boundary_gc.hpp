@@ -1,14 +1,14 @@
 #pragma once
 // GC, growing circles (thesis ch. 8.1 C; Dabbaghchian 2018): a disk grows from the seed until it touches a boundary;
 // new disks are spawned on the free part of the union's border (where a border point is neither inside another
-// disk nor on a boundary), and only disks whose free radius is at least `r_min` are kept. A sample whose free
-// radius is just short of r_min is pushed away from its nearest boundary point to slide into passages at least
-// 2*r_min wide. The region is the union of the disks, traced on a grid (marching squares on the distance to the
-// union), with every contour vertex within `snap_factor * r_min` of an articulator moved onto its nearest boundary
-// point: the contour lies on the true boundary where the disks touch it and crosses gaps narrower than 2*r_min with
-// straight bridge edges (label kBridgeEdge, listed in diagnostics.bridges). So r_min is the gap-closing scale and side
-// cavities wider than 2*r_min are found. Results may hold several polygons (find_enclosed) and polygons with holes
-// (an articulator section inside the air). Open chains are walls like any other. Plain double precision, no CGAL.
+// disk nor on a boundary), and only disks whose free radius is at least `r_min_mm` are kept. A sample whose free
+// radius is just short of r_min_mm is pushed away from its nearest boundary point to slide into passages at least
+// 2*r_min_mm wide. The region is the union of the disks, traced on a grid (marching squares on the distance to the
+// union), with every contour vertex within `snap_factor * r_min_mm` of an articulator moved onto its nearest boundary
+// point: the contour lies on the true boundary where the disks touch it and crosses gaps narrower than 2*r_min_mm with
+// straight bridge edges (label kBridgeEdge, listed in diagnostics.bridges). So r_min_mm is the gap-closing scale and
+// side cavities wider than 2*r_min_mm are found. Results may hold several polygons (find_enclosed) and polygons with
+// holes (an articulator section inside the air). Open chains are walls like any other. Plain double precision, no CGAL.
 // The rings are always simple, disjoint and nested correctly (outer CCW, holes CW): a vertex whose snap would make
 // edges cross or touch (or leave a spike sharper than 15 degrees) keeps its traced position; a ring that cannot be
 // made simple that way keeps its whole traced contour, and diagnostics.message says so.
@@ -19,26 +19,29 @@ namespace vtrecon {
 
 struct GcOptions {
   BoundaryWindow window;
-  double r_min = 0.5;          // mm
+  // The smallest disk: passages narrower than 2 r_min_mm are not entered. 0.5 mm: finer than the narrowest
+  // constriction the tract keeps open (~1 mm), coarse enough to stay out of tessellation cracks between meshes.
+  double r_min_mm = 0.5;
   int samples_per_disk = 24;   // border points tried per disk
-  int max_disks = 50000;       // per plane; exceeding it is a RunError (r_min far too small for the window)
-  double grid_step = 0.0;      // mm, contour tracing grid; 0: automatic (about r_min / 4, at most 512 cells across)
+  int max_disks = 50000;       // per plane; exceeding it is a RunError (r_min_mm far too small for the window)
+  double grid_step_mm = 0.0;   // contour tracing grid; 0: automatic (about r_min_mm / 4, at most 512 cells across)
   // Budget of the contour grid: more cells than this (over the box of the region's disks) is a RunError naming
   // the plane's grid size. 4M = 2000 x 2000, 16 times the automatic grid's most (512 x 512); only an explicit
-  // grid_step far below r_min / 4 reaches it (the grid's memory grows as 1 / grid_step^2).
+  // grid_step_mm far below r_min_mm / 4 reaches it (the grid's memory grows as 1 / grid_step_mm^2).
   int max_grid_cells = 4'000'000;
-  double snap_factor = 2.0;    // contour vertices closer than snap_factor * r_min to an articulator are snapped
+  double snap_factor = 2.0;  // contour vertices closer than snap_factor * r_min_mm to an articulator are snapped
   // Also grow regions from every enclosed free area of the window that the seed's region does not reach (side
   // cavities that are separate in this plane, e.g. the piriform fossae below the aryepiglottic folds). Regions
   // that reach the window are outside air and are dropped.
   bool find_enclosed = false;
-  // With find_enclosed: enclosed regions farther than this (mm, gap between disks) from the seed's region are air
-  // outside the tract (between outer faces of articulators) and are dropped.
-  double enclosed_max_distance = 5.0;
+  // With find_enclosed: enclosed regions farther than this (gap between disks) from the seed's region are air
+  // outside the tract (between outer faces of articulators) and are dropped. 5 mm: a side cavity of the tract lies
+  // across a wall of a few mm from it; air between outer faces lies farther.
+  double enclosed_max_distance_mm = 5.0;
   // With a 3D scene given: a disk centre must also have a 3D clearance (distance to the nearest articulator
-  // surface, EmbreeScene::closest_point) of at least r_min. A seam of width w that the plane crosses at angle a looks
-  // w / sin(a) wide in the cut; in 3D it stays w, so seams narrower than 2 * r_min are never entered, whatever the
-  // angle, and a plane lying inside a slit is not flooded through it. The disk keeps its in-plane radius, so the
+  // surface, EmbreeScene::closest_point) of at least r_min_mm. A seam of width w that the plane crosses at angle a
+  // looks w / sin(a) wide in the cut; in 3D it stays w, so seams narrower than 2 * r_min_mm are never entered, whatever
+  // the angle, and a plane lying inside a slit is not flooded through it. The disk keeps its in-plane radius, so the
   // contour still reaches the cut where the walls are. Off by default: on the default phantom it rejects disks
   // along walls that meet the planes obliquely and the contour no longer reaches them (max distance 0.43 -> 4.8 mm);
   // until the disks keep their reach there, it is a setting for scenes with grazing seams (gc.clearance_3d).
@@ -52,7 +55,7 @@ struct GcOptions {
   // where the nasal branch would be ended anyway.
   bool open_chain_sides = true;
   // With find_enclosed and a 3D scene: an enclosed side region is dropped when every disk of it is at least twice as
-  // wide in the cut as its 3D clearance and that clearance is under r_min (a seam cut obliquely: a sliver of false
+  // wide in the cut as its 3D clearance and that clearance is under r_min_mm (a seam cut obliquely: a sliver of false
   // air). Off by default: on the seam defect phantom rotated 45 degrees it takes the maximum distance from 6.6 mm to
   // 0.66 mm, but on the default phantom it also drops part of a thin side branch (mean 0.021 -> 0.026 mm, volume
   // -0.19 % -> -0.32 %).
@@ -69,7 +72,7 @@ struct GcOptions {
 };
 
 // Throws InputError for non-finite input, a seed outside the window or options out of range; RunError when the seed
-// lies inside an articulator or no disk of radius r_min fits at the seed. A region reaching the window is a leak:
+// lies inside an articulator or no disk of radius r_min_mm fits at the seed. A region reaching the window is a leak:
 // a Section without polygons, with diagnostics.leaked, leak_point and message set. A plane that cuts no articulator
 // leaks at once.
 Section detect_boundary_gc(const PlaneSlice& slice, const Point2& seed, const GcOptions& options = {});

@@ -1,10 +1,10 @@
 #pragma once
 // GC with leak sealing, for real head models (missing walls, wide gaps, outside air through slits).
 //
-// GC alone closes gaps narrower than 2 * r_min. Real models leave passages of 1-20 mm open: no lateral pharynx
+// GC alone closes gaps narrower than 2 * r_min_mm. Real models leave passages of 1-20 mm open: no lateral pharynx
 // wall, teeth 8 mm apart, the skull base 5 mm from the pharynx sheet. When the region grown from the seed escapes
 // to the window, this closes the passage it escaped by with a straight virtual wall (a seal) and grows again, until
-// the region is enclosed or the passage is wider than max_bridge. Which passage: the escape route is GC's chain of
+// the region is enclosed or the passage is wider than max_bridge_mm. Which passage: the escape route is GC's chain of
 // disks from the seed to the window, and the seal is the first candidate chord that route crosses, walking out from
 // the seed, of
 //   1. the seals of the neighbouring plane, projected into this plane and put back on the walls (the virtual wall
@@ -14,7 +14,7 @@
 //      side is how a missing wall is closed from one plane (DESIGN.md 11: the chord floor);
 // and, when the route crosses none, 3. the route's bottleneck: the narrowest disk on it, sealed by the chord from
 // its nearest wall point to the nearest wall point on the opposite side. Walls stay walls where they exist: the
-// final GC at the fine r_min snaps to them, and only the seals' edges are labelled kBridgeEdge.
+// final GC at the fine r_min_mm snaps to them, and only the seals' edges are labelled kBridgeEdge.
 //
 // Deterministic (no randomness, no dependence on earlier calls) and a pure function of its arguments.
 #include <vector>
@@ -29,22 +29,23 @@ namespace vtrecon {
 
 struct SealOptions {
   bool enabled = true;
-  // mm: the widest passage closed by a seal. 20 mm: wider than the widest missing-wall chord of real models we
+  // The widest passage closed by a seal. 20 mm: wider than the widest missing-wall chord of real models we
   // know (Badin's lateral pharynx, 14 mm from the pharynx sheet to the tongue; 8 mm between the teeth) and still
   // less than the tract's own width at the lips (~25-40 mm), where the mouth opening is the outlet, not a leak.
-  double max_bridge = 20.0;
+  double max_bridge_mm = 20.0;
   // Per plane: the most seals tried before the plane is reported as leaking (a budget: each costs one GC run).
   int max_seals = 12;
-  // The line-of-sight fan that finds the chords the seed sees (rays, jump thresholds). Its max_distance is the
-  // window radius; max_bridge_angle_deg is ignored (every escaped run is a candidate chord, max_bridge judges it).
+  // The line-of-sight fan that finds the chords the seed sees (rays, jump thresholds). Its max_distance_mm is the
+  // window radius; max_bridge_angle_deg is ignored (every escaped run is a candidate chord, max_bridge_mm judges it).
   LosOptions view = [] {
     LosOptions l;
     l.rays = 720;
-    l.max_gap = 0.0;
+    l.max_gap_mm = 0.0;
     return l;
   }();
-  // mm: a neighbouring plane's seal end is put back on the nearest wall within this distance (hint 1).
-  double hint_snap = 3.0;
+  // A neighbouring plane's seal end is put back on the nearest wall within this distance (hint 1). 3 mm: more than
+  // a wall moves between planes 2 mm apart, less than the width of the openings seals cross.
+  double hint_snap_mm = 3.0;
   // A passage is sealed where it first narrows to its width, walking out from the seed: at the first disk of the
   // escape route whose radius is within this fraction of the route's narrowest (usable) disk. A slit of constant
   // width has equal disks all along it, and the narrowest by a rounding error lies anywhere, often at its far end,

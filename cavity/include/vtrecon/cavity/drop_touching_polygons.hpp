@@ -1,5 +1,5 @@
 #pragma once
-// GC keeps a side cavity that joins the tract through a gap narrower than 2*r_min as its own polygon; both contours
+// GC keeps a side cavity that joins the tract through a gap narrower than 2*r_min_mm as its own polygon; both contours
 // then cross that gap with bridge edges between the same two boundary points, so the two polygons touch (on the
 // ArtiSynth Badin larynx: 0.0014 mm apart). A zero-thickness wall between two lofted tubes cannot be a closed
 // 2-manifold (the loft welds the coincident vertices into a non-manifold edge), so such a side polygon is dropped

@@ -28,16 +28,18 @@
 namespace vtrecon {
 
 struct MidlineEstimateOptions {
-  double spacing = 2.0;        // mm between midline points (= the slicing planes of each iteration)
-  int rays = 64;               // in-plane rays per plane
-  double max_radius = 40.0;    // mm: hits farther than this count as escaped (the section opens there)
+  double spacing_mm = 2.0;      // between midline points (= the slicing planes of each iteration); as the grid's
+  int rays = 64;                // in-plane rays per plane
+  double max_radius_mm = 40.0;  // hits farther count as escaped (the section opens there); as window_radius_mm
   int max_iterations = 100;
-  double tolerance = 0.01;     // mm: converged when no point moves more than this in an iteration
+  double tolerance_mm = 0.01;  // converged when no point moves more in an iteration; far below the 2 mm spacing
   double relaxation = 0.5;     // fraction of the way to the section centre moved per iteration, (0, 1]
   int smoothing_passes = 4;    // (1/4, 1/2, 1/4) passes over the displacement field per iteration
-  double max_move = 1.0;       // mm: the largest move of one point per iteration
-  bool skip_back_faces = true; // see the header comment
-  double bounds_margin = 5.0;  // mm: landmarks farther than this outside the scene's bounds are an input error
+  double max_move_mm = 1.0;    // the largest move of one point per iteration; half spacing_mm: stays between neighbours
+  bool skip_back_faces = true;  // see the header comment
+  // Landmarks farther than this outside the scene's bounds are an input error. 5 mm: a landmark may sit just past
+  // an open end of the model (the lips), but not in another coordinate frame or unit.
+  double bounds_margin_mm = 5.0;
   // Fans with escaped rays (walls missing in the data) are closed by the chord across each escaped run before the
   // centroid is taken (see centre() in estimate_midline.cpp); off: the mean of the hits, as for a point outside.
   bool bridge_open_fans = true;
@@ -52,7 +54,8 @@ struct MidlineEstimateOptions {
   // through the lateral channels a model without cheeks leaves open. Only when the scene is that symmetric:
   // mean mirror distance at most symmetric_max_error_mm; otherwise the midline moves freely (and the report says so).
   bool symmetric = true;
-  double symmetric_max_error = 2.0;  // mm
+  // 2 mm: ten times Badin's mean mirror distance (0.18 mm, docs/reconstruct.md), so a real head passes.
+  double symmetric_max_error_mm = 2.0;
   // A midline longer than this many times the glottis-lips distance is not accepted as converged: it has left the
   // lumen (looped through the tongue or round a side cavity). A tract turns by about a right angle between the
   // glottis and the lips, so its length is at most about sqrt(2) times that distance for two straight legs and less
@@ -86,7 +89,7 @@ struct MidlineEstimate {
 using SectionCentre = std::function<std::optional<Eigen::Vector2d>(const Plane& plane, const Eigen::Vector2d& seed)>;
 
 // Throws InputError for non-finite or coincident landmarks, landmarks outside the scene's bounds (by more than
-// bounds_margin; the message names the landmark and the bounds), an empty scene, or options out of range; RunError
+// bounds_margin_mm; the message names the landmark and the bounds), an empty scene, or options out of range; RunError
 // when no interior plane sees any articulator (nothing to centre on).
 MidlineEstimate estimate_midline(const EmbreeScene& scene, const Landmarks& landmarks,
                                  const MidlineEstimateOptions& options = {});

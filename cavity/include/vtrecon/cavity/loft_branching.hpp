@@ -1,7 +1,7 @@
 #pragma once
 // Branching lofting (thesis 8.2, second method): any number of polygons per plane, with holes, branches that
 // appear, split, merge and end (piriform fossae, vallecula, sublingual cavity).
-//  * Input: contours cleaned and simplified within simplify_tolerance (micrometre notches fold the bands).
+//  * Input: contours cleaned and simplified within simplify_tolerance_mm (micrometre notches fold the bands).
 //  * Correspondence: polygons of consecutive sections correspond when they overlap after projection into the
 //    neighbour's plane (by more than a fraction of the smaller one).
 //  * Partition: a polygon connecting to several polygons of a neighbour is partitioned into one part per
@@ -26,9 +26,10 @@ namespace vtrecon {
 struct BranchingLoftOptions {
   // Two polygons correspond when their projected overlap exceeds this fraction of the smaller one's area.
   double min_overlap_fraction = 0.02;
-  // Contour vertices within this distance (mm) of the chord of their neighbours are dropped before lofting: it
-  // removes micrometre notches of detected contours, on which the bands of consecutive slabs fold. 0: keep all.
-  double simplify_tolerance = 0.005;
+  // Contour vertices within this distance of the chord of their neighbours are dropped before lofting: it removes
+  // micrometre notches of detected contours, on which the bands of consecutive slabs fold. 0: keep all. 0.005 mm:
+  // above the notches, a quarter of the surface's mean error against the truth (0.021 mm on the default phantom).
+  double simplify_tolerance_mm = 0.005;
   // Polygons linked into a pocket that reaches neither the first nor the last section are not part of the tract
   // (an enclosed slit between articulators); they are left out unless this is set, or unless the pocket's volume
   // exceeds max_detached_fraction of the tract's (then a missed connection is more likely: kept, and an event

@@ -38,16 +38,19 @@ struct ReconstructOptions {
   // Grid. `midline`: planes normal to landmarks.midline (required); `auto_midline`: the midline is estimated first
   // (estimate_midline.hpp); `semi_polar`: the thesis' grid from the landmarks.
   GridKind grid = GridKind::midline;
-  double spacing = 2.0;      // mm between planes
-  // > 0: this many planes, evenly spaced along the midline, instead of `spacing` (midline grids). A sequence whose
+  // Between planes. 2 mm: a tract section changes little over it (the rules below are stated for it); a 170 mm
+  // tract gets ~85 planes.
+  double spacing_mm = 2.0;
+  // > 0: this many planes, evenly spaced along the midline, instead of `spacing_mm` (midline grids). A sequence whose
   // tract changes length keeps the same number of planes, so the tube loft keeps its connectivity frame to frame.
   int planes = 0;
   // The first and last planes are moved this far inwards from the glottis and lip landmarks: a plane exactly at the
-  // end of a model usually lies on its end faces, where the cut is degenerate.
-  double end_inset = 0.05;   // mm
+  // end of a model usually lies on its end faces, where the cut is degenerate. 0.05 mm: clear of the end faces, far
+  // below the spacing, so the end sections are those of the landmarks.
+  double end_inset_mm = 0.05;
   // A plane that lies inside a slit between two articulators (a gap across the tract, e.g. where the larynx ends and
   // the pharynx wall begins) cuts no tissue on that side and leaks. Such a plane is retried moved along its normal by
-  // these fractions of the spacing, in order; the first that does not leak is kept (Section::s and the plane say
+  // these fractions of spacing_mm, in order; the first that does not leak is kept (Section::s and the plane say
   // where it ended up, and a warning names it). Empty: no retries.
   std::vector<double> leak_retry_shifts = {0.25, -0.25, 0.45, -0.45};
   // A plane that still leaks after sealing and retries is left out of the loft, which joins its neighbours
@@ -95,23 +98,27 @@ struct ReconstructOptions {
   MidlineEstimateOptions midline_estimate;
   // auto_midline with GC: centre the midline on the sealed GC sections themselves (the sections the reconstruction
   // uses), not on ray fans, which on real models see through the missing walls. Planes every
-  // max(spacing, midline_spacing) mm during the estimate (4: half the tract's narrowest width, and a quarter of the
-  // cost of 2 mm); the grid is then laid at `spacing` along the converged line.
+  // max(spacing_mm, midline_spacing_mm) during the estimate (4 mm: half the tract's narrowest width, and a quarter
+  // of the cost of 2 mm); the grid is then laid at `spacing_mm` along the converged line. JSON:
+  // midline_estimate.spacing_mm.
   bool midline_from_sections = true;
-  double midline_spacing = 4.0;
+  double midline_spacing_mm = 4.0;
 
   BoundaryMethod method = BoundaryMethod::gc;
-  // When both seed candidates lie inside tissue, the nearest free point within this radius (mm) of the first one.
-  double seed_search_radius = 15.0;
-  // mm: a seed candidate with less clearance than max(this, 2 r_min) (a thin slit) is moved to the freest point
+  // When both seed candidates lie inside tissue, the nearest free point within this radius of the first one. 15 mm:
+  // about half the tract's widest section, so the search stays inside the tract round the candidate.
+  double seed_search_radius_mm = 15.0;
+  // A seed candidate with less clearance than max(this, 2 gc.r_min_mm) (a thin slit) is moved to the freest point
   // within twice this distance of it (reconstruct_frame.cpp, find_free_seed). 0 (default): off, any candidate outside
   // tissue is taken; on Badin 2 mm lost more planes than it gained (79 vs 83 of 88).
-  double seed_min_clearance = 0.0;
-  double window_radius = 40.0;  // mm: the region of interest around the seed; a region reaching it has leaked
-  // > 0: a side polygon closer than this (mm) to another polygon of its section is dropped
+  double seed_min_clearance_mm = 0.0;
+  // The region of interest around the seed; a region reaching it has leaked. 40 mm: wider than the tract's widest
+  // section (~25-40 mm at the lips) seen from a seed near its middle.
+  double window_radius_mm = 40.0;
+  // > 0: a side polygon closer than this to another polygon of its section is dropped
   // (drop_touching_polygons.hpp), with a warning: on the Badin larynx such a pair leaves a non-manifold edge in the
   // loft. Off by default: the branching loft copes with it on the phantoms, where dropping would lose real pockets.
-  double min_polygon_gap = 0.0;
+  double min_polygon_gap_mm = 0.0;
   GbOptions gb;
   CfOptions cf;
   LosOptions los;
@@ -121,14 +128,14 @@ struct ReconstructOptions {
     return g;
   }();
   // GC only: a plane whose region escapes to the window is closed at the passage it escaped by, up to
-  // seal.max_bridge wide (detect_boundary_sealed.hpp), seeded by the seals of the plane before it.
+  // seal.max_bridge_mm wide (detect_boundary_sealed.hpp), seeded by the seals of the plane before it.
   SealOptions seal;
 
   LoftMethod loft = LoftMethod::branching;
   TubeLoftOptions tube;
   BranchingLoftOptions branching;
   // Branching loft: planes inserted where consecutive sections differ in topology or jump (refine_sections.hpp),
-  // detected like the grid's planes, so that branch ends and openings sit within refine.event_resolution of where
+  // detected like the grid's planes, so that branch ends and openings sit within refine.event_resolution_mm of where
   // they are. Only the loft sees them: `sections` keeps one section per grid plane.
   bool refine_events = true;
   RefineSectionsOptions refine;

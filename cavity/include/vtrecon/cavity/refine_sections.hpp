@@ -9,7 +9,7 @@
 //    not refined further).
 // A slab with an event is bisected (plane origins interpolated, frames rotated halfway: no twist), the new plane is
 // detected by the caller's function (same slicing, boundary method and seeding as the grid's planes) and each half
-// that still shows the event is bisected again, until the event lies in a slab no wider than `event_resolution` or
+// that still shows the event is bisected again, until the event lies in a slab no wider than `event_resolution_mm` or
 // the budget of inserted planes is spent. An inserted plane whose detection fails or whose section crosses a
 // neighbouring plane is dropped and the event stays in the wider slab (counted in `unresolved`).
 #include <functional>
@@ -26,7 +26,9 @@
 namespace vtrecon {
 
 struct RefineSectionsOptions {
-  double event_resolution = 0.25;      // mm of Section::s: an event is localised in a slab this wide (+10 %)
+  // Of Section::s: an event is localised in a slab this wide (+10 %). 0.25 mm: an eighth of the 2 mm spacing,
+  // three bisections per event.
+  double event_resolution_mm = 0.25;
   int max_inserted_planes = 96;        // per call
   double min_overlap_fraction = 0.02;  // correspondence rule (BranchingLoftOptions::min_overlap_fraction)
   // Step events: contour distance / slab width above which a slab is bisected; 0 turns step events off.
@@ -38,7 +40,7 @@ struct RefineSectionsDiagnostics {
   int step_events = 0;       // input slabs with a contour step
   int inserted_planes = 0;
   int failed_planes = 0;     // inserted planes dropped: detection failed or leaked, or the section crossed a plane
-  int unresolved = 0;        // events left in a slab wider than event_resolution (failed planes or budget)
+  int unresolved = 0;        // events left in a slab wider than event_resolution_mm (failed planes or budget)
   std::vector<std::string> events;  // "s 4.06-6.06 mm: polygons 1 -> 3, localised in 4.06-4.31 mm", ...
   double seconds = 0.0;
 };
@@ -62,7 +64,7 @@ RefineSectionsResult refine_sections(std::span<const Section> sections, const De
                                      const RefineSectionsOptions& options = {});
 
 // The branching loft of refined sections, certified, with the refinement undone where it fails: a slab of
-// event_resolution next to a contour cusp (where a pocket merges into the tract) can fold its band. When the surface
+// event_resolution_mm next to a contour cusp (where a pocket merges into the tract) can fold its band. When the surface
 // has self-intersecting faces with a vertex on an inserted plane, those planes are dropped and the loft repeated
 // (at most 3 times, then without any inserted plane). `refined` is updated to the sections finally lofted.
 struct RefinedLoftResult {

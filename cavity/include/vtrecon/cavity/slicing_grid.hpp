@@ -38,13 +38,17 @@ struct SlicingGrid {
 };
 
 struct SemiPolarGridOptions {
-  double spacing = 2.0;      // mm between parallel planes, and arc length between fan planes on the midline
-  double bend_radius = 20.0; // mm: radius of the midline arc around the bend; the fan axis lies this far inside
-  // Unit-free directions; when zero they are taken from landmarks.midline (its first and last `direction_length`
-  // mm), and an InputError names both fields when neither is available.
+  // Between parallel planes, and arc length between fan planes on the midline; 2 mm as ReconstructOptions.
+  double spacing_mm = 2.0;
+  // Radius of the midline arc around the bend; the fan axis lies this far inside. 20 mm: about the radius of the
+  // tract's own bend behind the tongue; reduced where the legs are shorter (SlicingGrid::bend_radius is the one used).
+  double bend_radius_mm = 20.0;
+  // Unit-free directions; when zero they are taken from landmarks.midline (its first and last `direction_length_mm`),
+  // and an InputError names both fields when neither is available.
   Eigen::Vector3d pharynx_direction = Eigen::Vector3d::Zero();  // from the glottis up the pharynx
   Eigen::Vector3d oral_direction = Eigen::Vector3d::Zero();     // from the back of the mouth towards the lips
-  double direction_length = 20.0;
+  // 20 mm: long enough to average the midline's sampling, short enough to stay on a straight leg of the tract.
+  double direction_length_mm = 20.0;
   Eigen::Vector3d lateral_hint = Eigen::Vector3d::Zero();  // u axis when pharynx and oral directions are parallel
 };
 
@@ -53,7 +57,7 @@ struct SemiPolarGridOptions {
 SlicingGrid semi_polar_grid(const Landmarks& landmarks, const SemiPolarGridOptions& options = {});
 
 struct MidlinePlanesOptions {
-  double spacing = 2.0;                                  // mm between planes, along the polyline
+  double spacing_mm = 2.0;  // between planes, along the polyline; 2 mm as ReconstructOptions
   // First plane's u axis. When 0: the normal of the plane the polyline lies in (a vocal tract's midline is a planar
   // curve in the mid-sagittal plane, so this is the lateral axis), so that the planes' frames, and whatever is laid
   // out on them, turn with the scene: a rotated scene gives the rotated result. Only a polyline with no such plane
@@ -64,7 +68,7 @@ struct MidlinePlanesOptions {
 // The lateral axis of a planar polyline as planes_along_midline uses it (zero when it has no plane).
 Eigen::Vector3d midline_lateral_axis(const std::vector<Eigen::Vector3d>& points);
 
-// Resamples the polyline at `spacing` (the ends are kept), one plane per sample, normal to the local tangent
+// Resamples the polyline at `spacing_mm` (the ends are kept), one plane per sample, normal to the local tangent
 // (central difference over one spacing). Throws InputError for fewer than 2 distinct points or non-finite input.
 SlicingGrid planes_along_midline(const std::vector<Eigen::Vector3d>& midline, const MidlinePlanesOptions& options = {});
 
