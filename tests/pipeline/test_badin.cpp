@@ -57,7 +57,7 @@ Badin run_badin(bool hand_midline, bool tube = false) {
   x.result = reconstruct_frame(x.scene, bvh, x.options);
   const TriMesh lumen = load_mesh(test::shared_dir() / "meshes" / "artisynth-badin" / "airway_reference_lumen.obj");
   CompareSectionsOptions co;
-  co.window_radius = x.options.window_radius;
+  co.window_radius_mm = x.options.window_radius_mm;
   x.vs_lumen = compare_sections(x.result.sections, lumen, co);
   return x;
 }
@@ -361,7 +361,7 @@ TEST(Badin, ScaledByNineTenthsStartsFromTheClearancePath) {
   for (Articulator& a : scene.articulators) a.mesh.V *= k;
   scene.landmarks.glottis *= k;
   scene.landmarks.lips *= k;
-  o.window_radius *= k;
+  o.window_radius_mm *= k;
   const EmbreeScene bvh = build_scene_bvh(scene);
   const FrameResult r = reconstruct_frame(scene, bvh, o);
   ASSERT_TRUE(r.midline.has_value());
