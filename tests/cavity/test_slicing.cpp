@@ -44,6 +44,14 @@ double distance_to_polyline(const Eigen::Vector3d& q, const std::vector<Eigen::V
   return best;
 }
 
+// The BentLine as a tube of radius 10 mm (96 facets around), starting 5 mm below the glottis, in an EmbreeScene.
+struct BentTube {
+  BentLine line;
+  test::Shape tube = test::tube(line.sample(-5.0, 0.5), 10.0, 96);
+  std::vector<MeshView> views{tube.view()};
+  EmbreeScene scene{views};
+};
+
 Landmarks l_landmarks() {
   Landmarks lm;
   lm.glottis = {0, 0, 0};
@@ -159,7 +167,7 @@ TEST(PlanesAlongMidline, FramesTurnWithARotatedMidline) {
   const SlicingGrid g = planes_along_midline(bend, {2.0, Eigen::Vector3d::Zero()});
   ASSERT_GT(g.planes.size(), 20u);
   for (const GridPlane& p : g.planes) EXPECT_NEAR(std::abs(p.plane.u.y()), 1.0, 1e-9);  // lateral
-  for (const Eigen::Vector3d axis : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0.3, -0.5, 0.8), Eigen::Vector3d(0, 0, 1)}) {
+  for (const Eigen::Vector3d& axis : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0.3, -0.5, 0.8), Eigen::Vector3d(0, 0, 1)}) {
     const Eigen::Matrix3d R = Eigen::AngleAxisd(1.234, axis.normalized()).toRotationMatrix();
     std::vector<Eigen::Vector3d> turned;
     for (const Eigen::Vector3d& p : bend) turned.push_back(R * p + Eigen::Vector3d(3, -4, 5));
@@ -180,10 +188,8 @@ TEST(PlanesAlongMidline, FramesTurnWithARotatedMidline) {
 // left the lumen and must not be reported converged. The bent tube's centre line is 1.2 times its chord: accepted at
 // the default 2.0, refused (with where it strays) when the bound is set below that.
 TEST(EstimateMidline, ALineMuchLongerThanTheLandmarksDistanceIsNotConverged) {
-  const BentLine line;
-  const test::Shape tube = test::tube(line.sample(-5.0, 0.5), 10.0, 96);
-  const std::vector<MeshView> views = {tube.view()};
-  const EmbreeScene scene(views);
+  const BentTube bent;
+  const EmbreeScene& scene = bent.scene;
   const Landmarks lm = l_landmarks();
   MidlineEstimateOptions o;
   const MidlineEstimate ok = estimate_midline(scene, lm, o);
@@ -199,11 +205,9 @@ TEST(EstimateMidline, ALineMuchLongerThanTheLandmarksDistanceIsNotConverged) {
 }
 
 TEST(EstimateMidline, BentTubeConvergesToItsCentreLine) {
-  const BentLine line;
-  const std::vector<Eigen::Vector3d> centre = line.sample(-5.0, 0.5);
-  const test::Shape tube = test::tube(centre, 10.0, 96);
-  const std::vector<MeshView> views = {tube.view()};
-  const EmbreeScene scene(views);
+  const BentTube bent;
+  const BentLine& line = bent.line;
+  const EmbreeScene& scene = bent.scene;
   // The straight first guess from glottis to lips runs up to 37 mm off the true centre line, far outside the
   // 10 mm tube around the bend.
   const Landmarks lm = l_landmarks();
@@ -314,10 +318,9 @@ TEST(EstimateMidline, ArtisynthAirwayLumen) {
 // glottis to the lips, and never touches its wall. The tube is open at both ends: the convex hull of the cut keeps
 // the path from leaving through an end and running round the outside of the bend, which is shorter.
 TEST(ClearancePath, FollowsTheBentTubesMiddle) {
-  const BentLine line;
-  const test::Shape tube = test::tube(line.sample(-5.0, 0.5), 10.0, 96);
-  const std::vector<MeshView> views = {tube.view()};
-  const EmbreeScene scene(views);
+  const BentTube bent;
+  const BentLine& line = bent.line;
+  const EmbreeScene& scene = bent.scene;
   const Landmarks lm = l_landmarks();
   const ClearancePath p = trace_clearance_path(scene, lm, {0, 1, 0});
   ASSERT_TRUE(p.found) << p.message;
@@ -341,7 +344,7 @@ TEST(ClearancePath, FollowsTheBentTubesMiddle) {
               truth_length - 5.0, worst, p.free_cells, p.grid_cells);
   // Rotated with the scene: the same path, turned.
   const Eigen::Matrix3d R = (Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized())).toRotationMatrix();
-  test::Shape turned = tube;
+  test::Shape turned = bent.tube;
   for (int i = 0; i < turned.num_vertices(); ++i) {
     const Eigen::Vector3d q = R * turned.vertex(i);
     for (int k = 0; k < 3; ++k) turned.V[3 * i + k] = q[k];
@@ -381,10 +384,9 @@ TEST(ClearancePath, NoRouteIsReportedAndBadOptionsAreInputErrors) {
 // estimate when it converges, and when it does not (here: a length bound the true line breaks), restarts from the
 // clearance path and says so.
 TEST(EstimateMidline, FromTheClearancePath) {
-  const BentLine line;
-  const test::Shape tube = test::tube(line.sample(-5.0, 0.5), 10.0, 96);
-  const std::vector<MeshView> views = {tube.view()};
-  const EmbreeScene scene(views);
+  const BentTube bent;
+  const BentLine& line = bent.line;
+  const EmbreeScene& scene = bent.scene;
   const Landmarks lm = l_landmarks();
   MidlineEstimateOptions o;
   o.first_guess = MidlineFirstGuess::clearance_path;
