@@ -179,30 +179,54 @@ inline double seam_line_angle(const Shape& sh, double phi, double delta, int sig
   return phi + sigma * 0.5 * (lo + hi);
 }
 
+// The vertices and faces of a lattice surface being built: lattice point (i, j, k) (j periodic over nj columns when
+// `periodic`) gets a vertex, at pos(i, j, k), the first time a face uses it; quads become two triangles.
+class LatticeMesh {
+ public:
+  LatticeMesh(int ni, int nj, int nk, bool periodic, const std::function<Eigen::Vector3d(int, int, int)>& pos)
+      : nj_(nj), nk_(nk), nJ_(periodic ? nj : nj + 1), periodic_(periodic), pos_(pos),
+        index_(static_cast<size_t>(ni + 1) * nJ_ * (nk + 1), -1) {}
+  int vid(int i, int j, int k) {
+    if (periodic_) j = ((j % nj_) + nj_) % nj_;
+    int& slot = index_[(static_cast<size_t>(i) * nJ_ + j) * (nk_ + 1) + k];
+    if (slot < 0) {
+      slot = static_cast<int>(verts_.size());
+      verts_.push_back(pos_(i, j, k));
+    }
+    return slot;
+  }
+  // Quad (a, b, c, d) counter-clockwise about the normal `flip ? -n : n`.
+  void quad(int a, int b, int c, int d, bool flip) {
+    if (flip) std::swap(b, d);
+    faces_.emplace_back(a, b, c);
+    faces_.emplace_back(a, c, d);
+  }
+  TriMesh mesh() const {
+    TriMesh m;
+    m.V.resize(static_cast<int>(verts_.size()), 3);
+    for (size_t v = 0; v < verts_.size(); ++v) m.V.row(static_cast<int>(v)) = verts_[v].transpose();
+    m.F.resize(static_cast<int>(faces_.size()), 3);
+    for (size_t f = 0; f < faces_.size(); ++f) m.F.row(static_cast<int>(f)) = faces_[f].transpose();
+    return m;
+  }
+
+ private:
+  int nj_, nk_, nJ_;
+  bool periodic_;
+  const std::function<Eigen::Vector3d(int, int, int)>& pos_;
+  std::vector<int> index_;
+  std::vector<Eigen::Vector3d> verts_;
+  std::vector<Eigen::Vector3i> faces_;
+};
+
 // Surface of a structured solid lattice (i in [0, ni], j in [0, nj] or periodic over nj columns, k in [0, nk]);
 // pos(i, j, k) is called once per boundary lattice point. Faces come out consistently oriented; the caller fixes
 // the global sign.
 inline TriMesh lattice_surface(int ni, int nj, int nk, bool periodic,
                         const std::function<Eigen::Vector3d(int, int, int)>& pos) {
-  const int nJ = periodic ? nj : nj + 1;
-  std::vector<int> index(static_cast<size_t>(ni + 1) * nJ * (nk + 1), -1);
-  std::vector<Eigen::Vector3d> verts;
-  auto vid = [&](int i, int j, int k) {
-    if (periodic) j = ((j % nj) + nj) % nj;
-    int& slot = index[(static_cast<size_t>(i) * nJ + j) * (nk + 1) + k];
-    if (slot < 0) {
-      slot = static_cast<int>(verts.size());
-      verts.push_back(pos(i, j, k));
-    }
-    return slot;
-  };
-  std::vector<Eigen::Vector3i> faces;
-  // Quad (a, b, c, d) counter-clockwise about the normal `flip ? -n : n`.
-  auto quad = [&](int a, int b, int c, int d, bool flip) {
-    if (flip) std::swap(b, d);
-    faces.emplace_back(a, b, c);
-    faces.emplace_back(a, c, d);
-  };
+  LatticeMesh lm(ni, nj, nk, periodic, pos);
+  auto vid = [&](int i, int j, int k) { return lm.vid(i, j, k); };
+  auto quad = [&](int a, int b, int c, int d, bool flip) { lm.quad(a, b, c, d, flip); };
   const int jq = periodic ? nj : nj;  // number of column intervals
   for (int i = 0; i < ni; ++i)
     for (int j = 0; j < jq; ++j) {
@@ -221,12 +245,7 @@ inline TriMesh lattice_surface(int ni, int nj, int nk, bool periodic,
         quad(vid(i, nj, k), vid(i, nj, k + 1), vid(i + 1, nj, k + 1), vid(i + 1, nj, k), false);
       }
   }
-  TriMesh m;
-  m.V.resize(static_cast<int>(verts.size()), 3);
-  for (size_t v = 0; v < verts.size(); ++v) m.V.row(static_cast<int>(v)) = verts[v].transpose();
-  m.F.resize(static_cast<int>(faces.size()), 3);
-  for (size_t f = 0; f < faces.size(); ++f) m.F.row(static_cast<int>(f)) = faces[f].transpose();
-  return m;
+  return lm.mesh();
 }
 
 // Lattice surface of a subset of the cells: the boundary faces of the cells for which present(i, j, k) holds
@@ -237,29 +256,14 @@ inline TriMesh lattice_surface_masked(int ni, int nj, int nk, bool periodic,
                                       const std::function<bool(int, int, int)>& present,
                                       const std::function<bool(int, int)>& wall, bool wall_only,
                                       const std::function<Eigen::Vector3d(int, int, int)>& pos) {
-  const int nJ = periodic ? nj : nj + 1;
-  std::vector<int> index(static_cast<size_t>(ni + 1) * nJ * (nk + 1), -1);
-  std::vector<Eigen::Vector3d> verts;
-  auto vid = [&](int i, int j, int k) {
-    if (periodic) j = ((j % nj) + nj) % nj;
-    int& slot = index[(static_cast<size_t>(i) * nJ + j) * (nk + 1) + k];
-    if (slot < 0) {
-      slot = static_cast<int>(verts.size());
-      verts.push_back(pos(i, j, k));
-    }
-    return slot;
-  };
+  LatticeMesh lm(ni, nj, nk, periodic, pos);
+  auto vid = [&](int i, int j, int k) { return lm.vid(i, j, k); };
+  auto quad = [&](int a, int b, int c, int d, bool flip) { lm.quad(a, b, c, d, flip); };
   auto has = [&](int i, int j, int k) {
     if (i < 0 || i >= ni || k < 0 || k >= nk) return false;
     if (periodic) j = ((j % nj) + nj) % nj;
     else if (j < 0 || j >= nj) return false;
     return present(i, j, k);
-  };
-  std::vector<Eigen::Vector3i> faces;
-  auto quad = [&](int a, int b, int c, int d, bool flip) {
-    if (flip) std::swap(b, d);
-    faces.emplace_back(a, b, c);
-    faces.emplace_back(a, c, d);
   };
   for (int i = 0; i < ni; ++i)
     for (int j = 0; j < nj; ++j)
@@ -278,12 +282,7 @@ inline TriMesh lattice_surface_masked(int ni, int nj, int nk, bool periodic,
         if (!has(i, j + 1, k))
           quad(vid(i, j + 1, k), vid(i, j + 1, k + 1), vid(i + 1, j + 1, k + 1), vid(i + 1, j + 1, k), false);
       }
-  TriMesh m;
-  m.V.resize(static_cast<int>(verts.size()), 3);
-  for (size_t v = 0; v < verts.size(); ++v) m.V.row(static_cast<int>(v)) = verts[v].transpose();
-  m.F.resize(static_cast<int>(faces.size()), 3);
-  for (size_t f = 0; f < faces.size(); ++f) m.F.row(static_cast<int>(f)) = faces[f].transpose();
-  return m;
+  return lm.mesh();
 }
 
 // Closed tube: rings wall(i, j) (j periodic over nj), caps fanned about centre(i) at i = 0 and i = ni.
