@@ -305,6 +305,31 @@ void set_reconstruct_option(ReconstructOptions& o, const std::string& key, const
   o = reconstruct_options_from_json(j, "command line --" + key);
 }
 
+// The "midline_estimate" object of to_json.
+static nlohmann::json midline_estimate_json(const ReconstructOptions& o) {
+  const MidlineEstimateOptions& m = o.midline_estimate;
+  const char* first = m.first_guess == MidlineFirstGuess::march
+                          ? "march"
+                          : (m.first_guess == MidlineFirstGuess::automatic ? "automatic" : "clearance_path");
+  return {{"rays", m.rays},
+          {"max_radius_mm", m.max_radius_mm},
+          {"max_iterations", m.max_iterations},
+          {"tolerance_mm", m.tolerance_mm},
+          {"from_sections", o.midline_from_sections},
+          {"spacing_mm", o.midline_spacing_mm},
+          {"damping_after", m.damping_after},
+          {"damping", m.damping},
+          {"symmetric", m.symmetric},
+          {"symmetric_max_error_mm", m.symmetric_max_error_mm},
+          {"max_length_ratio", m.max_length_ratio},
+          {"first_guess", first},
+          {"path_grid_step_mm", m.clearance_path.grid_step_mm},
+          {"path_min_clearance_mm", m.clearance_path.min_clearance_mm},
+          {"path_clearance_power", m.clearance_path.clearance_power},
+          {"path_end_radius_mm", m.clearance_path.end_radius_mm},
+          {"path_smoothing", m.clearance_path_smoothing}};
+}
+
 nlohmann::json to_json(const ReconstructOptions& o) {
   auto v3 = [](const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };
   return {
@@ -386,27 +411,7 @@ nlohmann::json to_json(const ReconstructOptions& o) {
         {"oral_direction", v3(o.semi_polar.oral_direction)},
         {"direction_length_mm", o.semi_polar.direction_length_mm},
         {"lateral_hint", v3(o.semi_polar.lateral_hint)}}},
-      {"midline_estimate",
-       {{"rays", o.midline_estimate.rays},
-        {"max_radius_mm", o.midline_estimate.max_radius_mm},
-        {"max_iterations", o.midline_estimate.max_iterations},
-        {"tolerance_mm", o.midline_estimate.tolerance_mm},
-        {"from_sections", o.midline_from_sections},
-        {"spacing_mm", o.midline_spacing_mm},
-        {"damping_after", o.midline_estimate.damping_after},
-        {"damping", o.midline_estimate.damping},
-        {"symmetric", o.midline_estimate.symmetric},
-        {"symmetric_max_error_mm", o.midline_estimate.symmetric_max_error_mm},
-        {"max_length_ratio", o.midline_estimate.max_length_ratio},
-        {"first_guess",
-         o.midline_estimate.first_guess == MidlineFirstGuess::march
-             ? "march"
-             : (o.midline_estimate.first_guess == MidlineFirstGuess::automatic ? "automatic" : "clearance_path")},
-        {"path_grid_step_mm", o.midline_estimate.clearance_path.grid_step_mm},
-        {"path_min_clearance_mm", o.midline_estimate.clearance_path.min_clearance_mm},
-        {"path_clearance_power", o.midline_estimate.clearance_path.clearance_power},
-        {"path_end_radius_mm", o.midline_estimate.clearance_path.end_radius_mm},
-        {"path_smoothing", o.midline_estimate.clearance_path_smoothing}}},
+      {"midline_estimate", midline_estimate_json(o)},
   };
 }
 
