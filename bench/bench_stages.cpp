@@ -14,8 +14,8 @@
 #include <vtrecon/cavity/reconstruct_frame.hpp>
 #include <vtrecon/cavity/remesh_surface.hpp>
 #include <vtrecon/mesh/check.hpp>
-#include <vtrecon/mesh/mesh_volume.hpp>
 #include <vtrecon/mesh/scene_io.hpp>
+#include <vtrecon/mesh/tetrahedralize.hpp>
 #include <vtrecon/mesh/write_tet_mesh.hpp>
 
 namespace {
@@ -45,7 +45,7 @@ const TetMesh& volume_mesh() {
     VolumeMeshOptions o;
     o.facet_size_mm = o.cell_size_mm = 4.0;
     o.facet_distance_mm = 0.2;
-    mesh = mesh_volume(reconstructed_cavity(), o).mesh;
+    mesh = tetrahedralize(reconstructed_cavity(), o).mesh;
   }
   return *mesh;
 }

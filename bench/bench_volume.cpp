@@ -12,15 +12,15 @@
 #include "../tests/mesh/volume_test_shapes.hpp"  // the same tube the tests mesh
 #include <vtrecon/biomech/make_phantom.hpp>
 #include <vtrecon/cavity/reconstruct_frame.hpp>
-#include <vtrecon/mesh/mesh_volume.hpp>
 #include <vtrecon/mesh/tet_quality.hpp>
+#include <vtrecon/mesh/tetrahedralize.hpp>
 
 using namespace vtrecon;
 
 namespace {
 
 // Argument: element size in tenths of a millimetre (facet_size = cell_size).
-void BM_MeshVolumeCylinder(benchmark::State& state) {
+void BM_TetrahedralizeCylinder(benchmark::State& state) {
   const TriMesh surface = test::labelled_cylinder(10.0, 100.0);
   VolumeMeshOptions o;
   o.facet_size_mm = o.cell_size_mm = state.range(0) / 10.0;
@@ -28,7 +28,7 @@ void BM_MeshVolumeCylinder(benchmark::State& state) {
   int tets = 0;
   double min_dihedral = 0;
   for (auto _ : state) {
-    VolumeMeshResult r = mesh_volume(surface, o);
+    VolumeMeshResult r = tetrahedralize(surface, o);
     tets = r.mesh.num_tets();
     state.PauseTiming();
     min_dihedral = tet_quality(r.mesh).min_dihedral_min_deg;
@@ -38,7 +38,7 @@ void BM_MeshVolumeCylinder(benchmark::State& state) {
   state.counters["tets_per_s"] = benchmark::Counter(tets, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["min_dihedral_deg"] = min_dihedral;
 }
-BENCHMARK(BM_MeshVolumeCylinder)->Arg(25)->Arg(16)->Arg(11)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_TetrahedralizeCylinder)->Arg(25)->Arg(16)->Arg(11)->Unit(benchmark::kSecond)->Iterations(1);
 
 // The default phantom with its four side branches, 0.5 mm gaps and 1 mm overlaps (test_quality_regression).
 const PhantomResult& phantom() {
@@ -69,7 +69,7 @@ const TriMesh& reconstructed_cavity() {
 
 void mesh_and_count(benchmark::State& state, const TriMesh& surface, const VolumeMeshOptions& o = {}) {
   VolumeMeshResult r;
-  for (auto _ : state) r = mesh_volume(surface, o);
+  for (auto _ : state) r = tetrahedralize(surface, o);
   const TetQuality q = tet_quality(r.mesh);
   state.counters["tets"] = q.tets;
   state.counters["tets_per_s"] = benchmark::Counter(q.tets, benchmark::Counter::kIsIterationInvariantRate);
@@ -79,17 +79,17 @@ void mesh_and_count(benchmark::State& state, const TriMesh& surface, const Volum
   state.counters["seconds_optimise"] = r.diagnostics.seconds_optimise;
 }
 
-void BM_MeshVolumePhantomGroundTruth(benchmark::State& state) {
+void BM_TetrahedralizePhantomGroundTruth(benchmark::State& state) {
   const TriMesh& surface = phantom().cavity;
   mesh_and_count(state, surface);
 }
-BENCHMARK(BM_MeshVolumePhantomGroundTruth)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_TetrahedralizePhantomGroundTruth)->Unit(benchmark::kSecond)->Iterations(1);
 
-void BM_MeshVolumePhantomReconstructed(benchmark::State& state) {
+void BM_TetrahedralizePhantomReconstructed(benchmark::State& state) {
   const TriMesh& surface = reconstructed_cavity();
   mesh_and_count(state, surface);
 }
-BENCHMARK(BM_MeshVolumePhantomReconstructed)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_TetrahedralizePhantomReconstructed)->Unit(benchmark::kSecond)->Iterations(1);
 
 // Side by side in one run (issue 17): the reconstructed default phantom cavity with
 //   0: the defaults (perturb to 10.2 deg, then exude to 11 deg)
@@ -104,10 +104,10 @@ VolumeMeshOptions variant(int v) {
   return o;
 }
 
-void BM_MeshVolumePhantomReconstructedVariants(benchmark::State& state) {
+void BM_TetrahedralizePhantomReconstructedVariants(benchmark::State& state) {
   mesh_and_count(state, reconstructed_cavity(), variant(static_cast<int>(state.range(0))));
 }
-BENCHMARK(BM_MeshVolumePhantomReconstructedVariants)->DenseRange(0, 3)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_TetrahedralizePhantomReconstructedVariants)->DenseRange(0, 3)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 

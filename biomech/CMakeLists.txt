@@ -1,6 +1,6 @@
 # biomech: scene sources (phantom generator, sequences, kinematic drivers); client of cavity/ (DESIGN.md section 8).
 add_library(vtrecon_biomech
-  src/area_function.cpp
+  src/area_function_mm.cpp
   src/make_phantom.cpp
   src/phantom_defects.cpp
   src/phantom_boolean.cpp

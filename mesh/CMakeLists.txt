@@ -12,11 +12,11 @@ add_library(vtrecon_mesh
   src/scene_io.cpp
   src/fem_io.cpp
   src/tet_mesh.cpp
-  src/mesh_volume.cpp
+  src/tetrahedralize.cpp
   src/tet_quality.cpp
   src/write_tet_mesh.cpp
   src/write_tet_mesh_files.cpp
-  src/mesh_volume_files.cpp
+  src/tetrahedralize_to_files.cpp
   src/read_tet_mesh.cpp
   src/sequence_io.cpp
   src/map_boundary_nodes.cpp

@@ -93,7 +93,7 @@ int run_check(const CheckArgs& a) {
   co.self_intersections = !a.no_self_intersections;
   LoadOptions lo;
   lo.units = parse_units(a.units);
-  lo.weld_tolerance = a.weld_tolerance;
+  lo.weld_tolerance_mm = a.weld_tolerance;
 
   // Load everything first: bad input fails before any report is written.
   struct Item {

@@ -84,7 +84,7 @@ PhantomDefects defects_from(const PhantomArgs& a) {
 }
 
 // A preset name or a CSV path.
-AreaFunction shape_from(const std::string& s, const char* option) {
+AreaFunctionMm shape_from(const std::string& s, const char* option) {
   if (s.find('/') != std::string::npos || s.find(".csv") != std::string::npos) return load_area_function_csv(s);
   try {
     return area_function_preset(s);
@@ -172,7 +172,7 @@ int write_phantom_sequence(const PhantomArgs& a, const PhantomOptions& o, Units 
     throw InputError("phantom: a sequence needs --from SHAPE --to SHAPE --frames N (N >= 2)");
   if (!a.vowel.empty() || !a.areafunction.empty())
     throw InputError("phantom: --vowel/--areafunction cannot be combined with --from/--to");
-  const AreaFunction from = shape_from(a.from, "--from"), to = shape_from(a.to, "--to");
+  const AreaFunctionMm from = shape_from(a.from, "--from"), to = shape_from(a.to, "--to");
   if (!o.branches.empty())
     spdlog::warn("phantom: side branches are cut with booleans, so articulator connectivity varies across frames");
   if (!(a.frame_interval > 0) || !(a.plane_spacing > 0))

@@ -11,8 +11,8 @@
 #include <vtrecon/cavity/reconstruct_frame.hpp>
 #include <vtrecon/cavity/write_frame_files.hpp>
 #include <vtrecon/error.hpp>
-#include <vtrecon/mesh/mesh_volume_files.hpp>
 #include <vtrecon/mesh/scene_io.hpp>
+#include <vtrecon/mesh/tetrahedralize_to_files.hpp>
 #include <vtrecon/mesh/validate_scene.hpp>
 #include <vtrecon/mesh/write_file_atomic.hpp>
 #include <vtrecon/viewer_offscreen/write_frame_pictures.hpp>
@@ -61,7 +61,7 @@ int write_surface(FrameResult& r, const FrameTruth& truth, const Options& opt, c
                  sf.vs_truth->mean, sf.vs_truth->p95, sf.vs_truth->max, 100 * sf.vs_truth->volume_error);
   if (!sf.written || !opt.volume) return exit_code;
   ProgressBar vbar("volume mesh");
-  const VolumeMeshFiles vm = write_volume_mesh_files(r.surface, VolumeMeshOptions{}, out, "cavity", opt.formats,
+  const VolumeMeshFiles vm = tetrahedralize_to_files(r.surface, VolumeMeshOptions{}, out, "cavity", opt.formats,
                                                      [&](double f) { vbar.update(f); });
   vbar.finish();
   report["volume_mesh"] = vm.report;

@@ -15,8 +15,8 @@
 #include "progress.hpp"
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/io.hpp>
-#include <vtrecon/mesh/mesh_volume.hpp>
 #include <vtrecon/mesh/tet_quality.hpp>
+#include <vtrecon/mesh/tetrahedralize.hpp>
 #include <vtrecon/mesh/write_file_atomic.hpp>
 #include <vtrecon/mesh/write_tet_mesh.hpp>
 
@@ -41,7 +41,7 @@ int run_volume(VolumeArgs a) {
     spdlog::warn("{}: no face labels (PLY face property \"label\"): every boundary triangle gets label 'unknown'",
                  a.surface);
   ProgressBar bar("volume mesh");
-  VolumeMeshResult r = mesh_volume(surface, a.options, [&bar](double f) { bar.update(f); });
+  VolumeMeshResult r = tetrahedralize(surface, a.options, [&bar](double f) { bar.update(f); });
   bar.finish();
   WriteTetMeshOptions w;
   if (!a.format.empty()) w.format = tet_mesh_format_from_name(a.format);

@@ -13,8 +13,8 @@
 #include <vector>
 
 #include <vtrecon/mesh/deform_tet_mesh.hpp>
-#include <vtrecon/mesh/mesh_volume.hpp>
 #include <vtrecon/mesh/sequence_io.hpp>
+#include <vtrecon/mesh/tetrahedralize.hpp>
 
 #include "sequence_manifest.hpp"
 

@@ -55,7 +55,7 @@ class VolumeStage {
 // resumed run (which can only read the file) deforms from exactly the same numbers.
 void VolumeStage::make_reference(int k, const TriMesh& surface, std::vector<std::string>& files) {
   const auto t0 = std::chrono::steady_clock::now();
-  const VolumeMeshResult vm = mesh_volume(surface, o_.volume_mesh);
+  const VolumeMeshResult vm = tetrahedralize(surface, o_.volume_mesh);
   mesh_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::string file = volume_file("reference", k, ".msh");
   write_tet_mesh(vm.mesh, o_.out / file);

@@ -517,7 +517,7 @@ PhantomResult make_phantom(const PhantomOptions& opt, const std::function<void(d
   return std::move(b.res);
 }
 
-void make_phantom_sequence(const PhantomOptions& options, const AreaFunction& from, const AreaFunction& to,
+void make_phantom_sequence(const PhantomOptions& options, const AreaFunctionMm& from, const AreaFunctionMm& to,
                            int frames, const std::function<void(int, const PhantomResult&)>& sink) {
   if (frames < 2 || frames > 10000) throw InputError("phantom: --frames must be in [2, 10000], found " + std::to_string(frames));
   PhantomOptions o = options;

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include <vtrecon/biomech/area_function.hpp>
+#include <vtrecon/biomech/area_function_mm.hpp>
 #include <vtrecon/biomech/make_phantom.hpp>
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/scene.hpp>
@@ -58,7 +58,7 @@ inline double superellipse_k(double n) {  // area = k(n) * a * b
 
 // The designed tract: midline, wall and tissue shapes as functions of s.
 struct Tract {
-  AreaFunction af;
+  AreaFunctionMm af;
   PhantomMidline ml;
   double tissue = 10;
 

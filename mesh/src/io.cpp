@@ -590,7 +590,7 @@ TriMesh load_mesh(const fs::path& file, const LoadOptions& options) {
   if (!fs::exists(file, ec)) throw InputError(file.string() + ": no such file");
   if (fs::is_directory(file, ec)) throw InputError(file.string() + ": is a directory, expected a mesh file");
   if (fs::file_size(file, ec) == 0) throw InputError(file.string() + ": empty file, expected a mesh");
-  if (!(options.weld_tolerance >= 0) || !std::isfinite(options.weld_tolerance))
+  if (!(options.weld_tolerance_mm >= 0) || !std::isfinite(options.weld_tolerance_mm))
     throw InputError(file.string() + ": weld tolerance must be a finite number >= 0");
   if (!options.transform.allFinite()) throw InputError(file.string() + ": the load transform has non-finite entries");
 
@@ -610,10 +610,10 @@ TriMesh load_mesh(const fs::path& file, const LoadOptions& options) {
     raw.V = (raw.V * R.transpose()).rowwise() + t;
   }
   WeldOptions wo;
-  wo.tolerance = options.weld_tolerance;
+  wo.tolerance_mm = options.weld_tolerance_mm;
   // Exact welding keeps every face (a face whose corners coincide is degenerate input that check_mesh must
   // see); a tolerance weld removes the faces it collapses itself.
-  wo.remove_collapsed_faces = options.weld_tolerance > 0;
+  wo.remove_collapsed_faces = options.weld_tolerance_mm > 0;
   TriMesh m = weld_vertices(raw, wo).mesh;
   if (m.F.rows() == 0) throw InputError(file.string() + ": no triangles left after welding");
   m.name = file.stem().string();

@@ -1,6 +1,6 @@
 #pragma once
 // Exact point-in-closed-surface test for Mesh_3's implicit domain, which asks it millions of times (bisection of
-// every boundary point, projections during sliver perturbation). Private to mesh_volume.cpp (CGAL types).
+// every boundary point, projections during sliver perturbation). Private to tetrahedralize.cpp (CGAL types).
 //
 // Ray parity along one axis, with the triangles binned in a 2D grid perpendicular to it: a query only tests the
 // triangles whose projection overlaps its cell — a handful — instead of traversing an AABB tree along the whole

@@ -230,7 +230,7 @@ Articulator parse_articulator(const Validator& v, const json& a, const std::stri
     LoadOptions lo;
     lo.units = art.units;
     lo.transform = art.transform;
-    lo.weld_tolerance = weld;
+    lo.weld_tolerance_mm = weld;
     try {
       // FEM models (ArtiSynth tongues, TetGen palates) enter a scene as their outer surface.
       art.mesh = art.file.extension() == ".node" ? load_fem_surface(art.file, lo) : load_mesh(art.file, lo);

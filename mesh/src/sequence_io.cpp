@@ -130,7 +130,7 @@ void apply_overrides(Scene& scene, const SequenceDescription& seq, const Sequenc
     LoadOptions lo;
     lo.units = a.units;
     lo.transform = a.transform;
-    lo.weld_tolerance = weld.count(a.name) ? weld.at(a.name) : 0.0;
+    lo.weld_tolerance_mm = weld.count(a.name) ? weld.at(a.name) : 0.0;
     try {
       a.mesh = load_mesh(a.file, lo);
     } catch (const InputError& e) {

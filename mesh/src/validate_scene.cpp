@@ -36,15 +36,15 @@ void check_extent(const Scene& scene, const SceneValidationOptions& o, std::vect
   const Eigen::AlignedBox3d box = scene_box(scene);
   const double extent = box.diagonal().norm();
   const double landmarks = (scene.landmarks.lips - scene.landmarks.glottis).norm();
-  if (!std::isfinite(extent) || extent > o.max_extent)
+  if (!std::isfinite(extent) || extent > o.max_extent_mm)
     out.push_back("the scene extends over " + num(extent) + " mm (articulators and landmarks), expected at most " +
-                  num(o.max_extent) + " mm: wrong units, or a point far from the head?");
-  else if (extent < o.min_extent)
-    out.push_back("the scene extends over only " + num(extent) + " mm, expected at least " + num(o.min_extent) +
+                  num(o.max_extent_mm) + " mm: wrong units, or a point far from the head?");
+  else if (extent < o.min_extent_mm)
+    out.push_back("the scene extends over only " + num(extent) + " mm, expected at least " + num(o.min_extent_mm) +
                   " mm: are the meshes in metres or cm declared as mm (\"units\")?");
-  if (landmarks > o.max_extent)
+  if (landmarks > o.max_extent_mm)
     out.push_back("the landmarks glottis and lips are " + num(landmarks) + " mm apart, expected at most " +
-                  num(o.max_extent) + " mm");
+                  num(o.max_extent_mm) + " mm");
 }
 
 // Faces with the same three vertices (any order): the first pair found.

@@ -76,7 +76,7 @@ std::vector<int> tolerant_representatives(const MatrixX3d& V, double tol) {
 WeldResult weld_vertices(const TriMesh& mesh, const WeldOptions& options) {
   const MatrixX3d& V = mesh.V;
   const std::vector<int> rep =
-      options.tolerance > 0 ? tolerant_representatives(V, options.tolerance) : exact_representatives(V);
+      options.tolerance_mm > 0 ? tolerant_representatives(V, options.tolerance_mm) : exact_representatives(V);
   WeldResult r;
   for (int i = 0; i < V.rows(); ++i)
     if (rep[i] != i) ++r.merged_vertices;

@@ -3,7 +3,7 @@
 #include <filesystem>
 
 #include "convert.hpp"
-#include <vtrecon/biomech/area_function.hpp>
+#include <vtrecon/biomech/area_function_mm.hpp>
 #include <vtrecon/biomech/make_phantom.hpp>
 #include <vtrecon/error.hpp>
 

@@ -1,9 +1,9 @@
-// vtrecon.tetrahedralize(mesh, **options): CGAL Mesh_3 on a certified labelled surface (mesh_volume), options named
-// as report.json's volume_mesh.options keys; returns arrays and the quality measures of `vtrecon quality`.
+// vtrecon.tetrahedralize(mesh, **options): CGAL Mesh_3 on a certified labelled surface (C++ tetrahedralize), options
+// named as report.json's volume_mesh.options keys; returns arrays and the quality measures of `vtrecon quality`.
 #include "convert.hpp"
 #include <vtrecon/error.hpp>
-#include <vtrecon/mesh/mesh_volume.hpp>
 #include <vtrecon/mesh/tet_quality.hpp>
+#include <vtrecon/mesh/tetrahedralize.hpp>
 #include <vtrecon/mesh/write_tet_mesh.hpp>
 
 namespace vtrecon::python {
@@ -73,7 +73,7 @@ void bind_volume(py::module_& m) {
           VolumeMeshResult r;
           {
             py::gil_scoped_release nogil;
-            r = mesh_volume(surface, o);
+            r = tetrahedralize(surface, o);
           }
           return py::make_tuple(r.mesh, to_python(to_json(r.diagnostics)));
         },

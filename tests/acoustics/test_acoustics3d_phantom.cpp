@@ -26,7 +26,7 @@
 #include <vtrecon/biomech/make_phantom.hpp>
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/labels.hpp>
-#include <vtrecon/mesh/mesh_volume.hpp>
+#include <vtrecon/mesh/tetrahedralize.hpp>
 #include <vtrecon/mesh/write_tet_mesh.hpp>
 #include <vtrecon/viewer_offscreen/image.hpp>
 #include <vtrecon/viewer_offscreen/render_surface_field.hpp>
@@ -53,7 +53,7 @@ const PhantomTract& phantom_tract() {
     vo.facet_distance_mm = 0.5;
     vo.edge_size_mm = 4.0;
     PhantomTract r;
-    r.mesh = mesh_volume(ph.cavity, vo).mesh;
+    r.mesh = tetrahedralize(ph.cavity, vo).mesh;
     r.mesh.name = "phantom_a";
     std::vector<double> s, a;
     for (const auto& st : ph.stations) {

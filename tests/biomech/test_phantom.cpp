@@ -46,8 +46,8 @@ int run_tool(const std::string& args) {
 
 }  // namespace
 
-TEST(AreaFunction, PresetsAndInterpolation) {
-  const AreaFunction a = area_function_preset("a");
+TEST(AreaFunctionMm, PresetsAndInterpolation) {
+  const AreaFunctionMm a = area_function_preset("a");
   ASSERT_EQ(a.s_mm.size(), 44u);
   EXPECT_NEAR(a.length_mm, 174.603, 1e-3);
   EXPECT_NEAR(a.area_at(a.s_mm[10]), 63.0, 1e-9);          // 0.63 cm^2 at section 11
@@ -62,16 +62,17 @@ TEST(AreaFunction, PresetsAndInterpolation) {
   EXPECT_THROW(area_function_preset("y"), InputError);
 }
 
-TEST(AreaFunction, ReadsReferenceCsv) {
+TEST(AreaFunctionMm, ReadsReferenceCsv) {
   VTRECON_REQUIRE_SHARED();
-  const AreaFunction f = load_area_function_csv(vtrecon::test::shared_dir() / "reference/areafunctions/story1996_aa.csv");
-  const AreaFunction p = area_function_preset("a");
+  const AreaFunctionMm f =
+      load_area_function_csv(vtrecon::test::shared_dir() / "reference/areafunctions/story1996_aa.csv");
+  const AreaFunctionMm p = area_function_preset("a");
   ASSERT_EQ(f.s_mm.size(), p.s_mm.size());
   for (size_t k = 0; k < f.s_mm.size(); ++k) EXPECT_NEAR(f.area_mm2[k], p.area_mm2[k], 1e-9);
   EXPECT_NEAR(f.length_mm, p.length_mm, 0.01);
 }
 
-TEST(AreaFunction, MalformedCsvIsInputError) {
+TEST(AreaFunctionMm, MalformedCsvIsInputError) {
   const auto dir = vtrecon::test::scratch_dir("af_bad");
   auto write = [&](const std::string& name, const std::string& text) {
     std::ofstream(dir / name) << text;
@@ -83,7 +84,7 @@ TEST(AreaFunction, MalformedCsvIsInputError) {
   EXPECT_THROW(load_area_function_csv(write("o.csv", "x_cm_from_glottis,area_cm2\n0.6,1\n0.2,1\n")), InputError);
   EXPECT_THROW(load_area_function_csv(write("1.csv", "x_cm_from_glottis,area_cm2\n0.6,1\n")), InputError);
   EXPECT_THROW(load_area_function_csv(dir / "missing.csv"), InputError);
-  const AreaFunction ok = load_area_function_csv(write("ok.csv", "s_mm,area_mm2\n2,100\n6,200\n"));
+  const AreaFunctionMm ok = load_area_function_csv(write("ok.csv", "s_mm,area_mm2\n2,100\n6,200\n"));
   EXPECT_NEAR(ok.length_mm, 8.0, 1e-12);
   EXPECT_NEAR(ok.integral_mm3(), 2 * 100 + 0.5 * 300 * 4 + 2 * 200, 1e-9);
 }

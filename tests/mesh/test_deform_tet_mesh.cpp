@@ -11,7 +11,7 @@
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/deform_tet_mesh.hpp>
 #include <vtrecon/mesh/labels.hpp>
-#include <vtrecon/mesh/mesh_volume.hpp>
+#include <vtrecon/mesh/tetrahedralize.hpp>
 
 namespace vtrecon {
 namespace {
@@ -34,7 +34,7 @@ struct Fixture {
     o.cell_size_mm = 2.0;
     o.facet_size_mm = 2.0;
     o.facet_distance_mm = 0.05;
-    mesh = mesh_volume(surface, o).mesh;
+    mesh = tetrahedralize(surface, o).mesh;
   }
 };
 

@@ -143,7 +143,7 @@ TEST(MeshWeld, ExactAndToleranceWelding) {
   for (int i = 0; i < s.num_vertices(); ++i) s.V(i, 0) += 1e-6 * ((i * 7) % 5) / 5.0;
   EXPECT_GT(weld_vertices(s).mesh.num_vertices(), 8);
   WeldOptions o;
-  o.tolerance = 1e-4;
+  o.tolerance_mm = 1e-4;
   EXPECT_EQ(weld_vertices(s, o).mesh.num_vertices(), 8);
 }
 
@@ -156,7 +156,7 @@ TEST(MeshWeld, ToleranceCollapsesSliverFacesAndKeepsLabels) {
   m.labels.resize(2);
   m.labels << 5, 6;
   WeldOptions o;
-  o.tolerance = 1e-6;
+  o.tolerance_mm = 1e-6;
   WeldResult r = weld_vertices(m, o);
   EXPECT_EQ(r.collapsed_faces, 1);
   EXPECT_EQ(r.mesh.num_faces(), 1);

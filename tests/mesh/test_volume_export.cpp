@@ -14,9 +14,9 @@
 #include "volume_test_shapes.hpp"
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/labels.hpp>
-#include <vtrecon/mesh/mesh_volume.hpp>
 #include <vtrecon/mesh/read_tet_mesh.hpp>
 #include <vtrecon/mesh/tet_quality.hpp>
+#include <vtrecon/mesh/tetrahedralize.hpp>
 #include <vtrecon/mesh/write_tet_mesh.hpp>
 
 namespace vtrecon {
@@ -42,7 +42,7 @@ class VolumeExport : public ::testing::Test {
   static void SetUpTestSuite() {
     VolumeMeshOptions o;
     o.facet_size_mm = o.cell_size_mm = 2.0;
-    mesh_ = new TetMesh(mesh_volume(test::labelled_cylinder(5, 20, 64, 10), o).mesh);
+    mesh_ = new TetMesh(tetrahedralize(test::labelled_cylinder(5, 20, 64, 10), o).mesh);
     dir_ = new fs::path(test::scratch_dir("volume_export"));
   }
   static void TearDownTestSuite() {

@@ -10,8 +10,8 @@
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/check.hpp>
 #include <vtrecon/mesh/labels.hpp>
-#include <vtrecon/mesh/mesh_volume.hpp>
 #include <vtrecon/mesh/tet_quality.hpp>
+#include <vtrecon/mesh/tetrahedralize.hpp>
 
 namespace vtrecon {
 namespace {
@@ -23,7 +23,7 @@ class CylinderVolume : public ::testing::Test {
  protected:
   static constexpr double r = 10.0, L = 100.0;
   static void SetUpTestSuite() {
-    result_ = new VolumeMeshResult(mesh_volume(labelled_cylinder(r, L)));
+    result_ = new VolumeMeshResult(tetrahedralize(labelled_cylinder(r, L)));
     quality_ = new TetQuality(tet_quality(result_->mesh));
   }
   static void TearDownTestSuite() {
@@ -91,11 +91,11 @@ TEST_F(CylinderVolume, BoundaryIsClosedOutwardAndEnclosesTheTets) {
   for (int t = 0; t < m.num_tets(); ++t) ASSERT_EQ(m.subdomains[t], 1);
 }
 
-TEST(MeshVolume, DeterministicForTheSameInputAndSeed) {
+TEST(Tetrahedralize, DeterministicForTheSameInputAndSeed) {
   const TriMesh s = labelled_cylinder(5, 20, 64, 10);
   VolumeMeshOptions o;
   o.facet_size_mm = o.cell_size_mm = 2.0;
-  const TetMesh a = mesh_volume(s, o).mesh, b = mesh_volume(s, o).mesh;
+  const TetMesh a = tetrahedralize(s, o).mesh, b = tetrahedralize(s, o).mesh;
   ASSERT_EQ(a.num_nodes(), b.num_nodes());
   ASSERT_EQ(a.num_tets(), b.num_tets());
   ASSERT_EQ(a.num_boundary_faces(), b.num_boundary_faces());
@@ -105,19 +105,19 @@ TEST(MeshVolume, DeterministicForTheSameInputAndSeed) {
   EXPECT_EQ(a.boundary_labels, b.boundary_labels);
 }
 
-TEST(MeshVolume, UnlabelledSurfaceGivesUnknownBoundary) {
+TEST(Tetrahedralize, UnlabelledSurfaceGivesUnknownBoundary) {
   TriMesh s = labelled_cylinder(5, 20, 64, 10);
   s.labels.resize(0);
   VolumeMeshOptions o;
   o.facet_size_mm = o.cell_size_mm = 2.0;
-  const VolumeMeshResult r = mesh_volume(s, o);
+  const VolumeMeshResult r = tetrahedralize(s, o);
   ASSERT_GT(r.mesh.num_boundary_faces(), 0);
   EXPECT_EQ(r.mesh.boundary_labels.minCoeff(), surface_label::unknown);
   EXPECT_EQ(r.mesh.boundary_labels.maxCoeff(), surface_label::unknown);
   EXPECT_EQ(r.diagnostics.feature_curves, 0);
 }
 
-TEST(MeshVolume, SmoothLabelBorderCarriedButNotProtected) {
+TEST(Tetrahedralize, SmoothLabelBorderCarriedButNotProtected) {
   // Wall split in two articulators at mid-length: a smooth border (no bend), unlike the 90-degree cap rims.
   TriMesh s = labelled_cylinder(5, 20, 64, 10);
   for (int f = 0; f < s.num_faces(); ++f) {
@@ -127,7 +127,7 @@ TEST(MeshVolume, SmoothLabelBorderCarriedButNotProtected) {
   }
   VolumeMeshOptions o;
   o.facet_size_mm = o.cell_size_mm = 2.0;
-  const VolumeMeshResult r = mesh_volume(s, o);
+  const VolumeMeshResult r = tetrahedralize(s, o);
   EXPECT_EQ(r.diagnostics.feature_curves, 2);  // the rims only
   const TetQuality q = tet_quality(r.mesh);
   ASSERT_EQ(q.boundary_faces_per_label.size(), 4u);
@@ -137,17 +137,17 @@ TEST(MeshVolume, SmoothLabelBorderCarriedButNotProtected) {
   // Asking for every label border protects the seam too: a third, closed curve.
   o.label_border_angle_deg = 0;
   o.protect_all_label_borders = true;
-  EXPECT_EQ(mesh_volume(s, o).diagnostics.feature_curves, 3);
+  EXPECT_EQ(tetrahedralize(s, o).diagnostics.feature_curves, 3);
 }
 
 // The polyhedral domain (the input triangles themselves, one patch per label) stays available and agrees.
-TEST(MeshVolume, PolyhedralDomainMeshesTheSameCylinder) {
+TEST(Tetrahedralize, PolyhedralDomainMeshesTheSameCylinder) {
   VolumeMeshOptions o;
   o.facet_size_mm = o.cell_size_mm = 2.0;
   o.domain = VolumeDomain::polyhedral;
-  const TetQuality q = tet_quality(mesh_volume(labelled_cylinder(5, 20, 64, 10), o).mesh);
+  const TetQuality q = tet_quality(tetrahedralize(labelled_cylinder(5, 20, 64, 10), o).mesh);
   o.domain = VolumeDomain::implicit;
-  const TetQuality qi = tet_quality(mesh_volume(labelled_cylinder(5, 20, 64, 10), o).mesh);
+  const TetQuality qi = tet_quality(tetrahedralize(labelled_cylinder(5, 20, 64, 10), o).mesh);
   const double exact = M_PI * 25 * 20;
   EXPECT_NEAR(q.volume_mm3, exact, 0.01 * exact);
   EXPECT_NEAR(q.volume_mm3, qi.volume_mm3, 0.003 * exact);
@@ -156,7 +156,7 @@ TEST(MeshVolume, PolyhedralDomainMeshesTheSameCylinder) {
   EXPECT_EQ(qi.boundary_faces_per_label.size(), 3u);
 }
 
-TEST(MeshVolume, OpenSurfaceIsRefusedWithTheCheckReport) {
+TEST(Tetrahedralize, OpenSurfaceIsRefusedWithTheCheckReport) {
   TriMesh s = labelled_cylinder(5, 20, 32, 4);
   // Drop the outlet cap: the tube is open at one end.
   std::vector<int> keep;
@@ -172,7 +172,7 @@ TEST(MeshVolume, OpenSurfaceIsRefusedWithTheCheckReport) {
   }
   open.name = "open_tube";
   try {
-    mesh_volume(open);
+    tetrahedralize(open);
     FAIL() << "an open surface was meshed";
   } catch (const InputError& e) {
     const std::string m = e.what();
@@ -182,7 +182,7 @@ TEST(MeshVolume, OpenSurfaceIsRefusedWithTheCheckReport) {
   }
 }
 
-TEST(MeshVolume, SelfIntersectingSurfaceIsRefused) {
+TEST(Tetrahedralize, SelfIntersectingSurfaceIsRefused) {
   // Two closed tubes that cross each other, as one mesh: every edge is manifold, but faces intersect.
   const TriMesh a = labelled_cylinder(5, 20, 32, 4);
   TriMesh b = labelled_cylinder(5, 20, 32, 4);
@@ -196,7 +196,7 @@ TEST(MeshVolume, SelfIntersectingSurfaceIsRefused) {
   both.labels << a.labels, b.labels;
   both.name = "crossing_tubes";
   try {
-    mesh_volume(both);
+    tetrahedralize(both);
     FAIL() << "a self-intersecting surface was meshed";
   } catch (const InputError& e) {
     const std::string m = e.what();
@@ -205,13 +205,13 @@ TEST(MeshVolume, SelfIntersectingSurfaceIsRefused) {
   }
 }
 
-TEST(MeshVolume, OptionsOutOfRangeAreRefused) {
+TEST(Tetrahedralize, OptionsOutOfRangeAreRefused) {
   const TriMesh s = labelled_cylinder(5, 20, 32, 4);
   auto refused = [&](auto tweak, const std::string& field) {
     VolumeMeshOptions o;
     tweak(o);
     try {
-      mesh_volume(s, o);
+      tetrahedralize(s, o);
       ADD_FAILURE() << field << " accepted";
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
@@ -226,7 +226,7 @@ TEST(MeshVolume, OptionsOutOfRangeAreRefused) {
   refused([](VolumeMeshOptions& o) { o.cell_size_mm = o.facet_size_mm = 0.002; }, "cell_size_mm");
 }
 
-TEST(MeshVolume, OptimisersRunWithIterationLimits) {
+TEST(Tetrahedralize, OptimisersRunWithIterationLimits) {
   const TriMesh s = labelled_cylinder(5, 20, 64, 10);
   VolumeMeshOptions o;
   o.facet_size_mm = o.cell_size_mm = 2.0;
@@ -234,7 +234,7 @@ TEST(MeshVolume, OptimisersRunWithIterationLimits) {
   o.odt_max_iterations = 3;
   o.lloyd = true;
   o.lloyd_max_iterations = 3;
-  const VolumeMeshResult r = mesh_volume(s, o);
+  const VolumeMeshResult r = tetrahedralize(s, o);
   EXPECT_FALSE(r.diagnostics.odt_result.empty());
   EXPECT_NE(r.diagnostics.odt_result, "time_limit_reached");
   EXPECT_NE(r.diagnostics.lloyd_result, "time_limit_reached");

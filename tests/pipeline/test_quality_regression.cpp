@@ -14,8 +14,8 @@
 #include <vtrecon/cavity/compare_surfaces.hpp>
 #include <vtrecon/cavity/reconstruct_frame.hpp>
 #include <vtrecon/cavity/remesh_surface.hpp>
-#include <vtrecon/mesh/mesh_volume.hpp>
 #include <vtrecon/mesh/tet_quality.hpp>
+#include <vtrecon/mesh/tetrahedralize.hpp>
 
 using namespace vtrecon;
 
@@ -101,7 +101,7 @@ TEST(QualityRegression, BranchingLoftOfTheDefaultPhantom) {
 
 TEST(QualityRegression, VolumeMeshOfTheDefaultPhantomCavity) {
   const PhantomResult ph = make_phantom(phantom(true));
-  const VolumeMeshResult vm = mesh_volume(ph.cavity);
+  const VolumeMeshResult vm = tetrahedralize(ph.cavity);
   const TetQuality q = tet_quality(vm.mesh);
   const double truth = ph.cavity_volume_mesh_mm3;
   check("volume_ground_truth_cavity", volume_metrics(q, truth));
@@ -114,7 +114,7 @@ TEST(QualityRegression, VolumeMeshOfTheReconstructedDefaultPhantom) {
   const PhantomResult ph = make_phantom(phantom(true));
   const FrameResult r = reconstruct(ph, LoftMethod::branching, 2.0);
   ASSERT_TRUE(r.certification && r.certification->certified()) << r.loft_error;
-  const VolumeMeshResult vm = mesh_volume(r.surface);
+  const VolumeMeshResult vm = tetrahedralize(r.surface);
   const TetQuality q = tet_quality(vm.mesh);
   const double surface_volume = r.certification->check.volume;
   std::printf("[figures] reconstructed phantom volume mesh: %d tets, min dihedral %.2f deg, max radius-edge %.3f, "

@@ -176,7 +176,7 @@ TEST(ReconstructPhantom, BranchingLoftKeepsTheSideBranches) {
 
 TEST(ReconstructPhantom, SequenceKeepsTheTubeConnectivityAndEveryFrameIsCertified) {
   PhantomOptions o = default_phantom_options(false);
-  const AreaFunction from = area_function_preset("a"), to = area_function_preset("i");
+  const AreaFunctionMm from = area_function_preset("a"), to = area_function_preset("i");
   std::optional<MatrixX3i> faces;
   int frames = 0;
   make_phantom_sequence(o, from, to, 30, [&](int, const PhantomResult& ph) {

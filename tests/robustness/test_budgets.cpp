@@ -8,7 +8,7 @@
 #include <vtrecon/biomech/quasi_static_solver.hpp>
 #include <vtrecon/cavity/detect_boundary_gc.hpp>
 #include <vtrecon/error.hpp>
-#include <vtrecon/mesh/mesh_volume.hpp>
+#include <vtrecon/mesh/tetrahedralize.hpp>
 
 #include "box_mesh.hpp"
 #include "test_boundary_shapes.hpp"
@@ -57,7 +57,7 @@ TEST(Budgets, Mesh3ElementCountIsCheckedBeforeMeshing) {
   // 20 mm cube at 0.01 mm cells: ~8e10 tetrahedra asked for; refused at once, naming the sizes.
   VolumeMeshOptions o;
   o.cell_size_mm = o.facet_size_mm = o.edge_size_mm = 0.01;
-  const std::string m = error_of<InputError>([&] { mesh_volume(cube(20.0), o); });
+  const std::string m = error_of<InputError>([&] { tetrahedralize(cube(20.0), o); });
   EXPECT_NE(m.find("would need about"), std::string::npos) << m;
   EXPECT_NE(m.find("cell_size_mm = 0.01"), std::string::npos) << m;
 }
@@ -88,15 +88,15 @@ TEST(Budgets, Mesh3RefinementVertices) {
   o.cell_size_mm = o.facet_size_mm = 2.0;
   o.perturb = o.exude = false;
   o.check_input = false;
-  const VolumeMeshResult ok = mesh_volume(cube(20.0), o);
+  const VolumeMeshResult ok = tetrahedralize(cube(20.0), o);
   ASSERT_GT(ok.mesh.num_nodes(), 60);
   o.max_vertices = 60;
-  const std::string m = error_of<RunError>([&] { mesh_volume(cube(20.0), o); });
+  const std::string m = error_of<RunError>([&] { tetrahedralize(cube(20.0), o); });
   EXPECT_NE(m.find("did not converge: it reached 60 vertices"), std::string::npos) << m;
   // An explicit vertex budget does not switch the element-count check off.
   o.cell_size_mm = o.facet_size_mm = o.edge_size_mm = 0.01;
   o.max_vertices = 1'000'000'000;
-  EXPECT_NE(error_of<InputError>([&] { mesh_volume(cube(20.0), o); }).find("would need about"), std::string::npos);
+  EXPECT_NE(error_of<InputError>([&] { tetrahedralize(cube(20.0), o); }).find("would need about"), std::string::npos);
 }
 
 TEST(Budgets, Mesh3Protection) {
@@ -104,11 +104,11 @@ TEST(Budgets, Mesh3Protection) {
   o.feature_angle_deg = 30;  // protect the cube's 12 sharp edges (the 6 face diagonals are flat)
   o.check_input = false;
   o.max_feature_edges = 11;
-  const std::string m = error_of<RunError>([&] { mesh_volume(cube(20.0), o); });
+  const std::string m = error_of<RunError>([&] { tetrahedralize(cube(20.0), o); });
   EXPECT_NE(m.find("protection stopped before it began: 12 input edges on feature curves, more than "
                    "max_feature_edges = 11"), std::string::npos) << m;
   o.max_feature_edges = -1;
-  EXPECT_THROW(mesh_volume(cube(20.0), o), InputError);
+  EXPECT_THROW(tetrahedralize(cube(20.0), o), InputError);
 }
 
 TEST(Budgets, AcousticFrequencies) {

@@ -8,6 +8,7 @@
 
 namespace vtrecon::acoustics {
 
+// SI (m, m^2), by the acoustics module's convention; the phantom's area function in mm is biomech's AreaFunctionMm.
 struct AreaFunction {
   std::vector<double> length;     // m, one per segment, > 0
   std::vector<double> area;       // m^2, one per segment, > 0

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include <vtrecon/biomech/area_function.hpp>
+#include <vtrecon/biomech/area_function_mm.hpp>
 #include <vtrecon/mesh/scene.hpp>
 #include <vtrecon/mesh/trimesh.hpp>
 
@@ -91,7 +91,7 @@ struct PhantomDefects {
 };
 
 struct PhantomOptions {
-  AreaFunction area_function;                 // empty = preset "a"
+  AreaFunctionMm area_function;               // empty = preset "a"
   double tissue_mm = 10.0;                    // tissue thickness beyond the wall (at the section's axes)
   double bend_radius_mm = 0.0;                // 0 = automatic (>= 25 mm and > 1.15 * (half-depth + tissue))
   std::vector<std::string> branches;          // any of piriform, vallecula, sublingual, interdental
@@ -154,7 +154,7 @@ struct PhantomResult {
   double cavity_volume_expected_mm3 = 0;   // tube_volume_exact + sum of branch added volumes
   double cavity_volume_mesh_mm3 = 0;       // enclosed volume of the cavity mesh
   double tissue_mm = 0;
-  AreaFunction area_function;              // the one realised (after defaults)
+  AreaFunctionMm area_function;            // the one realised (after defaults)
   double seconds = 0;
   PhantomDefectReport defects;
 
@@ -177,7 +177,7 @@ PhantomResult make_phantom(const PhantomOptions& options, const std::function<vo
 
 // One phantom per frame, areas blended linearly from `from` to `to` (frames >= 2); every frame uses the counts of
 // frame 0, so each articulator keeps its connectivity (without branches: the boolean cut of a branch re-meshes).
-void make_phantom_sequence(const PhantomOptions& options, const AreaFunction& from, const AreaFunction& to,
+void make_phantom_sequence(const PhantomOptions& options, const AreaFunctionMm& from, const AreaFunctionMm& to,
                            int frames, const std::function<void(int frame, const PhantomResult&)>& sink);
 
 // Ground-truth properties: area function with planes, volumes, branches, seams, landmarks, parameters.

@@ -14,7 +14,7 @@ struct LoadOptions {
   Units units = Units::mm;                                   // units of the file's coordinates
   Eigen::Matrix4d transform = Eigen::Matrix4d::Identity();   // applied after unit conversion, in mm
   // Vertices closer than this (mm, after unit conversion) are merged; 0 merges only identical positions.
-  double weld_tolerance = 0.0;
+  double weld_tolerance_mm = 0.0;
 };
 
 // Reads a triangle mesh. OBJ and PLY are read by our own readers (OBJ keeps the file's vertex order, PLY returns

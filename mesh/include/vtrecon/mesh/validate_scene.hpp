@@ -14,8 +14,8 @@ struct SceneValidationOptions {
   // adult vocal tract is ~170 mm long and a head ~250 mm across, so 5..5000 mm leaves a factor 20-50 either side
   // for children, animals and models with a torso, while metres declared as mm (a 0.25 "mm" head) or coordinates
   // of 1e12 mm are caught.
-  double min_extent = 5.0;     // mm
-  double max_extent = 5000.0;  // mm
+  double min_extent_mm = 5.0;
+  double max_extent_mm = 5000.0;
   // Closed articulators whose faces point inwards (negative enclosed volume) are rejected: the boundary
   // labelling and the certification of the cavity assume outward normals.
   bool reject_inverted = true;

@@ -6,7 +6,7 @@
 namespace vtrecon {
 
 struct WeldOptions {
-  double tolerance = 0.0;            // 0: merge bit-identical positions only (-0 and +0 count as equal)
+  double tolerance_mm = 0.0;           // 0: merge bit-identical positions only (-0 and +0 count as equal)
   bool remove_collapsed_faces = true;  // drop faces whose corners were merged into fewer than 3 vertices
   bool remove_unreferenced = true;     // drop vertices no face uses
 };

@@ -1,4 +1,4 @@
-#include <vtrecon/mesh/mesh_volume_files.hpp>
+#include <vtrecon/mesh/tetrahedralize_to_files.hpp>
 
 #include <chrono>
 #include <vtrecon/mesh/tet_quality.hpp>
@@ -6,12 +6,12 @@
 
 namespace vtrecon {
 
-VolumeMeshFiles write_volume_mesh_files(const TriMesh& surface, const VolumeMeshOptions& options,
+VolumeMeshFiles tetrahedralize_to_files(const TriMesh& surface, const VolumeMeshOptions& options,
                                         const std::filesystem::path& dir, const std::string& stem,
                                         const std::vector<std::string>& formats,
                                         const std::function<void(double)>& progress) {
   const auto t0 = std::chrono::steady_clock::now();
-  const VolumeMeshResult vm = mesh_volume(surface, options, progress);
+  const VolumeMeshResult vm = tetrahedralize(surface, options, progress);
   VolumeMeshFiles files;
   files.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   files.tetrahedra = static_cast<long>(vm.mesh.T.rows());

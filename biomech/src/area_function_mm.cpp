@@ -1,4 +1,4 @@
-#include <vtrecon/biomech/area_function.hpp>
+#include <vtrecon/biomech/area_function_mm.hpp>
 
 #include <algorithm>
 #include <array>
@@ -10,7 +10,7 @@
 
 namespace vtrecon {
 
-double AreaFunction::area_at(double s) const {
+double AreaFunctionMm::area_at(double s) const {
   if (s_mm.empty()) return 0.0;
   if (s <= s_mm.front()) return area_mm2.front();
   if (s >= s_mm.back()) return area_mm2.back();
@@ -20,14 +20,14 @@ double AreaFunction::area_at(double s) const {
   return (1.0 - t) * area_mm2[k - 1] + t * area_mm2[k];
 }
 
-double AreaFunction::integral_mm3() const {
+double AreaFunctionMm::integral_mm3() const {
   if (s_mm.empty()) return 0.0;
   double v = area_mm2.front() * s_mm.front() + area_mm2.back() * (length_mm - s_mm.back());
   for (size_t k = 1; k < s_mm.size(); ++k) v += 0.5 * (area_mm2[k - 1] + area_mm2[k]) * (s_mm[k] - s_mm[k - 1]);
   return v;
 }
 
-double AreaFunction::max_area_mm2() const {
+double AreaFunctionMm::max_area_mm2() const {
   return area_mm2.empty() ? 0.0 : *std::max_element(area_mm2.begin(), area_mm2.end());
 }
 
@@ -48,7 +48,7 @@ bool parse_double(const std::string& text, double& out) {
   return end == t.c_str() + t.size() && std::isfinite(out);
 }
 
-void validate(AreaFunction& af, const std::string& where) {
+void validate(AreaFunctionMm& af, const std::string& where) {
   if (af.s_mm.size() < 2) throw InputError(where + ": needs at least 2 sections, found " + std::to_string(af.s_mm.size()));
   if (!(af.s_mm.front() > 0)) throw InputError(where + ": first section centre must be > 0 (it is the centre of the glottal section)");
   for (size_t k = 0; k < af.s_mm.size(); ++k) {
@@ -79,8 +79,8 @@ constexpr std::array kStoryU = {0.40, 0.38, 0.28, 0.43, 0.55, 1.72, 2.91, 2.88, 
                                 2.35, 2.55, 3.73, 5.47, 4.46, 2.39, 1.10, 0.77, 0.41, 0.86};
 
 template <size_t N>
-AreaFunction story(const std::array<double, N>& cm2, const std::string& name) {
-  AreaFunction af;
+AreaFunctionMm story(const std::array<double, N>& cm2, const std::string& name) {
+  AreaFunctionMm af;
   af.name = name;
   for (size_t k = 0; k < N; ++k) {
     af.s_mm.push_back((k + 0.5) * kStoryDx * 10.0);
@@ -92,13 +92,13 @@ AreaFunction story(const std::array<double, N>& cm2, const std::string& name) {
 
 }  // namespace
 
-AreaFunction load_area_function_csv(const std::filesystem::path& file) {
+AreaFunctionMm load_area_function_csv(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw InputError(file.string() + ": cannot open area-function CSV");
   std::string line;
   int line_no = 0;
   double x_scale = 0, a_scale = 0;
-  AreaFunction af;
+  AreaFunctionMm af;
   af.name = file.stem().string();
   while (std::getline(in, line)) {
     ++line_no;
@@ -137,16 +137,16 @@ AreaFunction load_area_function_csv(const std::filesystem::path& file) {
 
 std::vector<std::string> area_function_preset_names() { return {"a", "i", "u"}; }
 
-AreaFunction area_function_preset(const std::string& name) {
+AreaFunctionMm area_function_preset(const std::string& name) {
   if (name == "a") return story(kStoryA, "a");
   if (name == "i") return story(kStoryI, "i");
   if (name == "u") return story(kStoryU, "u");
   throw InputError("unknown vowel preset \"" + name + "\"; expected one of: a, i, u (or give --areafunction FILE)");
 }
 
-AreaFunction blend_area_functions(const AreaFunction& from, const AreaFunction& to, double w) {
+AreaFunctionMm blend_area_functions(const AreaFunctionMm& from, const AreaFunctionMm& to, double w) {
   if (!(w >= 0.0 && w <= 1.0)) throw InputError("blend weight must be in [0, 1], found " + std::to_string(w));
-  AreaFunction af;
+  AreaFunctionMm af;
   af.length_mm = (1.0 - w) * from.length_mm + w * to.length_mm;
   const size_t n = std::max(from.s_mm.size(), to.s_mm.size());
   for (size_t k = 0; k < n; ++k) {

@@ -99,8 +99,8 @@ struct VolumeMeshResult {
 // certified — the message carries the check report; throws RunError when Mesh_3 fails (a CGAL assertion) or
 // produces no tetrahedra.
 // progress (optional) receives fractions in [0, 1].
-VolumeMeshResult mesh_volume(const TriMesh& surface, const VolumeMeshOptions& options = {},
-                             const std::function<void(double)>& progress = {});
+VolumeMeshResult tetrahedralize(const TriMesh& surface, const VolumeMeshOptions& options = {},
+                                const std::function<void(double)>& progress = {});
 
 nlohmann::json to_json(const VolumeMeshOptions& options);
 nlohmann::json to_json(const VolumeMeshDiagnostics& diagnostics);

@@ -34,7 +34,7 @@
 #include <vtrecon/error.hpp>
 #include <vtrecon/mesh/check.hpp>
 #include <vtrecon/mesh/labels.hpp>
-#include <vtrecon/mesh/mesh_volume.hpp>
+#include <vtrecon/mesh/tetrahedralize.hpp>
 
 #include "point_in_surface.hpp"
 
@@ -69,7 +69,7 @@ std::string code_name(CGAL::Mesh_optimization_return_code c) {
 void require(bool ok, const std::string& field, const std::string& expected, double value) {
   if (!ok) {
     std::ostringstream s;
-    s << "mesh_volume: option " << field << " = " << value << ", expected " << expected;
+    s << "tetrahedralize: option " << field << " = " << value << ", expected " << expected;
     throw InputError(s.str());
   }
 }
@@ -117,7 +117,7 @@ std::size_t check_budget(const TriMesh& s, const VolumeMeshOptions& o, double vo
   const double facets = area / (0.5 * o.facet_size_mm * o.facet_size_mm);
   if (tets > kMaxElements || facets > kMaxElements) {
     std::ostringstream m;
-    m << "mesh_volume: surface '" << s.name << "' (volume " << volume << " mm^3, area " << area
+    m << "tetrahedralize: surface '" << s.name << "' (volume " << volume << " mm^3, area " << area
       << " mm^2) with cell_size_mm = " << o.cell_size_mm << " and facet_size_mm = " << o.facet_size_mm
       << " would need about " << std::max(tets, facets) << " elements (limit " << kMaxElements
       << "); expected sizes that fit the surface (check its units)";
@@ -222,10 +222,10 @@ void extract(const C3t3& c3t3, PatchIndex patch_index, const LabelOfFacet& label
 
 void validate_surface(const TriMesh& surface, const std::string& name) {
   if (surface.num_faces() < 4 || surface.num_vertices() < 4)
-    throw InputError("mesh_volume: surface '" + name + "' has " + std::to_string(surface.num_faces()) +
+    throw InputError("tetrahedralize: surface '" + name + "' has " + std::to_string(surface.num_faces()) +
                      " faces, expected a closed surface (at least 4 faces)");
   if (surface.labels.size() != 0 && surface.labels.size() != surface.F.rows())
-    throw InputError("mesh_volume: surface '" + name + "' has " + std::to_string(surface.labels.size()) +
+    throw InputError("tetrahedralize: surface '" + name + "' has " + std::to_string(surface.labels.size()) +
                      " labels for " + std::to_string(surface.num_faces()) + " faces, expected one per face");
 }
 
@@ -244,7 +244,7 @@ SurfaceMeasures measure_input(const TriMesh& surface, const VolumeMeshOptions& o
     if (!check.certified()) {
       std::string why;
       for (const auto& p : check.problems()) why += (why.empty() ? "" : "; ") + p;
-      throw InputError("mesh_volume: surface '" + name + "' is not certified (" + why +
+      throw InputError("tetrahedralize: surface '" + name + "' is not certified (" + why +
                        "), refusing to mesh it; check report: " + diag.input_check.dump());
     }
     m.volume = check.volume;
@@ -286,7 +286,7 @@ SurfaceMesh to_surface_mesh(const TriMesh& surface, const std::vector<int>& face
   for (int f = 0; f < surface.num_faces(); ++f) {
     auto fh = sm.add_face(vh[surface.F(f, 0)], vh[surface.F(f, 1)], vh[surface.F(f, 2)]);
     if (fh == SurfaceMesh::null_face())
-      throw InputError("mesh_volume: surface '" + name + "': face " + std::to_string(f) +
+      throw InputError("tetrahedralize: surface '" + name + "': face " + std::to_string(f) +
                        " cannot be added to a 2-manifold halfedge mesh, expected a closed 2-manifold surface");
     put(pid, fh, face_patch[f]);
   }
@@ -300,7 +300,7 @@ std::vector<FeatureCurve> protected_curves(const TriMesh& surface, const std::ve
   auto curves = feature_curves(surface, face_patch, options, diag.feature_edges);
   if (diag.feature_edges > options.max_feature_edges)
     throw RunError(
-        "mesh_volume: surface '" + name +
+        "tetrahedralize: surface '" + name +
         "': protection stopped before it began: " + std::to_string(diag.feature_edges) +
         " input edges on feature curves, more than max_feature_edges = " + std::to_string(options.max_feature_edges) +
         "; raise label_border_angle_deg / feature_angle_deg or remesh the surface");
@@ -311,7 +311,7 @@ std::vector<FeatureCurve> protected_curves(const TriMesh& surface, const std::ve
 const char* const kCgalHint =
     "); try a larger edge_size_mm / facet_size_mm or a larger label_border_angle_deg, or remesh the surface";
 
-// What mesh_volume meshes and with what: shared by both domains.
+// What tetrahedralize meshes and with what: shared by both domains.
 struct MeshJob {
   const TriMesh& surface;
   const SurfaceMesh& sm;
@@ -333,8 +333,8 @@ void mesh_polyhedral(const MeshJob& job, CGAL::Random& domain_rng, VolumeMeshDia
   try {
     refine_and_optimise(domain, job.options, job.max_vertices, job.name, diag, job.report, c3t3);
   } catch (const CGAL::Failure_exception& e) {
-    throw RunError("mesh_volume: CGAL Mesh_3 (polyhedral domain) failed on surface '" + job.name + "' (" + e.message() +
-                   kCgalHint + ", or use the implicit domain");
+    throw RunError("tetrahedralize: CGAL Mesh_3 (polyhedral domain) failed on surface '" + job.name + "' (" +
+                   e.message() + kCgalHint + ", or use the implicit domain");
   }
   const LabelOfFacet label_of = [&](int patch, const Eigen::Vector3d&) {
     return patch >= 1 && patch <= static_cast<int>(diag.labels.size()) ? diag.labels[patch - 1]
@@ -383,8 +383,8 @@ void mesh_implicit(const MeshJob& job, CGAL::Random& domain_rng, VolumeMeshDiagn
   try {
     refine_and_optimise(domain, options, job.max_vertices, job.name, diag, job.report, c3t3);
   } catch (const CGAL::Failure_exception& e) {
-    throw RunError("mesh_volume: CGAL Mesh_3 (implicit domain) failed on surface '" + job.name + "' (" + e.message() +
-                   kCgalHint);
+    throw RunError("tetrahedralize: CGAL Mesh_3 (implicit domain) failed on surface '" + job.name + "' (" +
+                   e.message() + kCgalHint);
   }
   // Boundary facets take the label of the nearest input face to their centroid.
   using Primitive = CGAL::AABB_face_graph_triangle_primitive<SurfaceMesh>;
@@ -401,8 +401,8 @@ void mesh_implicit(const MeshJob& job, CGAL::Random& domain_rng, VolumeMeshDiagn
 
 }  // namespace
 
-VolumeMeshResult mesh_volume(const TriMesh& surface, const VolumeMeshOptions& options,
-                             const std::function<void(double)>& progress) {
+VolumeMeshResult tetrahedralize(const TriMesh& surface, const VolumeMeshOptions& options,
+                                const std::function<void(double)>& progress) {
   validate(options);
   const std::function<void(double)> report = [&](double f) {
     if (progress) progress(f);
@@ -524,7 +524,7 @@ void refine_and_optimise(const D& domain, const VolumeMeshOptions& options, std:
       p::manifold(),
       p::mesh_3_options(p::maximal_number_of_vertices = max_vertices, p::pointer_to_error_code = &error));
   if (error != CGAL::CGAL_MESH_3_NO_ERROR)
-    throw RunError("mesh_volume: Mesh_3 refinement of surface '" + name + "' did not converge: it reached " +
+    throw RunError("tetrahedralize: Mesh_3 refinement of surface '" + name + "' did not converge: it reached " +
                    std::to_string(max_vertices) + " vertices (" + describe_runaway(c3t3) +
                    "); expected a surface without acute creases or nearly touching sheets there (try "
                    "--feature-angle to protect creases, or smooth/remesh the surface)");
@@ -588,7 +588,7 @@ void extract(const C3t3& c3t3, PatchIndex patch_index, const LabelOfFacet& label
     sub.push_back(static_cast<int>(c3t3.subdomain_index(c)));
   }
   if (tets.empty())
-    throw RunError("mesh_volume: Mesh_3 produced no tetrahedra inside surface '" + name +
+    throw RunError("tetrahedralize: Mesh_3 produced no tetrahedra inside surface '" + name +
                    "' (is the surface much smaller than cell_size_mm / facet_size_mm?)");
   std::vector<std::array<int, 3>> tris;
   std::vector<int> tri_label;
