@@ -349,15 +349,14 @@ CentreMoves centre_moves(const Fan& fan, const std::vector<Plane>& planes, const
   return mv;
 }
 
-// `passes` rounds of (1/4, 1/2, 1/4) smoothing, the ends held at zero.
-void smooth_moves(std::vector<Eigen::Vector3d>& disp, int passes) {
-  const int N = static_cast<int>(disp.size());
+// `passes` rounds of (1/4, 1/2, 1/4) smoothing of the interior points, the two ends held (the displacement field's
+// ends are zero; a path's ends are the landmarks).
+void smooth_interior(std::vector<Eigen::Vector3d>& p, int passes) {
+  const int N = static_cast<int>(p.size());
   for (int pass = 0; pass < passes; ++pass) {
-    std::vector<Eigen::Vector3d> sm = disp;
-    for (int i = 1; i + 1 < N; ++i) sm[i] = 0.25 * disp[i - 1] + 0.5 * disp[i] + 0.25 * disp[i + 1];
-    sm.front().setZero();
-    sm.back().setZero();
-    disp.swap(sm);
+    std::vector<Eigen::Vector3d> q = p;
+    for (int i = 1; i + 1 < N; ++i) q[i] = 0.25 * p[i - 1] + 0.5 * p[i] + 0.25 * p[i + 1];
+    p.swap(q);
   }
 }
 
@@ -398,7 +397,7 @@ bool centring_iteration(Fan& fan, const Landmarks& lm, const MidlineEstimateOpti
     throw RunError("estimate_midline: no plane along the line from landmarks.glottis " + str(lm.glottis) +
                    " to landmarks.lips " + str(lm.lips) + " sees any articulator within max_radius " +
                    std::to_string(opt.max_radius_mm) + " mm");
-  smooth_moves(mv.disp, opt.smoothing_passes);
+  smooth_interior(mv.disp, opt.smoothing_passes);
   const double change = move_points(pts, mv.disp, relaxation_at(opt, it), opt.max_move_mm);
   poly = pts;
   out.iterations = it;
@@ -440,12 +439,7 @@ std::vector<Eigen::Vector3d> clearance_guess(const EmbreeScene& scene, const Lan
   out.clearance_path = trace_clearance_path(scene, lm, sym, opt.clearance_path);
   if (!out.clearance_path.found) return {};
   std::vector<Eigen::Vector3d> p = resample(out.clearance_path.points, opt.spacing_mm);
-  const int N = static_cast<int>(p.size());
-  for (int pass = 0; pass < opt.clearance_path_smoothing; ++pass) {
-    std::vector<Eigen::Vector3d> q = p;
-    for (int i = 1; i + 1 < N; ++i) q[i] = 0.25 * p[i - 1] + 0.5 * p[i] + 0.25 * p[i + 1];
-    p.swap(q);
-  }
+  smooth_interior(p, opt.clearance_path_smoothing);
   return p;
 }
 
@@ -550,8 +544,8 @@ MidlineEstimate estimate_midline(const EmbreeScene& scene, const Landmarks& lm, 
   else
     out.first_guess = "landmarks.midline";
   iterate(fan, lm, opt, section_centre, sym, poly, out);
-  if (!out.converged && opt.first_guess == MidlineFirstGuess::automatic && sym &&
-      (out.first_guess == "march" || out.first_guess == "chord"))
+  // (After "chord" the clearance path has already been tried and failed: no restart.)
+  if (!out.converged && opt.first_guess == MidlineFirstGuess::automatic && sym && out.first_guess == "march")
     restart_from_clearance_path(scene, fan, lm, opt, section_centre, *sym, out);
   out.rays_cast = fan.rays_cast;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
